@@ -1,0 +1,32 @@
+# The ray-casting kernel: plain C++17, no VTK. Everything above it (the VTK mapper, the ParaView
+# representation, the tests and benchmarks) links this one static library.
+set(_ov_core_sources
+  ovCamera.cxx
+  ovOctree.cxx
+  ovRay.cxx
+  ovRenderer.cxx
+  ovTransferFunction.cxx
+  ovTraversal.cxx
+  ovVolume.cxx)
+set(_ov_core_headers
+  ovCamera.h
+  ovOctree.h
+  ovParallel.h
+  ovRay.h
+  ovRenderer.h
+  ovTransferFunction.h
+  ovTraversal.h
+  ovVolume.h)
+
+add_library(OctreeVolumeCore STATIC ${_ov_core_sources} ${_ov_core_headers})
+add_library(OctreeVolume::Core ALIAS OctreeVolumeCore)
+target_compile_features(OctreeVolumeCore PUBLIC cxx_std_17)
+set_target_properties(OctreeVolumeCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(OctreeVolumeCore PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>")
+if (NOT TARGET OpenMP::OpenMP_CXX)
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+endif ()
+target_link_libraries(OctreeVolumeCore PUBLIC OpenMP::OpenMP_CXX)
+if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(OctreeVolumeCore PRIVATE -Wall -Wextra)
+endif ()

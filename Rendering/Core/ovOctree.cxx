@@ -1,0 +1,495 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "ovOctree.h"
+
+#include "ovParallel.h"
+
+#include <algorithm>
+#include <bitset>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <type_traits>
+
+namespace ov
+{
+
+namespace
+{
+constexpr double Inf = std::numeric_limits<double>::infinity();
+
+int PopCount(std::uint8_t m)
+{
+  return static_cast<int>(std::bitset<8>(m).count());
+}
+
+// Value of a voxel as a double; packed types give their RGBA word.
+template <typename T>
+double AsDouble(T v)
+{
+  if constexpr (std::is_same_v<T, std::uint64_t>)
+  {
+    return double(std::uint32_t(v & 0xffffffffu));
+  }
+  else
+  {
+    return double(v);
+  }
+}
+
+void Widen(double v, double& lo, double& hi)
+{
+  // NaN fails both comparisons and so never widens a range.
+  if (v < lo)
+  {
+    lo = v;
+  }
+  if (v > hi)
+  {
+    hi = v;
+  }
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+std::uint64_t Octree::CountLevel::Get(std::size_t i) const
+{
+  switch (this->Width)
+  {
+    case 1:
+      return this->Bytes[i];
+    case 2:
+    {
+      std::uint16_t v;
+      std::memcpy(&v, &this->Bytes[2 * i], 2);
+      return v;
+    }
+    default:
+    {
+      std::uint32_t v;
+      std::memcpy(&v, &this->Bytes[4 * i], 4);
+      return v;
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+void Octree::CountLevel::Set(std::size_t i, std::uint64_t value)
+{
+  switch (this->Width)
+  {
+    case 1:
+      this->Bytes[i] = std::uint8_t(value);
+      break;
+    case 2:
+    {
+      const std::uint16_t v = std::uint16_t(value);
+      std::memcpy(&this->Bytes[2 * i], &v, 2);
+      break;
+    }
+    default:
+    {
+      const std::uint32_t v = std::uint32_t(value);
+      std::memcpy(&this->Bytes[4 * i], &v, 4);
+      break;
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+void Octree::Clear()
+{
+  this->LevelDims.clear();
+  this->Mask.clear();
+  this->Counts.clear();
+  this->RangeLo.clear();
+  this->RangeHi.clear();
+}
+
+//------------------------------------------------------------------------------
+void Octree::Allocate(const std::array<std::int64_t, 3>& cellDims, bool withRanges)
+{
+  this->LevelDims.clear();
+  this->LevelDims.push_back(cellDims);
+  std::array<std::int64_t, 3> d = cellDims;
+  // Level 1 always exists (the mask lives there), even for a single cell.
+  do
+  {
+    for (auto& v : d)
+    {
+      v = (v + 1) / 2;
+    }
+    this->LevelDims.push_back(d);
+  } while (d[0] > 1 || d[1] > 1 || d[2] > 1);
+
+  auto cells = [](const std::array<std::int64_t, 3>& v) {
+    return static_cast<std::size_t>(v[0] * v[1] * v[2]);
+  };
+  this->Mask.assign(cells(this->LevelDims[1]), 0);
+  this->Counts.resize(this->LevelDims.size() > 2 ? this->LevelDims.size() - 2 : 0);
+  for (std::size_t L = 2; L < this->LevelDims.size(); ++L)
+  {
+    // A level-L cell holds at most 8^L level-0 cells.
+    const double maxCount = std::pow(8.0, double(L));
+    CountLevel& c = this->Counts[L - 2];
+    c.Width = maxCount <= 255 ? 1 : (maxCount <= 65535 ? 2 : 4);
+    c.Bytes.assign(cells(this->LevelDims[L]) * std::size_t(c.Width), 0);
+  }
+  if (withRanges)
+  {
+    this->RangeLo.assign(this->Mask.size(), 0);
+    this->RangeHi.assign(this->Mask.size(), 0);
+  }
+  else
+  {
+    this->RangeLo.clear();
+    this->RangeHi.clear();
+  }
+}
+
+//------------------------------------------------------------------------------
+void Octree::QuantizeRange(double lo, double hi, std::uint8_t& qlo, std::uint8_t& qhi) const
+{
+  // Codes: 0 = -inf, 255 = +inf, c in 1..254 = ValueMin + c*w. A bin of slack on each side keeps
+  // the stored range a superset of the true one whatever the rounding.
+  if (!(lo <= hi))
+  {
+    qlo = 255; // empty: only NaN values
+    qhi = 0;
+    return;
+  }
+  const double w = (this->ValueMax - this->ValueMin) / 255.0;
+  if (!(w > 0) || !std::isfinite(w))
+  {
+    qlo = 0;
+    qhi = 255;
+    return;
+  }
+  const double ulo = (lo - this->ValueMin) / w;
+  const double uhi = (hi - this->ValueMin) / w;
+  qlo = (ulo >= 2) ? std::uint8_t(std::min(std::floor(ulo) - 1, 254.0)) : std::uint8_t(0);
+  qhi = (uhi <= 253) ? std::uint8_t(std::max(std::ceil(uhi) + 1, 1.0)) : std::uint8_t(255);
+}
+
+//------------------------------------------------------------------------------
+void Octree::DequantizeRange(std::uint8_t qlo, std::uint8_t qhi, double& lo, double& hi) const
+{
+  if (qlo > qhi)
+  {
+    lo = Inf;
+    hi = -Inf;
+    return;
+  }
+  const double w = (this->ValueMax - this->ValueMin) / 255.0;
+  lo = qlo == 0 ? -Inf : this->ValueMin + qlo * w;
+  hi = qhi == 255 ? Inf : this->ValueMin + qhi * w;
+}
+
+//------------------------------------------------------------------------------
+void Octree::CellRange(const Volume& volume, std::int64_t x, std::int64_t y, std::int64_t z,
+  double& lo, double& hi) const
+{
+  lo = Inf;
+  hi = -Inf;
+  DispatchVoxelType(volume, [&](auto* data) {
+    if (volume.centering == Centering::Cell)
+    {
+      Widen(AsDouble(data[volume.Index(x, y, z)]), lo, hi);
+      return;
+    }
+    const auto& n = volume.dims;
+    for (int dz = 0; dz < 2; ++dz)
+    {
+      for (int dy = 0; dy < 2; ++dy)
+      {
+        for (int dx = 0; dx < 2; ++dx)
+        {
+          const std::int64_t i = std::min(x + dx, n[0] - 1);
+          const std::int64_t j = std::min(y + dy, n[1] - 1);
+          const std::int64_t k = std::min(z + dz, n[2] - 1);
+          Widen(AsDouble(data[volume.Index(i, j, k)]), lo, hi);
+        }
+      }
+    }
+  });
+}
+
+//------------------------------------------------------------------------------
+bool Octree::ClassifyCell(const Volume& volume, const TransferFunction* tf, std::int64_t x,
+  std::int64_t y, std::int64_t z) const
+{
+  if (this->Packed)
+  {
+    return AlphaOf(std::uint32_t(ValueAt(volume, x, y, z))) > 0;
+  }
+  double lo, hi;
+  this->CellRange(volume, x, y, z, lo, hi);
+  return tf && tf->MayBeVisible(lo, hi);
+}
+
+//------------------------------------------------------------------------------
+std::uint8_t Octree::ClassifyBlock(const Volume& volume, const TransferFunction* tf,
+  std::int64_t bx, std::int64_t by, std::int64_t bz, bool storeRange)
+{
+  const auto& cd = this->LevelDims[0];
+  const auto& n = volume.dims;
+  std::uint8_t mask = 0;
+  double blockLo = Inf, blockHi = -Inf;
+  DispatchVoxelType(volume, [&](auto* data) {
+    // Load the values the block's cells read once: 3^3 points, or 2^3 cell values.
+    const bool point = volume.centering == Centering::Point;
+    const int span = point ? 3 : 2;
+    double v[3][3][3];
+    for (int dz = 0; dz < span; ++dz)
+    {
+      const std::int64_t k = std::min(2 * bz + dz, n[2] - 1);
+      for (int dy = 0; dy < span; ++dy)
+      {
+        const std::int64_t j = std::min(2 * by + dy, n[1] - 1);
+        for (int dx = 0; dx < span; ++dx)
+        {
+          const std::int64_t i = std::min(2 * bx + dx, n[0] - 1);
+          v[dz][dy][dx] = AsDouble(data[volume.Index(i, j, k)]);
+        }
+      }
+    }
+    for (int cz = 0; cz < 2; ++cz)
+    {
+      for (int cy = 0; cy < 2; ++cy)
+      {
+        for (int cx = 0; cx < 2; ++cx)
+        {
+          if (2 * bx + cx >= cd[0] || 2 * by + cy >= cd[1] || 2 * bz + cz >= cd[2])
+          {
+            continue;
+          }
+          bool nonEmpty;
+          if (this->Packed)
+          {
+            nonEmpty = AlphaOf(std::uint32_t(v[cz][cy][cx])) > 0;
+          }
+          else
+          {
+            double lo = Inf, hi = -Inf;
+            if (point)
+            {
+              for (int c = 0; c < 8; ++c)
+              {
+                Widen(v[cz + (c >> 2)][cy + ((c >> 1) & 1)][cx + (c & 1)], lo, hi);
+              }
+            }
+            else
+            {
+              Widen(v[cz][cy][cx], lo, hi);
+            }
+            Widen(lo, blockLo, blockHi);
+            Widen(hi, blockLo, blockHi);
+            nonEmpty = tf && tf->MayBeVisible(lo, hi);
+          }
+          if (nonEmpty)
+          {
+            mask |= std::uint8_t(1u << (cx | cy << 1 | cz << 2));
+          }
+        }
+      }
+    }
+  });
+  if (storeRange && !this->Packed)
+  {
+    const std::size_t b = this->MaskIndex(bx, by, bz);
+    this->QuantizeRange(blockLo, blockHi, this->RangeLo[b], this->RangeHi[b]);
+  }
+  return mask;
+}
+
+//------------------------------------------------------------------------------
+void Octree::BuildCounts(int threads)
+{
+  for (std::size_t L = 2; L < this->LevelDims.size(); ++L)
+  {
+    const auto d = this->LevelDims[L];
+    const auto c = this->LevelDims[L - 1];
+    CountLevel& out = this->Counts[L - 2];
+    ParallelFor(d[1] * d[2], threads, [&](std::int64_t row) {
+      const std::int64_t y = row % d[1];
+      const std::int64_t z = row / d[1];
+      for (std::int64_t x = 0; x < d[0]; ++x)
+      {
+        std::uint64_t sum = 0;
+        for (int k = 0; k < 8; ++k)
+        {
+          const std::int64_t cx = 2 * x + (k & 1), cy = 2 * y + ((k >> 1) & 1),
+                             cz = 2 * z + (k >> 2);
+          if (cx >= c[0] || cy >= c[1] || cz >= c[2])
+          {
+            continue;
+          }
+          const std::size_t ci = LinearIndex(c, cx, cy, cz);
+          sum += L == 2 ? std::uint64_t(PopCount(this->Mask[ci])) : this->Counts[L - 3].Get(ci);
+        }
+        out.Set(LinearIndex(d, x, y, z), sum);
+      }
+    });
+  }
+}
+
+//------------------------------------------------------------------------------
+bool Octree::Build(const Volume& volume, const TransferFunction* tf, int threads)
+{
+  this->Clear();
+  if (!volume.Validate().empty() || (!IsPackedRGBA(volume.type) && !tf))
+  {
+    return false;
+  }
+  this->Packed = IsPackedRGBA(volume.type);
+  this->Allocate(volume.CellDims(), !this->Packed);
+
+  if (!this->Packed)
+  {
+    // The finite value range anchors the quantised per-block ranges.
+    const auto& n = volume.dims;
+    const std::int64_t rows = n[1] * n[2];
+    std::vector<double> rowMin(rows, Inf), rowMax(rows, -Inf);
+    DispatchVoxelType(volume, [&](auto* data) {
+      ParallelFor(rows, threads, [&](std::int64_t r) {
+        const auto* p = data + r * n[0];
+        double lo = Inf, hi = -Inf;
+        for (std::int64_t i = 0; i < n[0]; ++i)
+        {
+          const double v = AsDouble(p[i]);
+          if (std::isfinite(v))
+          {
+            Widen(v, lo, hi);
+          }
+        }
+        rowMin[r] = lo;
+        rowMax[r] = hi;
+      });
+    });
+    this->ValueMin = *std::min_element(rowMin.begin(), rowMin.end());
+    this->ValueMax = *std::max_element(rowMax.begin(), rowMax.end());
+    if (!(this->ValueMin <= this->ValueMax))
+    {
+      this->ValueMin = this->ValueMax = 0.0;
+    }
+  }
+
+  const auto d1 = this->LevelDims[1];
+  ParallelFor(d1[1] * d1[2], threads, [&](std::int64_t row) {
+    const std::int64_t by = row % d1[1];
+    const std::int64_t bz = row / d1[1];
+    for (std::int64_t bx = 0; bx < d1[0]; ++bx)
+    {
+      this->Mask[this->MaskIndex(bx, by, bz)] =
+        this->ClassifyBlock(volume, tf, bx, by, bz, /*storeRange=*/true);
+    }
+  });
+  this->BuildCounts(threads);
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void Octree::Reclassify(const Volume& volume, const TransferFunction& tf, int threads)
+{
+  if (!this->IsBuilt() || this->Packed)
+  {
+    return;
+  }
+  const auto d1 = this->LevelDims[1];
+  ParallelFor(d1[1] * d1[2], threads, [&](std::int64_t row) {
+    const std::int64_t by = row % d1[1];
+    const std::int64_t bz = row / d1[1];
+    for (std::int64_t bx = 0; bx < d1[0]; ++bx)
+    {
+      const std::size_t b = this->MaskIndex(bx, by, bz);
+      double lo, hi;
+      this->DequantizeRange(this->RangeLo[b], this->RangeHi[b], lo, hi);
+      this->Mask[b] = tf.MayBeVisible(lo, hi)
+        ? this->ClassifyBlock(volume, &tf, bx, by, bz, /*storeRange=*/false)
+        : std::uint8_t(0);
+    }
+  });
+  this->BuildCounts(threads);
+}
+
+//------------------------------------------------------------------------------
+void Octree::UpdateVoxel(const Volume& volume, const TransferFunction* tf, std::int64_t i,
+  std::int64_t j, std::int64_t k)
+{
+  if (!this->IsBuilt())
+  {
+    return;
+  }
+  const auto& cd = this->LevelDims[0];
+  // Cells that read value (i,j,k): the value's own cell, and for point data the cells on its
+  // lower side too.
+  const int back = volume.centering == Centering::Point ? 1 : 0;
+  std::array<std::int64_t, 3> lo{}, hi{};
+  const std::array<std::int64_t, 3> p{ i, j, k };
+  for (int a = 0; a < 3; ++a)
+  {
+    lo[a] = std::max<std::int64_t>(p[a] - back, 0) >> 1;
+    hi[a] = std::min<std::int64_t>(p[a], cd[a] - 1) >> 1;
+  }
+  for (std::int64_t bz = lo[2]; bz <= hi[2]; ++bz)
+  {
+    for (std::int64_t by = lo[1]; by <= hi[1]; ++by)
+    {
+      for (std::int64_t bx = lo[0]; bx <= hi[0]; ++bx)
+      {
+        const std::size_t b = this->MaskIndex(bx, by, bz);
+        const std::uint8_t before = this->Mask[b];
+        const std::uint8_t after = this->ClassifyBlock(volume, tf, bx, by, bz, true);
+        this->Mask[b] = after;
+        const int delta = PopCount(after) - PopCount(before);
+        if (delta == 0)
+        {
+          continue;
+        }
+        for (std::size_t L = 2; L < this->LevelDims.size(); ++L)
+        {
+          const int s = int(L) - 1;
+          const std::size_t c = LinearIndex(this->LevelDims[L], bx >> s, by >> s, bz >> s);
+          CountLevel& level = this->Counts[L - 2];
+          level.Set(c, std::uint64_t(std::int64_t(level.Get(c)) + delta));
+        }
+      }
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+std::uint64_t Octree::Count(int level, std::int64_t x, std::int64_t y, std::int64_t z) const
+{
+  if (level == 0)
+  {
+    return this->IsCellNonEmpty(x, y, z) ? 1 : 0;
+  }
+  if (level == 1)
+  {
+    return std::uint64_t(PopCount(this->Mask[this->MaskIndex(x, y, z)]));
+  }
+  return this->Counts[level - 2].Get(LinearIndex(this->LevelDims[level], x, y, z));
+}
+
+//------------------------------------------------------------------------------
+std::uint64_t Octree::NumberOfNonEmptyCells() const
+{
+  if (!this->IsBuilt())
+  {
+    return 0;
+  }
+  return this->Count(this->NumberOfLevels() - 1, 0, 0, 0);
+}
+
+//------------------------------------------------------------------------------
+std::size_t Octree::MemoryBytes() const
+{
+  std::size_t bytes = this->Mask.size() + this->RangeLo.size() + this->RangeHi.size();
+  for (const auto& c : this->Counts)
+  {
+    bytes += c.Bytes.size();
+  }
+  return bytes;
+}
+
+} // namespace ov

@@ -1,0 +1,125 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file ovOctree.h
+ * @brief The dense octree: a pyramid of occupancy counts over the cells of a volume.
+ *
+ * Level 0 is the grid of cells (see Volume::CellDims). Each next level halves every axis
+ * (rounding up) until one cell remains; a cell of level L counts the non-empty level-0 cells
+ * below it. Rays leap over the coarsest empty cell that contains them (see ovTraversal.h).
+ *
+ * "Non-empty" is decided per cell:
+ * - packed RGBA voxels: alpha > 0;
+ * - scalar voxels: the transfer function has opacity > 0 somewhere in the range of values the
+ *   cell can produce (its eight corner values for point data, its value for cell data). Trilinear
+ *   and nearest interpolation both stay inside that range, so skipping is conservative.
+ *
+ * Storage (per level-0 cell, n = number of cells):
+ * - levels 0 and 1 together: one byte per level-1 cell, one bit per child (n/8 bytes); the
+ *   level-1 count is that byte's population count;
+ * - levels >= 2: counts of 1 byte (level 2), 2 bytes (levels 3..5) or 4 bytes, n/64 + ... bytes;
+ * - scalar volumes only: the value range of every level-1 cell quantised to two bytes over the
+ *   volume's value range (n/4 bytes). It lets Reclassify() decide most cells after a transfer
+ *   function change without reading the voxels.
+ * In all about 0.145 bytes per cell for packed RGBA (3.6 % of 4-byte voxels) and 0.395 bytes per
+ * cell for scalars (9.9 % of 4-byte voxels); MemoryBytes() reports the exact figure.
+ */
+#pragma once
+
+#include "ovTransferFunction.h"
+#include "ovVolume.h"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace ov
+{
+
+class Octree
+{
+public:
+  /// Builds the pyramid for `volume`; `tf` classifies scalar voxels and is ignored for packed
+  /// RGBA. Runs on `threads` threads (0 = all). Returns false (and leaves the octree empty) if
+  /// the volume is invalid or a scalar volume comes without a transfer function.
+  bool Build(const Volume& volume, const TransferFunction* tf, int threads = 0);
+
+  /**
+   * Re-derives emptiness after a transfer-function change, reusing every allocation. Level-1
+   * cells whose stored value range is transparent are cleared without touching voxel data; the
+   * others are classified exactly from the voxels. The result equals Build() with the new
+   * transfer function. No-op for packed RGBA.
+   */
+  void Reclassify(const Volume& volume, const TransferFunction& tf, int threads = 0);
+
+  /**
+   * Updates the pyramid after the caller changed the voxel value at (i,j,k) in `volume`'s
+   * memory. O(levels): re-classifies the (up to eight) cells that use the value and adjusts the
+   * counts above them.
+   */
+  void UpdateVoxel(const Volume& volume, const TransferFunction* tf, std::int64_t i,
+    std::int64_t j, std::int64_t k);
+
+  bool IsBuilt() const { return this->NumberOfLevels() > 0; }
+  void Clear();
+
+  /// Levels including level 0; 0 when not built.
+  int NumberOfLevels() const { return static_cast<int>(this->LevelDims.size()); }
+  const std::array<std::int64_t, 3>& Dimensions(int level) const { return this->LevelDims[level]; }
+
+  bool IsCellNonEmpty(std::int64_t x, std::int64_t y, std::int64_t z) const
+  {
+    const std::uint8_t m = this->Mask[this->MaskIndex(x >> 1, y >> 1, z >> 1)];
+    return (m >> ((x & 1) | (y & 1) << 1 | (z & 1) << 2)) & 1u;
+  }
+
+  /// Non-empty level-0 cells under cell (x,y,z) of `level` (coordinates in that level).
+  std::uint64_t Count(int level, std::int64_t x, std::int64_t y, std::int64_t z) const;
+
+  std::uint64_t NumberOfNonEmptyCells() const;
+
+  /// Bytes held by the pyramid (all levels and value ranges).
+  std::size_t MemoryBytes() const;
+
+private:
+  struct CountLevel
+  {
+    int Width = 1; // bytes per count
+    std::vector<std::uint8_t> Bytes;
+    std::uint64_t Get(std::size_t i) const;
+    void Set(std::size_t i, std::uint64_t v);
+  };
+
+  std::size_t MaskIndex(std::int64_t x, std::int64_t y, std::int64_t z) const
+  {
+    const auto& d = this->LevelDims[1];
+    return static_cast<std::size_t>((z * d[1] + y) * d[0] + x);
+  }
+  static std::size_t LinearIndex(
+    const std::array<std::int64_t, 3>& d, std::int64_t x, std::int64_t y, std::int64_t z)
+  {
+    return static_cast<std::size_t>((z * d[1] + y) * d[0] + x);
+  }
+
+  void Allocate(const std::array<std::int64_t, 3>& cellDims, bool withRanges);
+  void BuildCounts(int threads);
+  // Classifies the level-1 cell b (linear index) and, if storeRange, records its value range.
+  std::uint8_t ClassifyBlock(const Volume& volume, const TransferFunction* tf, std::int64_t bx,
+    std::int64_t by, std::int64_t bz, bool storeRange);
+  void CellRange(const Volume& volume, std::int64_t x, std::int64_t y, std::int64_t z,
+    double& lo, double& hi) const;
+  bool ClassifyCell(
+    const Volume& volume, const TransferFunction* tf, std::int64_t x, std::int64_t y,
+    std::int64_t z) const;
+  void QuantizeRange(double lo, double hi, std::uint8_t& qlo, std::uint8_t& qhi) const;
+  void DequantizeRange(std::uint8_t qlo, std::uint8_t qhi, double& lo, double& hi) const;
+
+  std::vector<std::array<std::int64_t, 3>> LevelDims; // [0] = cells
+  std::vector<std::uint8_t> Mask;                     // level-1 cells, one bit per child
+  std::vector<CountLevel> Counts;                     // levels 2.. (index level-2)
+  std::vector<std::uint8_t> RangeLo, RangeHi;         // per level-1 cell, scalars only
+  double ValueMin = 0.0;
+  double ValueMax = 0.0;
+  bool Packed = false;
+};
+
+} // namespace ov

@@ -1,0 +1,778 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "ovRenderer.h"
+
+#include "ovParallel.h"
+#include "ovTraversal.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <type_traits>
+
+namespace ov
+{
+
+namespace
+{
+
+// Everything a ray needs that is the same for the whole frame.
+struct Frame
+{
+  const Volume* Vol;
+  const Octree* Tree; // nullptr: walk every cell
+  const TransferFunction* TF;
+  RenderSettings Settings;
+  Mat4 ViewProj;
+  Mat4 InvViewProj;
+  int Width, Height;
+  const float* DepthLimit;
+  Vec3 InvSpacing;
+  Vec3 Extent;
+  std::array<std::int64_t, 3> CellDims;
+  // Scalar lookups.
+  double TFMin = 0, TFScale = 0, TFLast = 0;
+  std::vector<float> AlphaFull; // opacity of one full step, per table entry
+  const float* RGB = nullptr;
+  const float* Opacity = nullptr;
+  double UnitDistance = 1;
+  // Packed RGBA: ln(1 - alpha/255) / voxelUnitDistance per alpha byte.
+  std::array<double, 256> LogTransmit{};
+};
+
+struct RayOut
+{
+  float rgba[4] = { 0, 0, 0, 0 };
+  double t = std::numeric_limits<double>::quiet_NaN(); // distance of the depth point
+  std::uint64_t samples = 0, segments = 0, steps = 0;
+};
+
+// Table position of scalar s; false for NaN (transparent).
+inline bool Lookup(const Frame& f, double s, std::size_t& i, float& w)
+{
+  if (s != s)
+  {
+    return false;
+  }
+  double x = f.TFScale == 0 ? 0.0 : (s - f.TFMin) * f.TFScale;
+  x = x < 0 ? 0 : (x > f.TFLast ? f.TFLast : x);
+  i = static_cast<std::size_t>(x);
+  if (double(i) >= f.TFLast && f.TFLast > 0)
+  {
+    i = static_cast<std::size_t>(f.TFLast) - 1;
+  }
+  w = float(x - double(i));
+  return true;
+}
+
+inline float Lerp(const float* table, std::size_t i, float w, std::size_t stride, int c)
+{
+  const float a = table[stride * i + c];
+  const float b = table[stride * (i + 1) + c];
+  return a + w * (b - a);
+}
+
+// Classification of one scalar value: colour, uncorrected opacity and the position in the table.
+struct Classified
+{
+  bool valid;
+  std::size_t i;
+  float w;
+};
+
+inline Classified Classify(const Frame& f, double s)
+{
+  Classified c{ false, 0, 0.f };
+  c.valid = Lookup(f, s, c.i, c.w);
+  if (c.valid && f.TFLast == 0)
+  {
+    c.w = 0; // single-entry table: i + 1 must not be read
+  }
+  return c;
+}
+
+inline float OpacityOf(const Frame& f, const Classified& c)
+{
+  return f.TFLast == 0 ? f.Opacity[0] : Lerp(f.Opacity, c.i, c.w, 1, 0);
+}
+
+inline float ColorOf(const Frame& f, const Classified& c, int k)
+{
+  return f.TFLast == 0 ? f.RGB[k] : Lerp(f.RGB, c.i, c.w, 3, k);
+}
+
+template <typename T>
+using RealFor = std::conditional_t<std::is_same_v<T, double>, double, float>;
+
+// The eight corner values of a point-data cell.
+template <typename T>
+struct Corners
+{
+  RealFor<T> v[8];
+
+  void Load(const Volume& vol, const T* data, const std::array<std::int64_t, 3>& c)
+  {
+    const auto& n = vol.dims;
+    const std::int64_t i1 = std::min(c[0] + 1, n[0] - 1);
+    const std::int64_t j1 = std::min(c[1] + 1, n[1] - 1);
+    const std::int64_t k1 = std::min(c[2] + 1, n[2] - 1);
+    const std::int64_t is[2] = { c[0], i1 }, js[2] = { c[1], j1 }, ks[2] = { c[2], k1 };
+    for (int q = 0; q < 8; ++q)
+    {
+      this->v[q] = RealFor<T>(data[vol.Index(is[q & 1], js[(q >> 1) & 1], ks[q >> 2])]);
+    }
+  }
+
+  RealFor<T> Trilinear(RealFor<T> x, RealFor<T> y, RealFor<T> z) const
+  {
+    const auto lx = [&](int q) { return this->v[q] + x * (this->v[q + 1] - this->v[q]); };
+    const RealFor<T> a = lx(0), b = lx(2), c = lx(4), d = lx(6);
+    const RealFor<T> ab = a + y * (b - a), cd = c + y * (d - c);
+    return ab + z * (cd - ab);
+  }
+
+  RealFor<T> Nearest(RealFor<T> x, RealFor<T> y, RealFor<T> z) const
+  {
+    const int q = (x >= RealFor<T>(0.5) ? 1 : 0) | (y >= RealFor<T>(0.5) ? 2 : 0) |
+      (z >= RealFor<T>(0.5) ? 4 : 0);
+    return this->v[q];
+  }
+};
+
+// Sample positions along a ray of length len: midpoints of full steps, then of the partial one.
+struct SampleGrid
+{
+  double H;
+  double Partial;
+  std::int64_t NFull;
+  std::int64_t Count;
+
+  SampleGrid(double len, double h)
+    : H(h)
+  {
+    double n = std::floor(len / h);
+    double rest = len - n * h;
+    if (rest < 0)
+    {
+      n -= 1;
+      rest = len - n * h;
+    }
+    if (rest >= h)
+    {
+      n += 1;
+      rest = len - n * h;
+    }
+    this->NFull = static_cast<std::int64_t>(std::max(n, 0.0));
+    this->Partial = rest > 1e-9 * h ? rest : 0.0;
+    this->Count = this->NFull + (this->Partial > 0 ? 1 : 0);
+  }
+
+  double At(std::int64_t k) const
+  {
+    return k < this->NFull ? (double(k) + 0.5) * this->H
+                           : double(this->NFull) * this->H + 0.5 * this->Partial;
+  }
+
+  // First sample index with At(k) >= t (Count if none).
+  std::int64_t FirstAtOrAfter(double t) const
+  {
+    double e = std::ceil(t / this->H - 0.5);
+    e = std::clamp(e, 0.0, double(this->Count));
+    std::int64_t k = static_cast<std::int64_t>(e);
+    while (k < this->Count && this->At(k) < t)
+    {
+      ++k;
+    }
+    while (k > 0 && this->At(k - 1) >= t)
+    {
+      --k;
+    }
+    return k;
+  }
+
+  // First sample index with At(k) > t.
+  std::int64_t FirstAfter(double t) const
+  {
+    std::int64_t k = this->FirstAtOrAfter(t);
+    while (k < this->Count && this->At(k) <= t)
+    {
+      ++k;
+    }
+    return k;
+  }
+};
+
+// Opacity of sample k: the per-frame corrected table for full steps, exact for the partial one.
+inline float SampleAlpha(const Frame& f, const SampleGrid& g, std::int64_t k, const Classified& c)
+{
+  if (k < g.NFull)
+  {
+    return f.TFLast == 0 ? f.AlphaFull[0] : Lerp(f.AlphaFull.data(), c.i, c.w, 1, 0);
+  }
+  const double a = OpacityOf(f, c);
+  return float(-std::expm1(g.Partial / f.UnitDistance * std::log1p(-std::min(a, 1.0))));
+}
+
+// Ray in grid coordinates, clipped to the box and re-based to its entry point.
+struct GridRay
+{
+  std::array<double, 3> o; // entry point
+  std::array<double, 3> d; // direction per unit of world distance
+  double tEntry;           // world distance from the near plane to the entry
+  double length;           // world length inside the box
+};
+
+template <typename T>
+void IntegratePoint(const Frame& f, const T* data, const GridRay& r, RayOut& out)
+{
+  const Volume& vol = *f.Vol;
+  const RenderSettings& s = f.Settings;
+  const SampleGrid grid(r.length, s.sampleDistance);
+  const bool nearest = s.interpolation == Interpolation::Nearest;
+  using Real = RealFor<T>;
+  Corners<T> corners;
+
+  auto sampleAt = [&](const Segment& seg, double t) {
+    Real lc[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      const double p = r.o[a] + t * r.d[a] - double(seg.cell[a]);
+      lc[a] = Real(p < 0 ? 0 : (p > 1 ? 1 : p));
+    }
+    return nearest ? corners.Nearest(lc[0], lc[1], lc[2])
+                   : corners.Trilinear(lc[0], lc[1], lc[2]);
+  };
+
+  if (s.mode == CompositingMode::BackToFront)
+  {
+    // Walk from the far intersection towards the eye; sample k at forward distance At(k).
+    std::array<double, 3> farO, backD;
+    for (int a = 0; a < 3; ++a)
+    {
+      farO[a] = r.o[a] + r.length * r.d[a];
+      backD[a] = -r.d[a];
+    }
+    CellIterator it(f.Tree, f.CellDims, farO, backD, 0.0, r.length);
+    float c[3] = { 0, 0, 0 }, alpha = 0;
+    while (auto seg = it.Next())
+    {
+      ++out.segments;
+      // Reverse stretch [s0, s1) is forward (len - s1, len - s0].
+      const double fwdLo = r.length - seg->t1, fwdHi = r.length - seg->t0;
+      const std::int64_t kLo = grid.FirstAfter(fwdLo);
+      std::int64_t k = grid.FirstAfter(fwdHi) - 1;
+      if (k < kLo)
+      {
+        continue;
+      }
+      corners.Load(vol, data, seg->cell);
+      for (; k >= kLo; --k)
+      {
+        const double t = grid.At(k);
+        const Classified cl = Classify(f, double(sampleAt(*seg, t)));
+        ++out.samples;
+        if (!cl.valid)
+        {
+          continue;
+        }
+        const float a = SampleAlpha(f, grid, k, cl);
+        if (a > 0)
+        {
+          for (int q = 0; q < 3; ++q)
+          {
+            c[q] = a * ColorOf(f, cl, q) + (1 - a) * c[q];
+          }
+          alpha = a + (1 - a) * alpha;
+          out.t = t;
+        }
+      }
+    }
+    out.steps = it.Steps();
+    out.rgba[0] = c[0];
+    out.rgba[1] = c[1];
+    out.rgba[2] = c[2];
+    out.rgba[3] = alpha;
+    return;
+  }
+
+  const bool firstHit = s.mode == CompositingMode::FirstHit;
+  const float threshold = float(s.firstHitOpacityThreshold);
+  const float stopAt = float(1.0 - s.earlyTerminationOpacity);
+  CellIterator it(f.Tree, f.CellDims, r.o, r.d, 0.0, r.length);
+  float c[3] = { 0, 0, 0 }, trans = 1;
+  bool done = false;
+  while (!done)
+  {
+    auto seg = it.Next();
+    if (!seg)
+    {
+      break;
+    }
+    ++out.segments;
+    std::int64_t k = grid.FirstAtOrAfter(seg->t0);
+    if (k >= grid.Count)
+    {
+      break;
+    }
+    if (!(grid.At(k) < seg->t1))
+    {
+      continue;
+    }
+    corners.Load(vol, data, seg->cell);
+    for (; k < grid.Count; ++k)
+    {
+      const double t = grid.At(k);
+      if (!(t < seg->t1))
+      {
+        break;
+      }
+      const Classified cl = Classify(f, double(sampleAt(*seg, t)));
+      ++out.samples;
+      if (!cl.valid)
+      {
+        continue;
+      }
+      if (firstHit)
+      {
+        const float a = OpacityOf(f, cl);
+        if (a > 0 && a >= threshold)
+        {
+          for (int q = 0; q < 3; ++q)
+          {
+            c[q] = ColorOf(f, cl, q);
+          }
+          trans = 0;
+          out.t = t;
+          done = true;
+          break;
+        }
+        continue;
+      }
+      const float a = SampleAlpha(f, grid, k, cl);
+      if (a > 0)
+      {
+        const float w = trans * a;
+        for (int q = 0; q < 3; ++q)
+        {
+          c[q] += w * ColorOf(f, cl, q);
+        }
+        trans *= 1 - a;
+        if (out.t != out.t)
+        {
+          out.t = t;
+        }
+        if (trans <= stopAt)
+        {
+          done = true;
+          break;
+        }
+      }
+    }
+  }
+  out.steps = it.Steps();
+  out.rgba[0] = c[0];
+  out.rgba[1] = c[1];
+  out.rgba[2] = c[2];
+  out.rgba[3] = 1 - trans;
+}
+
+// Colour and opacity-per-unit of one cell-centred voxel; false if it is transparent.
+template <typename T>
+inline bool CellMaterial(
+  const Frame& f, const T* data, const Segment& seg, float rgb[3], double& a, double& logT)
+{
+  const Volume& vol = *f.Vol;
+  const T v = data[vol.Index(seg.cell[0], seg.cell[1], seg.cell[2])];
+  if constexpr (std::is_same_v<T, std::uint32_t> || std::is_same_v<T, std::uint64_t>)
+  {
+    if (IsPackedRGBA(vol.type))
+    {
+      const std::uint32_t w = std::uint32_t(std::uint64_t(v) & 0xffffffffu);
+      const std::uint8_t alpha = AlphaOf(w);
+      if (alpha == 0)
+      {
+        return false;
+      }
+      rgb[0] = RedOf(w) / 255.f;
+      rgb[1] = GreenOf(w) / 255.f;
+      rgb[2] = BlueOf(w) / 255.f;
+      a = alpha / 255.0;
+      logT = f.LogTransmit[alpha];
+      return true;
+    }
+  }
+  const Classified cl = Classify(f, double(v));
+  if (!cl.valid)
+  {
+    return false;
+  }
+  a = OpacityOf(f, cl);
+  if (!(a > 0))
+  {
+    return false;
+  }
+  for (int q = 0; q < 3; ++q)
+  {
+    rgb[q] = ColorOf(f, cl, q);
+  }
+  logT = std::log1p(-std::min(a, 1.0)) / f.UnitDistance;
+  return true;
+}
+
+template <typename T>
+void IntegrateCells(const Frame& f, const T* data, const GridRay& r, RayOut& out)
+{
+  const RenderSettings& s = f.Settings;
+  float rgb[3];
+  double a, logT;
+  if (s.mode == CompositingMode::BackToFront)
+  {
+    std::array<double, 3> farO, backD;
+    for (int q = 0; q < 3; ++q)
+    {
+      farO[q] = r.o[q] + r.length * r.d[q];
+      backD[q] = -r.d[q];
+    }
+    CellIterator it(f.Tree, f.CellDims, farO, backD, 0.0, r.length);
+    float c[3] = { 0, 0, 0 }, alpha = 0;
+    while (auto seg = it.Next())
+    {
+      ++out.segments;
+      if (!CellMaterial(f, data, *seg, rgb, a, logT))
+      {
+        continue;
+      }
+      ++out.samples;
+      const float al = float(-std::expm1((seg->t1 - seg->t0) * logT));
+      for (int q = 0; q < 3; ++q)
+      {
+        c[q] = al * rgb[q] + (1 - al) * c[q];
+      }
+      alpha = al + (1 - al) * alpha;
+      out.t = r.length - seg->t1;
+    }
+    out.steps = it.Steps();
+    out.rgba[0] = c[0];
+    out.rgba[1] = c[1];
+    out.rgba[2] = c[2];
+    out.rgba[3] = alpha;
+    return;
+  }
+  const bool firstHit = s.mode == CompositingMode::FirstHit;
+  const double threshold = s.firstHitOpacityThreshold;
+  const float stopAt = float(1.0 - s.earlyTerminationOpacity);
+  CellIterator it(f.Tree, f.CellDims, r.o, r.d, 0.0, r.length);
+  float c[3] = { 0, 0, 0 }, trans = 1;
+  while (auto seg = it.Next())
+  {
+    ++out.segments;
+    if (!CellMaterial(f, data, *seg, rgb, a, logT))
+    {
+      continue;
+    }
+    ++out.samples;
+    if (firstHit)
+    {
+      if (a >= threshold)
+      {
+        c[0] = rgb[0];
+        c[1] = rgb[1];
+        c[2] = rgb[2];
+        trans = 0;
+        out.t = seg->t0;
+        break;
+      }
+      continue;
+    }
+    const float al = float(-std::expm1((seg->t1 - seg->t0) * logT));
+    const float w = trans * al;
+    for (int q = 0; q < 3; ++q)
+    {
+      c[q] += w * rgb[q];
+    }
+    trans *= 1 - al;
+    if (out.t != out.t)
+    {
+      out.t = seg->t0;
+    }
+    if (trans <= stopAt)
+    {
+      break;
+    }
+  }
+  out.steps = it.Steps();
+  out.rgba[0] = c[0];
+  out.rgba[1] = c[1];
+  out.rgba[2] = c[2];
+  out.rgba[3] = 1 - trans;
+}
+
+// Window depth of the world point at distance t from `from` along `dir`.
+inline float WindowDepth(const Frame& f, const Vec3& from, const Vec3& dir, double t)
+{
+  const Vec3 p{ from[0] + t * dir[0], from[1] + t * dir[1], from[2] + t * dir[2] };
+  Vec3 ndc;
+  if (!TransformPoint(f.ViewProj, p, 1.0, ndc))
+  {
+    return 1.f;
+  }
+  return float(std::clamp(0.5 * ndc[2] + 0.5, 0.0, 1.0));
+}
+
+template <typename T>
+void CastPixel(const Frame& f, const T* data, int px, int py, float* rgba, float* depth,
+  FrameStats& stats)
+{
+  const double x = 2.0 * (px + 0.5) / f.Width - 1.0;
+  const double y = 2.0 * (py + 0.5) / f.Height - 1.0;
+  Vec3 nearP, farP;
+  if (!TransformPoint(f.InvViewProj, { x, y, -1.0 }, 1.0, nearP) ||
+    !TransformPoint(f.InvViewProj, { x, y, 1.0 }, 1.0, farP))
+  {
+    return;
+  }
+  Vec3 dir{ farP[0] - nearP[0], farP[1] - nearP[1], farP[2] - nearP[2] };
+  const double worldLen = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+  if (!(worldLen > 0) || !std::isfinite(worldLen))
+  {
+    return;
+  }
+  for (auto& v : dir)
+  {
+    v /= worldLen;
+  }
+  double tEnd = worldLen;
+  if (f.DepthLimit)
+  {
+    const double z = f.DepthLimit[std::size_t(py) * f.Width + px];
+    Vec3 hit;
+    if (z < 1.0 && TransformPoint(f.InvViewProj, { x, y, 2.0 * z - 1.0 }, 1.0, hit))
+    {
+      const double th = (hit[0] - nearP[0]) * dir[0] + (hit[1] - nearP[1]) * dir[1] +
+        (hit[2] - nearP[2]) * dir[2];
+      tEnd = std::min(tEnd, std::max(th, 0.0));
+    }
+  }
+  GridRay r;
+  Vec3 og, dg;
+  for (int a = 0; a < 3; ++a)
+  {
+    og[a] = (nearP[a] - f.Vol->origin[a]) * f.InvSpacing[a];
+    dg[a] = dir[a] * f.InvSpacing[a];
+  }
+  double t0 = 0.0, t1 = tEnd;
+  if (!ClipRay(og, dg, { 0, 0, 0 }, f.Extent, t0, t1) || !(t1 > t0))
+  {
+    return;
+  }
+  t1 = std::min(t1, tEnd);
+  if (!(t1 > t0))
+  {
+    return;
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    r.o[a] = og[a] + t0 * dg[a];
+    r.d[a] = dg[a];
+  }
+  r.tEntry = t0;
+  r.length = t1 - t0;
+
+  RayOut out;
+  if (f.Vol->centering == Centering::Cell)
+  {
+    IntegrateCells(f, data, r, out);
+  }
+  else
+  {
+    IntegratePoint(f, data, r, out);
+  }
+  ++stats.raysCast;
+  stats.samples += out.samples;
+  stats.segments += out.segments;
+  stats.steps += out.steps;
+  for (int q = 0; q < 4; ++q)
+  {
+    rgba[q] = out.rgba[q];
+  }
+  if (out.t == out.t && out.rgba[3] > 0)
+  {
+    *depth = WindowDepth(f, nearP, dir, r.tEntry + out.t);
+  }
+}
+
+// Pixel rectangle [x0,x1) x [y0,y1) that can see the box (the whole image if unsure).
+void ProjectedRect(const Frame& f, int& x0, int& y0, int& x1, int& y1)
+{
+  x0 = 0;
+  y0 = 0;
+  x1 = f.Width;
+  y1 = f.Height;
+  const Vec3 lo = f.Vol->BoundsMin(), hi = f.Vol->BoundsMax();
+  double minX = 1e300, minY = 1e300, maxX = -1e300, maxY = -1e300;
+  for (int c = 0; c < 8; ++c)
+  {
+    const Vec3 p{ (c & 1) ? hi[0] : lo[0], (c & 2) ? hi[1] : lo[1], (c & 4) ? hi[2] : lo[2] };
+    double clip[4];
+    for (int i = 0; i < 4; ++i)
+    {
+      clip[i] = f.ViewProj[4 * i] * p[0] + f.ViewProj[4 * i + 1] * p[1] +
+        f.ViewProj[4 * i + 2] * p[2] + f.ViewProj[4 * i + 3];
+    }
+    if (!(clip[3] > 0) || !std::isfinite(clip[3]))
+    {
+      return; // a corner behind the eye: the projection is not the corners' hull
+    }
+    const double sx = (clip[0] / clip[3] * 0.5 + 0.5) * f.Width;
+    const double sy = (clip[1] / clip[3] * 0.5 + 0.5) * f.Height;
+    minX = std::min(minX, sx);
+    maxX = std::max(maxX, sx);
+    minY = std::min(minY, sy);
+    maxY = std::max(maxY, sy);
+  }
+  if (!std::isfinite(minX + maxX + minY + maxY))
+  {
+    return;
+  }
+  // One pixel of margin covers rounding; pixel p is cast when its centre may be inside.
+  x0 = int(std::clamp(std::floor(minX) - 1, 0.0, double(f.Width)));
+  y0 = int(std::clamp(std::floor(minY) - 1, 0.0, double(f.Height)));
+  x1 = int(std::clamp(std::ceil(maxX) + 1, 0.0, double(f.Width)));
+  y1 = int(std::clamp(std::ceil(maxY) + 1, 0.0, double(f.Height)));
+}
+
+RenderSettings Sanitized(RenderSettings s, const Volume& vol)
+{
+  const double minSpacing = std::min({ vol.spacing[0], vol.spacing[1], vol.spacing[2] });
+  if (!(s.sampleDistance > 0) || !std::isfinite(s.sampleDistance))
+  {
+    s.sampleDistance = minSpacing;
+  }
+  // Steps far below a voxel only burn time; keep at least 1/1024 of the smallest spacing.
+  s.sampleDistance = std::max(s.sampleDistance, minSpacing / 1024);
+  s.earlyTerminationOpacity =
+    std::isfinite(s.earlyTerminationOpacity) ? std::clamp(s.earlyTerminationOpacity, 1e-6, 1.0) : 0.99;
+  s.firstHitOpacityThreshold =
+    std::isfinite(s.firstHitOpacityThreshold) ? std::clamp(s.firstHitOpacityThreshold, 0.0, 1.0) : 0.0;
+  if (!(s.voxelUnitDistance > 0) || !std::isfinite(s.voxelUnitDistance))
+  {
+    s.voxelUnitDistance = 1.0;
+  }
+  s.tileSize = std::clamp(s.tileSize, 1, 1024);
+  return s;
+}
+
+} // namespace
+
+//------------------------------------------------------------------------------
+void Image::Resize(int w, int h)
+{
+  this->width = std::max(w, 0);
+  this->height = std::max(h, 0);
+  const std::size_t n = std::size_t(this->width) * std::size_t(this->height);
+  this->rgba.assign(4 * n, 0.f);
+  this->depth.assign(n, 1.f);
+}
+
+//------------------------------------------------------------------------------
+FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunction* tf,
+  const Camera& camera, const RenderSettings& settings, Image& image)
+{
+  FrameStats stats;
+  image.Resize(camera.width, camera.height);
+  if (camera.width <= 0 || camera.height <= 0)
+  {
+    stats.error = "empty viewport";
+    return stats;
+  }
+  stats.error = volume.Validate();
+  if (stats.error.empty() && !IsPackedRGBA(volume.type))
+  {
+    stats.error = tf ? tf->Validate() : std::string("scalar volume without transfer function");
+  }
+  if (stats.error.empty() && settings.useOctree &&
+    (!octree.IsBuilt() || octree.Dimensions(0) != volume.CellDims()))
+  {
+    stats.error = "octree not built for this volume";
+  }
+  Frame f;
+  f.ViewProj = camera.viewProjection;
+  if (stats.error.empty() && !Invert(camera.viewProjection, f.InvViewProj))
+  {
+    stats.error = "view-projection matrix is singular or not finite";
+  }
+  if (!stats.error.empty())
+  {
+    return stats;
+  }
+
+  f.Vol = &volume;
+  f.Tree = settings.useOctree ? &octree : nullptr;
+  f.TF = tf;
+  f.Settings = Sanitized(settings, volume);
+  f.Width = camera.width;
+  f.Height = camera.height;
+  f.DepthLimit = camera.depthLimit;
+  f.Extent = volume.GridExtent();
+  f.CellDims = volume.CellDims();
+  for (int a = 0; a < 3; ++a)
+  {
+    f.InvSpacing[a] = 1.0 / volume.spacing[a];
+  }
+  if (tf)
+  {
+    const int n = tf->Size();
+    f.TFMin = tf->RangeMin();
+    f.TFLast = double(n - 1);
+    f.TFScale = (n > 1 && tf->RangeMax() > tf->RangeMin())
+      ? double(n - 1) / (tf->RangeMax() - tf->RangeMin())
+      : 0.0;
+    f.RGB = tf->RGB().data();
+    f.Opacity = tf->OpacityTable().data();
+    f.UnitDistance = tf->UnitDistance();
+    f.AlphaFull.resize(std::size_t(n));
+    const double ratio = f.Settings.sampleDistance / f.UnitDistance;
+    for (int i = 0; i < n; ++i)
+    {
+      f.AlphaFull[i] = float(-std::expm1(ratio * std::log1p(-double(f.Opacity[i]))));
+    }
+  }
+  for (int a = 0; a < 256; ++a)
+  {
+    f.LogTransmit[a] = std::log1p(-a / 255.0) / f.Settings.voxelUnitDistance;
+  }
+
+  int x0, y0, x1, y1;
+  ProjectedRect(f, x0, y0, x1, y1);
+  const int ts = f.Settings.tileSize;
+  const int tilesX = (x1 - x0 + ts - 1) / ts;
+  const int tilesY = (y1 - y0 + ts - 1) / ts;
+  const std::int64_t tiles = std::int64_t(std::max(tilesX, 0)) * std::max(tilesY, 0);
+  std::vector<FrameStats> tileStats(static_cast<std::size_t>(tiles));
+  DispatchVoxelType(volume, [&](auto* data) {
+    ParallelFor(tiles, f.Settings.numberOfThreads, [&](std::int64_t tile) {
+      const int tx = int(tile % tilesX), ty = int(tile / tilesX);
+      const int px0 = x0 + tx * ts, py0 = y0 + ty * ts;
+      const int px1 = std::min(px0 + ts, x1), py1 = std::min(py0 + ts, y1);
+      FrameStats& st = tileStats[static_cast<std::size_t>(tile)];
+      for (int py = py0; py < py1; ++py)
+      {
+        for (int px = px0; px < px1; ++px)
+        {
+          const std::size_t p = std::size_t(py) * f.Width + px;
+          CastPixel(f, data, px, py, &image.rgba[4 * p], &image.depth[p], st);
+        }
+      }
+    });
+  });
+  for (const auto& st : tileStats)
+  {
+    stats.raysCast += st.raysCast;
+    stats.samples += st.samples;
+    stats.segments += st.segments;
+    stats.steps += st.steps;
+  }
+  stats.tilesCast = tiles;
+  return stats;
+}
+
+} // namespace ov

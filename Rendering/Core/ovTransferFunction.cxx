@@ -1,0 +1,155 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "ovTransferFunction.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace ov
+{
+
+//------------------------------------------------------------------------------
+TransferFunction TransferFunction::FromNodes(
+  const std::vector<Node>& nodes, int resolution, double unitDistance)
+{
+  TransferFunction tf;
+  if (nodes.empty())
+  {
+    return tf;
+  }
+  resolution = std::max(resolution, 2);
+  const double lo = nodes.front()[0];
+  const double hi = std::max(nodes.back()[0], lo);
+  std::vector<float> rgb(3 * std::size_t(resolution));
+  std::vector<float> op(resolution);
+  std::size_t seg = 0;
+  for (int i = 0; i < resolution; ++i)
+  {
+    const double s = hi > lo ? lo + (hi - lo) * i / (resolution - 1) : lo;
+    while (seg + 1 < nodes.size() && nodes[seg + 1][0] < s)
+    {
+      ++seg;
+    }
+    const Node& a = nodes[seg];
+    const Node& b = nodes[std::min(seg + 1, nodes.size() - 1)];
+    const double w = b[0] > a[0] ? std::clamp((s - a[0]) / (b[0] - a[0]), 0.0, 1.0) : 0.0;
+    for (int c = 0; c < 3; ++c)
+    {
+      rgb[3 * i + c] = float(a[1 + c] + w * (b[1 + c] - a[1 + c]));
+    }
+    op[i] = float(a[4] + w * (b[4] - a[4]));
+  }
+  tf.SetTables(lo, hi, std::move(rgb), std::move(op), unitDistance);
+  return tf;
+}
+
+//------------------------------------------------------------------------------
+void TransferFunction::SetTables(double rangeMin, double rangeMax, std::vector<float> rgb,
+  std::vector<float> opacity, double unitDistance)
+{
+  this->Min = rangeMin;
+  this->Max = rangeMax;
+  this->Rgb = std::move(rgb);
+  this->Opacity = std::move(opacity);
+  this->Unit = unitDistance;
+  const std::size_t n = this->Opacity.size();
+  this->Last = n > 0 ? double(n - 1) : 0.0;
+  this->Scale = (rangeMax > rangeMin && n > 1) ? double(n - 1) / (rangeMax - rangeMin) : 0.0;
+  if (!std::isfinite(this->Scale))
+  {
+    this->Scale = 0.0;
+  }
+  this->PositivePrefix.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    // Opacities are clamped to [0,1] here so that every later use can rely on it.
+    float& o = this->Opacity[i];
+    o = (o > 0.f) ? (o < 1.f ? o : 1.f) : 0.f; // NaN -> 0
+    this->PositivePrefix[i + 1] = this->PositivePrefix[i] + (o > 0.f ? 1u : 0u);
+  }
+  if (this->Rgb.size() < 3 * n)
+  {
+    this->Rgb.resize(3 * n, 1.f);
+  }
+}
+
+//------------------------------------------------------------------------------
+float TransferFunction::OpacityAt(double s) const
+{
+  const double x = this->Position(s);
+  if (x < 0 || this->Opacity.empty())
+  {
+    return 0.f;
+  }
+  const std::size_t i = std::min(std::size_t(x), this->Opacity.size() - 1);
+  const std::size_t j = std::min(i + 1, this->Opacity.size() - 1);
+  const float f = float(x - double(i));
+  return this->Opacity[i] + f * (this->Opacity[j] - this->Opacity[i]);
+}
+
+//------------------------------------------------------------------------------
+std::array<float, 3> TransferFunction::ColorAt(double s) const
+{
+  double x = this->Position(s);
+  if (this->Opacity.empty())
+  {
+    return { 0.f, 0.f, 0.f };
+  }
+  x = x < 0 ? 0 : x;
+  const std::size_t i = std::min(std::size_t(x), this->Opacity.size() - 1);
+  const std::size_t j = std::min(i + 1, this->Opacity.size() - 1);
+  const float f = float(x - double(i));
+  std::array<float, 3> c{};
+  for (int k = 0; k < 3; ++k)
+  {
+    c[k] = this->Rgb[3 * i + k] + f * (this->Rgb[3 * j + k] - this->Rgb[3 * i + k]);
+  }
+  return c;
+}
+
+//------------------------------------------------------------------------------
+bool TransferFunction::MayBeVisible(double lo, double hi) const
+{
+  if (lo != lo)
+  {
+    lo = hi;
+  }
+  if (hi != hi)
+  {
+    hi = lo;
+  }
+  if (lo != lo || lo > hi)
+  {
+    return false;
+  }
+  // Entries floor(x(lo)) .. ceil(x(hi)) bound the linear interpolant on [lo, hi].
+  const std::size_t n = this->Opacity.size();
+  if (n == 0)
+  {
+    return false;
+  }
+  const std::size_t i0 = std::size_t(std::floor(this->Position(lo)));
+  const std::size_t i1 = std::min(std::size_t(std::ceil(this->Position(hi))), n - 1);
+  return this->PositivePrefix[i1 + 1] > this->PositivePrefix[i0];
+}
+
+//------------------------------------------------------------------------------
+std::string TransferFunction::Validate() const
+{
+  std::ostringstream err;
+  if (this->Opacity.empty())
+  {
+    err << "transfer function has no entries; ";
+  }
+  if (!std::isfinite(this->Min) || !std::isfinite(this->Max) || this->Max < this->Min)
+  {
+    err << "transfer function range is invalid; ";
+  }
+  if (!(this->Unit > 0) || !std::isfinite(this->Unit))
+  {
+    err << "unit distance must be finite and > 0; ";
+  }
+  return err.str();
+}
+
+} // namespace ov

@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file ovTransferFunction.h
+ * @brief Colour and opacity tables for scalar voxels, with VTK's semantics.
+ *
+ * The tables hold N entries spaced evenly over [rangeMin, rangeMax]; between entries the
+ * functions are linear, outside the range they are clamped to the end entries (VTK's default).
+ * Colour is non-premultiplied RGB in [0,1]; opacity is the opacity of a path of length
+ * unitDistance (world units) through material of that value, as vtkVolumeProperty's scalar
+ * opacity with ScalarOpacityUnitDistance. A NaN scalar is fully transparent.
+ */
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace ov
+{
+
+class TransferFunction
+{
+public:
+  /// A control point of a piecewise-linear function: scalar, r, g, b, opacity.
+  using Node = std::array<double, 5>;
+
+  /// Samples the piecewise-linear function through `nodes` (sorted by scalar, at least one)
+  /// at `resolution` (>= 2) entries over [nodes.front()[0], nodes.back()[0]].
+  static TransferFunction FromNodes(
+    const std::vector<Node>& nodes, int resolution = 1024, double unitDistance = 1.0);
+
+  /// Sets the tables (rgb: 3*N values, opacity: N values, N >= 1) and prepares lookups.
+  void SetTables(double rangeMin, double rangeMax, std::vector<float> rgb,
+    std::vector<float> opacity, double unitDistance = 1.0);
+
+  int Size() const { return static_cast<int>(this->Opacity.size()); }
+  double RangeMin() const { return this->Min; }
+  double RangeMax() const { return this->Max; }
+  double UnitDistance() const { return this->Unit; }
+  const std::vector<float>& RGB() const { return this->Rgb; }
+  const std::vector<float>& OpacityTable() const { return this->Opacity; }
+
+  /// Fractional table position of scalar s, clamped to [0, N-1]; NaN maps to -1 (transparent).
+  double Position(double s) const
+  {
+    if (s != s)
+    {
+      return -1.0;
+    }
+    if (this->Scale == 0.0)
+    {
+      return 0.0;
+    }
+    const double x = (s - this->Min) * this->Scale;
+    return x < 0 ? 0.0 : (x > this->Last ? this->Last : x);
+  }
+
+  /// Interpolated opacity per unit distance at scalar s.
+  float OpacityAt(double s) const;
+  /// Interpolated colour at scalar s.
+  std::array<float, 3> ColorAt(double s) const;
+
+  /**
+   * Conservative emptiness test: false only if the opacity is exactly 0 for every scalar in
+   * [lo, hi] (NaN bounds are ignored; lo > hi is an empty interval). O(1) by a prefix count of
+   * the entries with positive opacity.
+   */
+  bool MayBeVisible(double lo, double hi) const;
+
+  /// True if every entry has zero opacity.
+  bool IsFullyTransparent() const { return this->PositivePrefix.back() == 0; }
+
+  /// Empty string when usable, else what is wrong.
+  std::string Validate() const;
+
+private:
+  double Min = 0.0;
+  double Max = 1.0;
+  double Scale = 0.0;
+  double Last = 0.0;
+  double Unit = 1.0;
+  std::vector<float> Rgb{ 1.f, 1.f, 1.f };
+  std::vector<float> Opacity{ 0.f };
+  std::vector<std::uint32_t> PositivePrefix{ 0, 0 }; // [i] = entries < i with opacity > 0
+};
+
+} // namespace ov

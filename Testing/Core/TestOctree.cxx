@@ -1,0 +1,258 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Build, counts, incremental edits and transfer-function re-derivation of the dense octree.
+#include "ovOctree.h"
+
+#include "ovTestScenes.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace
+{
+
+using ovtest::OwnedVolume;
+
+// Brute-force emptiness of one cell.
+bool CellVisible(const ov::Volume& v, const ov::TransferFunction* tf, std::int64_t x,
+  std::int64_t y, std::int64_t z)
+{
+  if (ov::IsPackedRGBA(v.type))
+  {
+    return ov::AlphaOf(std::uint32_t(ov::ValueAt(v, x, y, z))) > 0;
+  }
+  double lo = 1e300, hi = -1e300;
+  const int span = v.centering == ov::Centering::Point ? 2 : 1;
+  for (int c = 0; c < span * span * span; ++c)
+  {
+    const std::int64_t i = std::min(x + (c % span), v.dims[0] - 1);
+    const std::int64_t j = std::min(y + (c / span) % span, v.dims[1] - 1);
+    const std::int64_t k = std::min(z + c / (span * span), v.dims[2] - 1);
+    const double s = ov::ValueAt(v, i, j, k);
+    if (s == s)
+    {
+      lo = std::min(lo, s);
+      hi = std::max(hi, s);
+    }
+  }
+  return lo <= hi && tf->MayBeVisible(lo, hi);
+}
+
+// Every count of every level equals a brute-force count of the non-empty cells below it.
+void ExpectConsistent(const ov::Octree& tree, const ov::Volume& v, const ov::TransferFunction* tf)
+{
+  const auto cd = v.CellDims();
+  ASSERT_EQ(tree.Dimensions(0), cd);
+  std::uint64_t total = 0;
+  std::vector<std::vector<std::uint64_t>> expect(tree.NumberOfLevels());
+  for (int L = 0; L < tree.NumberOfLevels(); ++L)
+  {
+    const auto d = tree.Dimensions(L);
+    expect[L].assign(std::size_t(d[0] * d[1] * d[2]), 0);
+  }
+  for (std::int64_t z = 0; z < cd[2]; ++z)
+  {
+    for (std::int64_t y = 0; y < cd[1]; ++y)
+    {
+      for (std::int64_t x = 0; x < cd[0]; ++x)
+      {
+        const bool on = CellVisible(v, tf, x, y, z);
+        ASSERT_EQ(tree.IsCellNonEmpty(x, y, z), on) << x << "," << y << "," << z;
+        total += on;
+        for (int L = 0; L < tree.NumberOfLevels(); ++L)
+        {
+          const auto d = tree.Dimensions(L);
+          expect[L][std::size_t(((z >> L) * d[1] + (y >> L)) * d[0] + (x >> L))] += on;
+        }
+      }
+    }
+  }
+  for (int L = 0; L < tree.NumberOfLevels(); ++L)
+  {
+    const auto d = tree.Dimensions(L);
+    for (std::int64_t z = 0; z < d[2]; ++z)
+    {
+      for (std::int64_t y = 0; y < d[1]; ++y)
+      {
+        for (std::int64_t x = 0; x < d[0]; ++x)
+        {
+          ASSERT_EQ(tree.Count(L, x, y, z), expect[L][std::size_t((z * d[1] + y) * d[0] + x)])
+            << "level " << L;
+        }
+      }
+    }
+  }
+  const auto top = tree.Dimensions(tree.NumberOfLevels() - 1);
+  EXPECT_EQ(top, (std::array<std::int64_t, 3>{ 1, 1, 1 }));
+  EXPECT_EQ(tree.NumberOfNonEmptyCells(), total);
+}
+
+// Same non-empty cells and counts.
+void ExpectSameTree(const ov::Octree& a, const ov::Octree& b)
+{
+  ASSERT_EQ(a.NumberOfLevels(), b.NumberOfLevels());
+  for (int L = 0; L < a.NumberOfLevels(); ++L)
+  {
+    const auto d = a.Dimensions(L);
+    ASSERT_EQ(d, b.Dimensions(L));
+    for (std::int64_t z = 0; z < d[2]; ++z)
+      for (std::int64_t y = 0; y < d[1]; ++y)
+        for (std::int64_t x = 0; x < d[0]; ++x)
+          ASSERT_EQ(a.Count(L, x, y, z), b.Count(L, x, y, z)) << "level " << L;
+  }
+}
+
+struct Shape
+{
+  std::array<std::int64_t, 3> dims;
+  ov::VoxelType type;
+  ov::Centering centering;
+};
+
+class OctreeTest : public ::testing::TestWithParam<Shape>
+{
+};
+
+} // namespace
+
+TEST_P(OctreeTest, BuildCountsMatchBruteForce)
+{
+  const Shape s = GetParam();
+  const bool packed = ov::IsPackedRGBA(s.type);
+  const double scale = (s.type == ov::VoxelType::UInt8 || s.type == ov::VoxelType::Int8) ? 100 : 1000;
+  auto field = ovtest::Blobs(s.dims, 5, 3.0, 11);
+  const OwnedVolume vol = ovtest::MakeVolume(s.dims, s.type, s.centering,
+    [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+      const double v = field(i, j, k);
+      return packed ? (v > 0.3 ? double(ov::PackRGBA(10, 20, 30, std::uint8_t(255 * v))) : 0.0)
+                    : v * scale;
+    });
+  const ov::TransferFunction tf = ovtest::RampTF(0, scale, 0.4, 0.5);
+  for (int threads : { 1, 3 })
+  {
+    ov::Octree tree;
+    ASSERT_TRUE(tree.Build(vol.view, packed ? nullptr : &tf, threads));
+    ExpectConsistent(tree, vol.view, &tf);
+  }
+}
+
+TEST_P(OctreeTest, IncrementalEditsEqualRebuild)
+{
+  const Shape s = GetParam();
+  const bool packed = ov::IsPackedRGBA(s.type);
+  OwnedVolume vol = ovtest::MakeVolume(s.dims, s.type, s.centering,
+    [](std::int64_t, std::int64_t, std::int64_t) { return 0.0; });
+  const ov::TransferFunction tf = ovtest::RampTF(0, 100, 0.3, 0.5);
+  ov::Octree tree;
+  ASSERT_TRUE(tree.Build(vol.view, packed ? nullptr : &tf));
+  std::mt19937 rng(5);
+  for (int edit = 0; edit < 300; ++edit)
+  {
+    const std::int64_t i = rng() % s.dims[0], j = rng() % s.dims[1], k = rng() % s.dims[2];
+    const bool on = rng() % 3 != 0;
+    const double value =
+      packed ? (on ? double(ov::PackRGBA(1, 2, 3, std::uint8_t(1 + rng() % 255))) : 0.0)
+             : (on ? double(31 + rng() % 69) : double(rng() % 30));
+    vol.Set(i, j, k, value);
+    tree.UpdateVoxel(vol.view, &tf, i, j, k);
+    if (edit % 50 == 49)
+    {
+      ov::Octree fresh;
+      ASSERT_TRUE(fresh.Build(vol.view, packed ? nullptr : &tf));
+      ExpectSameTree(tree, fresh);
+      ExpectConsistent(tree, vol.view, &tf);
+    }
+  }
+  // Values far outside the range seen at build time must still be classified conservatively.
+  if (!packed && s.type != ov::VoxelType::UInt8 && s.type != ov::VoxelType::Int8)
+  {
+    ov::TransferFunction wide = ovtest::RampTF(0, 20000, 0.5, 1.0);
+    ov::Octree t2;
+    ASSERT_TRUE(t2.Build(vol.view, &wide));
+    vol.Set(0, 0, 0, 19000);
+    t2.UpdateVoxel(vol.view, &wide, 0, 0, 0);
+    EXPECT_TRUE(t2.IsCellNonEmpty(0, 0, 0));
+    t2.Reclassify(vol.view, wide);
+    ExpectConsistent(t2, vol.view, &wide);
+  }
+}
+
+TEST_P(OctreeTest, ReclassifyEqualsRebuild)
+{
+  const Shape s = GetParam();
+  if (ov::IsPackedRGBA(s.type))
+  {
+    GTEST_SKIP() << "packed colours do not depend on a transfer function";
+  }
+  const OwnedVolume vol =
+    ovtest::MakeVolume(s.dims, s.type, s.centering, [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+      return 100 * ovtest::SmoothField(s.dims)(i, j, k);
+    });
+  ov::TransferFunction tf = ovtest::RampTF(0, 100, 0.2, 0.5);
+  ov::Octree tree;
+  ASSERT_TRUE(tree.Build(vol.view, &tf));
+  const std::size_t bytes = tree.MemoryBytes();
+  for (double threshold : { 0.9, 0.5, 0.05, 0.99, 0.0, 0.7 })
+  {
+    tf = ovtest::RampTF(0, 100, threshold, 0.5);
+    tree.Reclassify(vol.view, tf, 2);
+    ov::Octree fresh;
+    ASSERT_TRUE(fresh.Build(vol.view, &tf));
+    ExpectSameTree(tree, fresh);
+    ExpectConsistent(tree, vol.view, &tf);
+    EXPECT_EQ(tree.MemoryBytes(), bytes) << "re-derivation must not reallocate";
+  }
+  // A band in the middle of the range: cells on both sides become empty.
+  tf = ov::TransferFunction::FromNodes(
+    { { 0, 1, 1, 1, 0 }, { 40, 1, 1, 1, 0 }, { 45, 1, 1, 1, 1 }, { 50, 1, 1, 1, 0 }, { 100, 1, 1, 1, 0 } },
+    256);
+  tree.Reclassify(vol.view, tf);
+  ov::Octree fresh;
+  ASSERT_TRUE(fresh.Build(vol.view, &tf));
+  ExpectSameTree(tree, fresh);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, OctreeTest,
+  ::testing::Values(Shape{ { 17, 9, 23 }, ov::VoxelType::Float32, ov::Centering::Point },
+    Shape{ { 16, 16, 16 }, ov::VoxelType::UInt8, ov::Centering::Point },
+    Shape{ { 21, 6, 11 }, ov::VoxelType::Int16, ov::Centering::Cell },
+    Shape{ { 9, 14, 5 }, ov::VoxelType::Float64, ov::Centering::Point },
+    Shape{ { 8, 8, 8 }, ov::VoxelType::UInt16, ov::Centering::Cell },
+    Shape{ { 12, 5, 7 }, ov::VoxelType::Int32, ov::Centering::Point },
+    Shape{ { 11, 3, 2 }, ov::VoxelType::Int8, ov::Centering::Cell },
+    Shape{ { 19, 13, 7 }, ov::VoxelType::RGBA32, ov::Centering::Cell },
+    Shape{ { 10, 10, 3 }, ov::VoxelType::RGBA64, ov::Centering::Cell },
+    Shape{ { 1, 1, 1 }, ov::VoxelType::RGBA32, ov::Centering::Cell },
+    Shape{ { 1, 7, 1 }, ov::VoxelType::Float32, ov::Centering::Point }));
+
+TEST(Octree, MemoryOverheadWithinBudget)
+{
+  const std::array<std::int64_t, 3> dims{ 128, 96, 80 };
+  for (auto type : { ov::VoxelType::Float32, ov::VoxelType::RGBA32 })
+  {
+    const auto centering = ov::IsPackedRGBA(type) ? ov::Centering::Cell : ov::Centering::Point;
+    const OwnedVolume vol = ovtest::MakeVolume(
+      dims, type, centering, [](std::int64_t, std::int64_t, std::int64_t) { return 0.0; });
+    const ov::TransferFunction tf = ovtest::RampTF(0, 1, 0.5, 1);
+    ov::Octree tree;
+    ASSERT_TRUE(tree.Build(vol.view, &tf));
+    const double overhead = double(tree.MemoryBytes()) / (4.0 * double(vol.view.NumberOfValues()));
+    EXPECT_LE(overhead, 0.15) << ov::VoxelTypeName(type);
+    EXPECT_GT(overhead, 0.01);
+  }
+}
+
+TEST(Octree, RejectsInvalidInput)
+{
+  ov::Volume v;
+  v.data = nullptr;
+  ov::Octree tree;
+  EXPECT_FALSE(tree.Build(v, nullptr));
+  float value = 1;
+  v.data = &value;
+  EXPECT_FALSE(tree.Build(v, nullptr)) << "scalars need a transfer function";
+  v.spacing = { 1, -1, 1 };
+  const ov::TransferFunction tf = ovtest::RampTF(0, 1, 0.5, 1);
+  EXPECT_FALSE(tree.Build(v, &tf));
+  EXPECT_FALSE(tree.IsBuilt());
+}
