@@ -4,7 +4,6 @@
 #include "ovParallel.h"
 
 #include <algorithm>
-#include <bitset>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -17,10 +16,6 @@ namespace
 {
 constexpr double Inf = std::numeric_limits<double>::infinity();
 
-int PopCount(std::uint8_t m)
-{
-  return static_cast<int>(std::bitset<8>(m).count());
-}
 
 // Value of a voxel as a double; packed types give their RGBA word.
 template <typename T>
@@ -49,28 +44,6 @@ void Widen(double v, double& lo, double& hi)
   }
 }
 } // namespace
-
-//------------------------------------------------------------------------------
-std::uint64_t Octree::CountLevel::Get(std::size_t i) const
-{
-  switch (this->Width)
-  {
-    case 1:
-      return this->Bytes[i];
-    case 2:
-    {
-      std::uint16_t v;
-      std::memcpy(&v, &this->Bytes[2 * i], 2);
-      return v;
-    }
-    default:
-    {
-      std::uint32_t v;
-      std::memcpy(&v, &this->Bytes[4 * i], 4);
-      return v;
-    }
-  }
-}
 
 //------------------------------------------------------------------------------
 void Octree::CountLevel::Set(std::size_t i, std::uint64_t value)
@@ -324,7 +297,7 @@ void Octree::BuildCounts(int threads)
             continue;
           }
           const std::size_t ci = LinearIndex(c, cx, cy, cz);
-          sum += L == 2 ? std::uint64_t(PopCount(this->Mask[ci])) : this->Counts[L - 3].Get(ci);
+          sum += L == 2 ? std::uint64_t(PopCount8(this->Mask[ci])) : this->Counts[L - 3].Get(ci);
         }
         out.Set(LinearIndex(d, x, y, z), sum);
       }
@@ -440,7 +413,7 @@ void Octree::UpdateVoxel(const Volume& volume, const TransferFunction* tf, std::
         const std::uint8_t before = this->Mask[b];
         const std::uint8_t after = this->ClassifyBlock(volume, tf, bx, by, bz, true);
         this->Mask[b] = after;
-        const int delta = PopCount(after) - PopCount(before);
+        const int delta = PopCount8(after) - PopCount8(before);
         if (delta == 0)
         {
           continue;
@@ -455,20 +428,6 @@ void Octree::UpdateVoxel(const Volume& volume, const TransferFunction* tf, std::
       }
     }
   }
-}
-
-//------------------------------------------------------------------------------
-std::uint64_t Octree::Count(int level, std::int64_t x, std::int64_t y, std::int64_t z) const
-{
-  if (level == 0)
-  {
-    return this->IsCellNonEmpty(x, y, z) ? 1 : 0;
-  }
-  if (level == 1)
-  {
-    return std::uint64_t(PopCount(this->Mask[this->MaskIndex(x, y, z)]));
-  }
-  return this->Counts[level - 2].Get(LinearIndex(this->LevelDims[level], x, y, z));
 }
 
 //------------------------------------------------------------------------------

@@ -30,6 +30,7 @@
 
 #include <array>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace ov
@@ -73,7 +74,18 @@ public:
   }
 
   /// Non-empty level-0 cells under cell (x,y,z) of `level` (coordinates in that level).
-  std::uint64_t Count(int level, std::int64_t x, std::int64_t y, std::int64_t z) const;
+  std::uint64_t Count(int level, std::int64_t x, std::int64_t y, std::int64_t z) const
+  {
+    if (level == 0)
+    {
+      return this->IsCellNonEmpty(x, y, z) ? 1 : 0;
+    }
+    if (level == 1)
+    {
+      return static_cast<std::uint64_t>(PopCount8(this->Mask[this->MaskIndex(x, y, z)]));
+    }
+    return this->Counts[level - 2].Get(LinearIndex(this->LevelDims[level], x, y, z));
+  }
 
   std::uint64_t NumberOfNonEmptyCells() const;
 
@@ -85,9 +97,32 @@ private:
   {
     int Width = 1; // bytes per count
     std::vector<std::uint8_t> Bytes;
-    std::uint64_t Get(std::size_t i) const;
+    std::uint64_t Get(std::size_t i) const
+    {
+      const std::uint8_t* p = this->Bytes.data() + i * std::size_t(this->Width);
+      if (this->Width == 1)
+      {
+        return *p;
+      }
+      if (this->Width == 2)
+      {
+        std::uint16_t v;
+        std::memcpy(&v, p, 2);
+        return v;
+      }
+      std::uint32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
     void Set(std::size_t i, std::uint64_t v);
   };
+
+  static int PopCount8(std::uint8_t m)
+  {
+    m = std::uint8_t(m - ((m >> 1) & 0x55u));
+    m = std::uint8_t((m & 0x33u) + ((m >> 2) & 0x33u));
+    return (m + (m >> 4)) & 0x0f;
+  }
 
   std::size_t MaskIndex(std::int64_t x, std::int64_t y, std::int64_t z) const
   {

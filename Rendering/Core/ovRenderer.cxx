@@ -31,10 +31,11 @@ struct Frame
   std::array<std::int64_t, 3> CellDims;
   // Scalar lookups.
   double TFMin = 0, TFScale = 0, TFLast = 0;
-  std::vector<float> AlphaFull; // opacity of one full step, per table entry
-  const float* RGB = nullptr;
-  const float* Opacity = nullptr;
+  std::size_t LastPair = 0;    // last index i with an entry i + 1
+  std::vector<float> Table;    // r, g, b, opacity of one full step; per entry (at least two)
+  std::vector<float> Opacity;  // opacity per unit distance; per entry (at least two)
   double UnitDistance = 1;
+  int LeafLevel = 0;           // octree level of the segments for point data
   // Packed RGBA: ln(1 - alpha/255) / voxelUnitDistance per alpha byte.
   std::array<double, 256> LogTransmit{};
 };
@@ -56,86 +57,89 @@ inline bool Lookup(const Frame& f, double s, std::size_t& i, float& w)
   double x = f.TFScale == 0 ? 0.0 : (s - f.TFMin) * f.TFScale;
   x = x < 0 ? 0 : (x > f.TFLast ? f.TFLast : x);
   i = static_cast<std::size_t>(x);
-  if (double(i) >= f.TFLast && f.TFLast > 0)
+  if (i + 1 > f.LastPair)
   {
-    i = static_cast<std::size_t>(f.TFLast) - 1;
+    i = f.LastPair; // tables have at least two entries; i + 1 stays inside
   }
   w = float(x - double(i));
   return true;
 }
 
-inline float Lerp(const float* table, std::size_t i, float w, std::size_t stride, int c)
-{
-  const float a = table[stride * i + c];
-  const float b = table[stride * (i + 1) + c];
-  return a + w * (b - a);
-}
-
-// Classification of one scalar value: colour, uncorrected opacity and the position in the table.
-struct Classified
-{
-  bool valid;
-  std::size_t i;
-  float w;
-};
-
-inline Classified Classify(const Frame& f, double s)
-{
-  Classified c{ false, 0, 0.f };
-  c.valid = Lookup(f, s, c.i, c.w);
-  if (c.valid && f.TFLast == 0)
-  {
-    c.w = 0; // single-entry table: i + 1 must not be read
-  }
-  return c;
-}
-
-inline float OpacityOf(const Frame& f, const Classified& c)
-{
-  return f.TFLast == 0 ? f.Opacity[0] : Lerp(f.Opacity, c.i, c.w, 1, 0);
-}
-
-inline float ColorOf(const Frame& f, const Classified& c, int k)
-{
-  return f.TFLast == 0 ? f.RGB[k] : Lerp(f.RGB, c.i, c.w, 3, k);
-}
-
 template <typename T>
 using RealFor = std::conditional_t<std::is_same_v<T, double>, double, float>;
 
-// The eight corner values of a point-data cell.
+// Interpolates point data at grid positions, caching the eight corners of the last cell used.
+// The cell comes from the position alone, so a sample's value never depends on how the ray got
+// there (octree or not, leaf level, direction).
 template <typename T>
-struct Corners
+class PointSampler
 {
-  RealFor<T> v[8];
+public:
+  using Real = RealFor<T>;
 
-  void Load(const Volume& vol, const T* data, const std::array<std::int64_t, 3>& c)
+  PointSampler(const Volume& vol, const T* data, const std::array<std::int64_t, 3>& cellDims,
+    bool nearest)
+    : Vol(vol)
+    , Data(data)
+    , Cells(cellDims)
+    , Nearest(nearest)
   {
-    const auto& n = vol.dims;
-    const std::int64_t i1 = std::min(c[0] + 1, n[0] - 1);
-    const std::int64_t j1 = std::min(c[1] + 1, n[1] - 1);
-    const std::int64_t k1 = std::min(c[2] + 1, n[2] - 1);
-    const std::int64_t is[2] = { c[0], i1 }, js[2] = { c[1], j1 }, ks[2] = { c[2], k1 };
-    for (int q = 0; q < 8; ++q)
+  }
+
+  Real At(const std::array<double, 3>& p)
+  {
+    std::int64_t c[3];
+    Real f[3];
+    for (int a = 0; a < 3; ++a)
     {
-      this->v[q] = RealFor<T>(data[vol.Index(is[q & 1], js[(q >> 1) & 1], ks[q >> 2])]);
+      const double fl = std::floor(p[a]);
+      c[a] = fl < 0 ? 0 : (fl >= double(this->Cells[a]) ? this->Cells[a] - 1 : std::int64_t(fl));
+      const double w = p[a] - double(c[a]);
+      f[a] = Real(w < 0 ? 0 : (w > 1 ? 1 : w));
     }
+    if (c[0] != this->Cached[0] || c[1] != this->Cached[1] || c[2] != this->Cached[2])
+    {
+      this->Load(c);
+    }
+    if (this->Nearest)
+    {
+      const int q = (f[0] >= Real(0.5) ? 1 : 0) | (f[1] >= Real(0.5) ? 2 : 0) |
+        (f[2] >= Real(0.5) ? 4 : 0);
+      return this->V[q];
+    }
+    const Real* v = this->V;
+    const Real a = v[0] + f[0] * (v[1] - v[0]), b = v[2] + f[0] * (v[3] - v[2]);
+    const Real cc = v[4] + f[0] * (v[5] - v[4]), d = v[6] + f[0] * (v[7] - v[6]);
+    const Real ab = a + f[1] * (b - a), cd = cc + f[1] * (d - cc);
+    return ab + f[2] * (cd - ab);
   }
 
-  RealFor<T> Trilinear(RealFor<T> x, RealFor<T> y, RealFor<T> z) const
+private:
+  void Load(const std::int64_t c[3])
   {
-    const auto lx = [&](int q) { return this->v[q] + x * (this->v[q + 1] - this->v[q]); };
-    const RealFor<T> a = lx(0), b = lx(2), c = lx(4), d = lx(6);
-    const RealFor<T> ab = a + y * (b - a), cd = c + y * (d - c);
-    return ab + z * (cd - ab);
+    const auto& n = this->Vol.dims;
+    const T* p = this->Data + this->Vol.Index(c[0], c[1], c[2]);
+    // A volume one point thick on an axis repeats its only layer.
+    const std::size_t dx = c[0] + 1 < n[0] ? 1 : 0;
+    const std::size_t dy = c[1] + 1 < n[1] ? std::size_t(n[0]) : 0;
+    const std::size_t dz = c[2] + 1 < n[2] ? std::size_t(n[0] * n[1]) : 0;
+    this->V[0] = Real(p[0]);
+    this->V[1] = Real(p[dx]);
+    this->V[2] = Real(p[dy]);
+    this->V[3] = Real(p[dy + dx]);
+    this->V[4] = Real(p[dz]);
+    this->V[5] = Real(p[dz + dx]);
+    this->V[6] = Real(p[dz + dy]);
+    this->V[7] = Real(p[dz + dy + dx]);
+    this->Cached = { c[0], c[1], c[2] };
   }
 
-  RealFor<T> Nearest(RealFor<T> x, RealFor<T> y, RealFor<T> z) const
-  {
-    const int q = (x >= RealFor<T>(0.5) ? 1 : 0) | (y >= RealFor<T>(0.5) ? 2 : 0) |
-      (z >= RealFor<T>(0.5) ? 4 : 0);
-    return this->v[q];
-  }
+  const Volume& Vol;
+  const T* Data;
+  std::array<std::int64_t, 3> Cells;
+  bool Nearest;
+  std::array<std::int64_t, 3> Cached{ -1, -1, -1 };
+  Real V[8];
 };
 
 // Sample positions along a ray of length len: midpoints of full steps, then of the partial one.
@@ -172,44 +176,82 @@ struct SampleGrid
                            : double(this->NFull) * this->H + 0.5 * this->Partial;
   }
 
-  // First sample index with At(k) >= t (Count if none).
-  std::int64_t FirstAtOrAfter(double t) const
+  // First sample index >= k with At() >= t (Count if none); k is a lower bound to search from.
+  std::int64_t FirstAtOrAfter(double t, std::int64_t k = 0) const
   {
-    double e = std::ceil(t / this->H - 0.5);
-    e = std::clamp(e, 0.0, double(this->Count));
-    std::int64_t k = static_cast<std::int64_t>(e);
+    if (k < this->Count && this->At(k) < t - 2 * this->H)
+    {
+      const double e = std::clamp(std::ceil(t / this->H - 0.5), double(k), double(this->Count));
+      k = static_cast<std::int64_t>(e);
+      while (k > 0 && this->At(k - 1) >= t)
+      {
+        --k;
+      }
+    }
     while (k < this->Count && this->At(k) < t)
     {
       ++k;
     }
-    while (k > 0 && this->At(k - 1) >= t)
+    return k;
+  }
+
+  // Last sample index <= k with At() <= t (-1 if none); k is an upper bound to search from.
+  std::int64_t LastAtOrBefore(double t, std::int64_t k) const
+  {
+    if (k >= 0 && this->At(k) > t + 2 * this->H)
+    {
+      const double e = std::clamp(std::floor(t / this->H - 0.5), -1.0, double(k));
+      k = static_cast<std::int64_t>(e);
+      while (k + 1 < this->Count && this->At(k + 1) <= t)
+      {
+        ++k;
+      }
+    }
+    while (k >= 0 && this->At(k) > t)
     {
       --k;
     }
     return k;
   }
-
-  // First sample index with At(k) > t.
-  std::int64_t FirstAfter(double t) const
-  {
-    std::int64_t k = this->FirstAtOrAfter(t);
-    while (k < this->Count && this->At(k) <= t)
-    {
-      ++k;
-    }
-    return k;
-  }
 };
 
-// Opacity of sample k: the per-frame corrected table for full steps, exact for the partial one.
-inline float SampleAlpha(const Frame& f, const SampleGrid& g, std::int64_t k, const Classified& c)
+// Colour and step opacity of sample k: the per-frame corrected table for full steps, exact
+// correction for the partial last one. Returns false for NaN (transparent).
+inline bool Shade(const Frame& f, const SampleGrid& g, std::int64_t k, double s, float rgba[4])
 {
-  if (k < g.NFull)
+  std::size_t i;
+  float w;
+  if (!Lookup(f, s, i, w))
   {
-    return f.TFLast == 0 ? f.AlphaFull[0] : Lerp(f.AlphaFull.data(), c.i, c.w, 1, 0);
+    return false;
   }
-  const double a = OpacityOf(f, c);
-  return float(-std::expm1(g.Partial / f.UnitDistance * std::log1p(-std::min(a, 1.0))));
+  const float* a = &f.Table[4 * i];
+  for (int q = 0; q < 4; ++q)
+  {
+    rgba[q] = a[q] + w * (a[q + 4] - a[q]);
+  }
+  if (k >= g.NFull)
+  {
+    const double op = f.Opacity[i] + w * (f.Opacity[i + 1] - f.Opacity[i]);
+    rgba[3] = float(-std::expm1(g.Partial / f.UnitDistance * std::log1p(-std::min(op, 1.0))));
+  }
+  return true;
+}
+
+inline float RawOpacity(const Frame& f, double s, float rgb[3])
+{
+  std::size_t i;
+  float w;
+  if (!Lookup(f, s, i, w))
+  {
+    return 0.f;
+  }
+  const float* a = &f.Table[4 * i];
+  for (int q = 0; q < 3; ++q)
+  {
+    rgb[q] = a[q] + w * (a[q + 4] - a[q]);
+  }
+  return f.Opacity[i] + w * (f.Opacity[i + 1] - f.Opacity[i]);
 }
 
 // Ray in grid coordinates, clipped to the box and re-based to its entry point.
@@ -224,66 +266,55 @@ struct GridRay
 template <typename T>
 void IntegratePoint(const Frame& f, const T* data, const GridRay& r, RayOut& out)
 {
-  const Volume& vol = *f.Vol;
   const RenderSettings& s = f.Settings;
   const SampleGrid grid(r.length, s.sampleDistance);
-  const bool nearest = s.interpolation == Interpolation::Nearest;
-  using Real = RealFor<T>;
-  Corners<T> corners;
-
-  auto sampleAt = [&](const Segment& seg, double t) {
-    Real lc[3];
-    for (int a = 0; a < 3; ++a)
-    {
-      const double p = r.o[a] + t * r.d[a] - double(seg.cell[a]);
-      lc[a] = Real(p < 0 ? 0 : (p > 1 ? 1 : p));
-    }
-    return nearest ? corners.Nearest(lc[0], lc[1], lc[2])
-                   : corners.Trilinear(lc[0], lc[1], lc[2]);
+  PointSampler<T> sampler(*f.Vol, data, f.CellDims, s.interpolation == Interpolation::Nearest);
+  auto position = [&](double t) {
+    return std::array<double, 3>{ r.o[0] + t * r.d[0], r.o[1] + t * r.d[1], r.o[2] + t * r.d[2] };
   };
+  float rgba[4];
 
   if (s.mode == CompositingMode::BackToFront)
   {
-    // Walk from the far intersection towards the eye; sample k at forward distance At(k).
+    // Walk from the far intersection towards the eye; sample k sits at forward distance At(k).
     std::array<double, 3> farO, backD;
     for (int a = 0; a < 3; ++a)
     {
       farO[a] = r.o[a] + r.length * r.d[a];
       backD[a] = -r.d[a];
     }
-    CellIterator it(f.Tree, f.CellDims, farO, backD, 0.0, r.length);
+    CellIterator it(f.Tree, f.CellDims, farO, backD, 0.0, r.length, f.LeafLevel);
     float c[3] = { 0, 0, 0 }, alpha = 0;
+    std::int64_t k = grid.Count - 1;
     while (auto seg = it.Next())
     {
       ++out.segments;
       // Reverse stretch [s0, s1) is forward (len - s1, len - s0].
-      const double fwdLo = r.length - seg->t1, fwdHi = r.length - seg->t0;
-      const std::int64_t kLo = grid.FirstAfter(fwdLo);
-      std::int64_t k = grid.FirstAfter(fwdHi) - 1;
-      if (k < kLo)
-      {
-        continue;
-      }
-      corners.Load(vol, data, seg->cell);
-      for (; k >= kLo; --k)
+      const double fwdLo = r.length - seg->t1;
+      k = grid.LastAtOrBefore(r.length - seg->t0, k);
+      for (; k >= 0; --k)
       {
         const double t = grid.At(k);
-        const Classified cl = Classify(f, double(sampleAt(*seg, t)));
+        if (!(t > fwdLo))
+        {
+          break;
+        }
         ++out.samples;
-        if (!cl.valid)
+        if (!Shade(f, grid, k, double(sampler.At(position(t))), rgba) || !(rgba[3] > 0))
         {
           continue;
         }
-        const float a = SampleAlpha(f, grid, k, cl);
-        if (a > 0)
+        const float a = rgba[3];
+        for (int q = 0; q < 3; ++q)
         {
-          for (int q = 0; q < 3; ++q)
-          {
-            c[q] = a * ColorOf(f, cl, q) + (1 - a) * c[q];
-          }
-          alpha = a + (1 - a) * alpha;
-          out.t = t;
+          c[q] = a * rgba[q] + (1 - a) * c[q];
         }
+        alpha = a + (1 - a) * alpha;
+        out.t = t;
+      }
+      if (k < 0)
+      {
+        break;
       }
     }
     out.steps = it.Steps();
@@ -297,9 +328,10 @@ void IntegratePoint(const Frame& f, const T* data, const GridRay& r, RayOut& out
   const bool firstHit = s.mode == CompositingMode::FirstHit;
   const float threshold = float(s.firstHitOpacityThreshold);
   const float stopAt = float(1.0 - s.earlyTerminationOpacity);
-  CellIterator it(f.Tree, f.CellDims, r.o, r.d, 0.0, r.length);
+  CellIterator it(f.Tree, f.CellDims, r.o, r.d, 0.0, r.length, f.LeafLevel);
   float c[3] = { 0, 0, 0 }, trans = 1;
   bool done = false;
+  std::int64_t k = 0;
   while (!done)
   {
     auto seg = it.Next();
@@ -308,16 +340,7 @@ void IntegratePoint(const Frame& f, const T* data, const GridRay& r, RayOut& out
       break;
     }
     ++out.segments;
-    std::int64_t k = grid.FirstAtOrAfter(seg->t0);
-    if (k >= grid.Count)
-    {
-      break;
-    }
-    if (!(grid.At(k) < seg->t1))
-    {
-      continue;
-    }
-    corners.Load(vol, data, seg->cell);
+    k = grid.FirstAtOrAfter(seg->t0, k);
     for (; k < grid.Count; ++k)
     {
       const double t = grid.At(k);
@@ -325,21 +348,17 @@ void IntegratePoint(const Frame& f, const T* data, const GridRay& r, RayOut& out
       {
         break;
       }
-      const Classified cl = Classify(f, double(sampleAt(*seg, t)));
       ++out.samples;
-      if (!cl.valid)
-      {
-        continue;
-      }
+      const double v = double(sampler.At(position(t)));
       if (firstHit)
       {
-        const float a = OpacityOf(f, cl);
+        float rgb[3];
+        const float a = RawOpacity(f, v, rgb);
         if (a > 0 && a >= threshold)
         {
-          for (int q = 0; q < 3; ++q)
-          {
-            c[q] = ColorOf(f, cl, q);
-          }
+          c[0] = rgb[0];
+          c[1] = rgb[1];
+          c[2] = rgb[2];
           trans = 0;
           out.t = t;
           done = true;
@@ -347,25 +366,29 @@ void IntegratePoint(const Frame& f, const T* data, const GridRay& r, RayOut& out
         }
         continue;
       }
-      const float a = SampleAlpha(f, grid, k, cl);
-      if (a > 0)
+      if (!Shade(f, grid, k, v, rgba) || !(rgba[3] > 0))
       {
-        const float w = trans * a;
-        for (int q = 0; q < 3; ++q)
-        {
-          c[q] += w * ColorOf(f, cl, q);
-        }
-        trans *= 1 - a;
-        if (out.t != out.t)
-        {
-          out.t = t;
-        }
-        if (trans <= stopAt)
-        {
-          done = true;
-          break;
-        }
+        continue;
       }
+      const float w = trans * rgba[3];
+      for (int q = 0; q < 3; ++q)
+      {
+        c[q] += w * rgba[q];
+      }
+      trans *= 1 - rgba[3];
+      if (out.t != out.t)
+      {
+        out.t = t;
+      }
+      if (trans <= stopAt)
+      {
+        done = true;
+        break;
+      }
+    }
+    if (k >= grid.Count)
+    {
+      break;
     }
   }
   out.steps = it.Steps();
@@ -400,19 +423,10 @@ inline bool CellMaterial(
       return true;
     }
   }
-  const Classified cl = Classify(f, double(v));
-  if (!cl.valid)
-  {
-    return false;
-  }
-  a = OpacityOf(f, cl);
+  a = RawOpacity(f, double(v), rgb);
   if (!(a > 0))
   {
     return false;
-  }
-  for (int q = 0; q < 3; ++q)
-  {
-    rgb[q] = ColorOf(f, cl, q);
   }
   logT = std::log1p(-std::min(a, 1.0)) / f.UnitDistance;
   return true;
@@ -720,22 +734,33 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
   }
   if (tf)
   {
-    const int n = tf->Size();
+    const std::size_t n = std::size_t(tf->Size());
+    const std::size_t m = std::max<std::size_t>(n, 2); // a lone entry is repeated
     f.TFMin = tf->RangeMin();
     f.TFLast = double(n - 1);
+    f.LastPair = m - 2;
     f.TFScale = (n > 1 && tf->RangeMax() > tf->RangeMin())
       ? double(n - 1) / (tf->RangeMax() - tf->RangeMin())
       : 0.0;
-    f.RGB = tf->RGB().data();
-    f.Opacity = tf->OpacityTable().data();
     f.UnitDistance = tf->UnitDistance();
-    f.AlphaFull.resize(std::size_t(n));
+    f.Table.resize(4 * m);
+    f.Opacity.resize(m);
     const double ratio = f.Settings.sampleDistance / f.UnitDistance;
-    for (int i = 0; i < n; ++i)
+    for (std::size_t i = 0; i < m; ++i)
     {
-      f.AlphaFull[i] = float(-std::expm1(ratio * std::log1p(-double(f.Opacity[i]))));
+      const std::size_t src = std::min(i, n - 1);
+      const float op = tf->OpacityTable()[src];
+      f.Opacity[i] = op;
+      for (int q = 0; q < 3; ++q)
+      {
+        f.Table[4 * i + q] = tf->RGB()[3 * src + q];
+      }
+      f.Table[4 * i + 3] = float(-std::expm1(ratio * std::log1p(-double(op))));
     }
   }
+  // Level 2 (4^3-cell blocks) measured fastest on sparse, shell and dense 128^3 scenes: fewer
+  // traversal steps outweigh the samples taken in empty cells of non-empty blocks.
+  f.LeafLevel = settings.leafLevel >= 0 ? settings.leafLevel : 2;
   for (int a = 0; a < 256; ++a)
   {
     f.LogTransmit[a] = std::log1p(-a / 255.0) / f.Settings.voxelUnitDistance;

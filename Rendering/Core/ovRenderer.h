@@ -73,6 +73,9 @@ struct RenderSettings
   int tileSize = 16;
   /// False walks every cell (the reference for the octree's correctness).
   bool useOctree = true;
+  /// Octree level whose cells bound the sampled stretches of point data (0 = single cells;
+  /// samples in empty cells of a non-empty block cost time but add nothing); -1 = automatic.
+  int leafLevel = -1;
 };
 
 struct Camera

@@ -10,47 +10,59 @@ namespace ov
 
 //------------------------------------------------------------------------------
 CellIterator::CellIterator(const Octree* octree, const std::array<std::int64_t, 3>& cellDims,
-  const std::array<double, 3>& origin, const std::array<double, 3>& dir, double tMin, double tMax)
+  const std::array<double, 3>& origin, const std::array<double, 3>& dir, double tMin, double tMax,
+  int leafLevel)
   : Tree(octree)
-  , Dims(cellDims)
+  , Level(std::max(leafLevel, 0))
+  , CellDims(cellDims)
   , Origin(origin)
   , Dir(dir)
   , T(tMin)
   , TMax(tMax)
   , Infinity(std::numeric_limits<double>::infinity())
 {
-  if (this->Tree && !this->Tree->IsBuilt())
+  if (this->Tree)
   {
-    this->Done = true;
-    return;
+    if (!this->Tree->IsBuilt())
+    {
+      this->Done = true;
+      return;
+    }
+    this->Level = std::min(this->Level, this->Tree->NumberOfLevels() - 1);
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    this->Dims[a] = ((cellDims[a] - 1) >> this->Level) + 1;
   }
   if (!(tMin < tMax) || !std::isfinite(tMin) || !std::isfinite(tMax))
   {
     this->Done = true;
     return;
   }
+  const double leafSize = std::ldexp(1.0, this->Level);
   for (int a = 0; a < 3; ++a)
   {
     this->InvDir[a] = 1.0 / dir[a];
-    if (!std::isfinite(origin[a]) || dir[a] != dir[a] || this->Dims[a] < 1)
+    this->Step[a] = dir[a] > 0 ? 1 : -1;
+    if (!std::isfinite(origin[a]) || dir[a] != dir[a] || cellDims[a] < 1)
     {
       this->Done = true;
       return;
     }
-    const double p = origin[a] + tMin * dir[a];
+    const double p = (origin[a] + tMin * dir[a]) / leafSize;
     const std::int64_t last = this->Dims[a] - 1;
     const double clamped = std::clamp(std::floor(p), -1.0, double(this->Dims[a]));
-    std::int64_t estimate = static_cast<std::int64_t>(clamped);
+    const auto estimate = static_cast<std::int64_t>(clamped);
     if (dir[a] == 0)
     {
-      // Never changes cell on this axis. A ray in the box's boundary plane uses the edge cell.
+      // Never changes leaf on this axis. A ray in the box's boundary plane uses the edge leaf.
       this->Index[a] = std::clamp<std::int64_t>(estimate, 0, last);
       this->NextExit[a] = this->Infinity;
       continue;
     }
     this->Locate(a, tMin, estimate);
     // The clip may place the entry a rounding error outside the grid; the ray is entering, so
-    // it starts in the first cell on its side.
+    // it starts in the first leaf on its side.
     if (dir[a] > 0 && this->Index[a] < 0)
     {
       this->Index[a] = 0;
@@ -100,77 +112,52 @@ bool CellIterator::Locate(int a, double t, std::int64_t i)
 }
 
 //------------------------------------------------------------------------------
-std::optional<Segment> CellIterator::Next()
+void CellIterator::Leap()
 {
-  while (!this->Done)
+  // Climb to the coarsest level whose cell around the ray is still empty.
+  const auto& idx = this->Index;
+  const int top = this->Tree->NumberOfLevels() - 1;
+  int level = this->Level + 1;
+  while (level <= top)
   {
-    if (!(this->T < this->TMax))
+    const int s = level - this->Level;
+    if (this->Tree->Count(level, idx[0] >> s, idx[1] >> s, idx[2] >> s) != 0)
     {
-      this->Done = true;
       break;
     }
-    ++this->StepCount;
-    const auto& idx = this->Index;
-    if (!this->Tree || this->Tree->IsCellNonEmpty(idx[0], idx[1], idx[2]))
-    {
-      const double tExit = std::min({ this->NextExit[0], this->NextExit[1], this->NextExit[2] });
-      const Segment seg{ idx, this->T, std::min(tExit, this->TMax) };
-      for (int a = 0; a < 3 && !this->Done; ++a)
-      {
-        if (this->NextExit[a] <= tExit)
-        {
-          const std::int64_t step = this->Dir[a] > 0 ? 1 : -1;
-          this->Done = !this->Locate(a, tExit, idx[a] + step);
-        }
-      }
-      this->T = tExit;
-      if (seg.t1 > seg.t0)
-      {
-        return seg;
-      }
-      continue;
-    }
-
-    // Climb to the coarsest level whose cell around the ray is still empty, then leap across it.
-    const int top = this->Tree->NumberOfLevels() - 1;
-    int level = 1;
-    while (level <= top &&
-      this->Tree->Count(level, idx[0] >> level, idx[1] >> level, idx[2] >> level) == 0)
-    {
-      ++level;
-    }
-    const int empty = level - 1;
-    double tExit = this->Infinity;
-    std::array<std::int64_t, 3> lo{}, hi{};
-    for (int a = 0; a < 3; ++a)
-    {
-      lo[a] = (idx[a] >> empty) << empty;
-      hi[a] = std::min(lo[a] + (std::int64_t(1) << empty), this->Dims[a]) - 1;
-      if (this->Dir[a] != 0)
-      {
-        tExit = std::min(tExit, this->ExitDistance(a, this->Dir[a] > 0 ? hi[a] : lo[a]));
-      }
-    }
-    if (!std::isfinite(tExit))
-    {
-      this->Done = true;
-      break;
-    }
-    for (int a = 0; a < 3 && !this->Done; ++a)
-    {
-      if (this->NextExit[a] <= tExit)
-      {
-        // The ray's position gives the index to within a cell; Locate settles it exactly.
-        const double p = std::floor(this->Origin[a] + tExit * this->Dir[a]);
-        const double first = this->Dir[a] > 0 ? double(idx[a]) : double(lo[a] - 1);
-        const double last = this->Dir[a] > 0 ? double(hi[a] + 1) : double(idx[a]);
-        const auto estimate = static_cast<std::int64_t>(std::clamp(p, first, last));
-        this->Done = !this->Locate(a, tExit, estimate);
-      }
-    }
-    this->T = tExit;
+    ++level;
   }
-  return std::nullopt;
+  const int shift = level - 1 - this->Level; // leaves per empty block = 2^shift per axis
+  double tExit = this->Infinity;
+  std::array<std::int64_t, 3> lo{}, hi{};
+  for (int a = 0; a < 3; ++a)
+  {
+    lo[a] = (idx[a] >> shift) << shift;
+    hi[a] = std::min(lo[a] + (std::int64_t(1) << shift), this->Dims[a]) - 1;
+    if (this->Dir[a] != 0)
+    {
+      tExit = std::min(tExit, this->ExitDistance(a, this->Dir[a] > 0 ? hi[a] : lo[a]));
+    }
+  }
+  if (!std::isfinite(tExit))
+  {
+    this->Done = true;
+    return;
+  }
+  const double leafSize = std::ldexp(1.0, this->Level);
+  for (int a = 0; a < 3 && !this->Done; ++a)
+  {
+    if (this->NextExit[a] <= tExit)
+    {
+      // The ray's position gives the index to within a leaf; Locate settles it exactly.
+      const double p = std::floor((this->Origin[a] + tExit * this->Dir[a]) / leafSize);
+      const double first = this->Dir[a] > 0 ? double(idx[a]) : double(lo[a] - 1);
+      const double last = this->Dir[a] > 0 ? double(hi[a] + 1) : double(idx[a]);
+      const auto estimate = static_cast<std::int64_t>(std::clamp(p, first, last));
+      this->Done = !this->Locate(a, tExit, estimate);
+    }
+  }
+  this->T = tExit;
 }
 
 } // namespace ov

@@ -22,11 +22,16 @@
  * the ray crosses (with positive length) comes out exactly once, in order, and segments of
  * consecutive cells share their boundary distance bit for bit. Zero-length touches of an edge or
  * corner are not reported. All axes whose boundaries coincide step together.
+ *
+ * With a leaf level L > 0 the same walk runs over the blocks of 2^L cells per axis of octree
+ * level L: a segment then covers a non-empty block, and seg->cell is the block's index in that
+ * level. Renderers that sample point data use this to take fewer, longer steps.
  */
 #pragma once
 
 #include "ovOctree.h"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -50,31 +55,87 @@ public:
    * @param origin    ray origin in grid coordinates.
    * @param dir       ray direction in grid coordinates (any length, components may be 0).
    * @param tMin,tMax the clipped parameter range.
+   * @param leafLevel the octree level whose cells the segments cover (0 = single cells).
    */
   CellIterator(const Octree* octree, const std::array<std::int64_t, 3>& cellDims,
     const std::array<double, 3>& origin, const std::array<double, 3>& dir, double tMin,
-    double tMax);
+    double tMax, int leafLevel = 0);
 
-  /// The next non-empty cell along the ray, or nothing once the ray has left the volume.
-  std::optional<Segment> Next();
+  /// The next non-empty cell (or leaf block) along the ray, or nothing once the ray has left.
+  std::optional<Segment> Next()
+  {
+    while (!this->Done)
+    {
+      if (!(this->T < this->TMax))
+      {
+        this->Done = true;
+        break;
+      }
+      ++this->StepCount;
+      if (!this->LeafIsNonEmpty())
+      {
+        this->Leap();
+        continue;
+      }
+      const auto& idx = this->Index;
+      const double tExit = std::min({ this->NextExit[0], this->NextExit[1], this->NextExit[2] });
+      const Segment seg{ idx, this->T, tExit < this->TMax ? tExit : this->TMax };
+      for (int a = 0; a < 3; ++a)
+      {
+        if (this->NextExit[a] <= tExit && !this->Locate(a, tExit, idx[a] + this->Step[a]))
+        {
+          this->Done = true;
+        }
+      }
+      this->T = tExit;
+      if (seg.t1 > seg.t0)
+      {
+        return seg;
+      }
+    }
+    return std::nullopt;
+  }
 
   /// Cells (non-empty or leapt blocks) the walk has stepped through so far.
   std::uint64_t Steps() const { return this->StepCount; }
 
 private:
-  // Distance at which the ray leaves index i on axis a (+inf if it never does).
+  // Distance at which the ray leaves leaf index i on axis a (+inf if it never does).
   double ExitDistance(int a, std::int64_t i) const
   {
-    return this->Dir[a] > 0 ? (double(i + 1) - this->Origin[a]) * this->InvDir[a]
-                            : (this->Dir[a] < 0 ? (double(i) - this->Origin[a]) * this->InvDir[a]
-                                                : this->Infinity);
+    if (this->Dir[a] > 0)
+    {
+      const std::int64_t b = (i + 1) << this->Level;
+      return (double(b < this->CellDims[a] ? b : this->CellDims[a]) - this->Origin[a]) *
+        this->InvDir[a];
+    }
+    if (this->Dir[a] < 0)
+    {
+      return (double(i << this->Level) - this->Origin[a]) * this->InvDir[a];
+    }
+    return this->Infinity;
   }
+  bool LeafIsNonEmpty() const
+  {
+    if (!this->Tree)
+    {
+      return true;
+    }
+    const auto& i = this->Index;
+    return this->Level == 0 ? this->Tree->IsCellNonEmpty(i[0], i[1], i[2])
+                            : this->Tree->Count(this->Level, i[0], i[1], i[2]) > 0;
+  }
+  // Jumps over the coarsest empty octree cell that contains the current leaf.
+  void Leap();
   // Moves the index on axis a to the cell the ray occupies just after distance t.
   // Returns false if that is outside the grid.
   bool Locate(int a, double t, std::int64_t estimate);
 
   const Octree* Tree;
-  std::array<std::int64_t, 3> Dims;
+  int Level = 0;
+  std::array<std::int64_t, 3> CellDims; // level-0 cells
+  std::array<std::int64_t, 3> Dims;     // leaves
+  std::array<std::int64_t, 3> Step{};
   std::array<double, 3> Origin;
   std::array<double, 3> Dir;
   std::array<double, 3> InvDir;

@@ -1,0 +1,9 @@
+# Benchmarks and the default scene: executables, never tests (timings are not asserted).
+add_executable(ovCoreBenchmark ovCoreBenchmark.cxx)
+target_include_directories(ovCoreBenchmark PRIVATE ../Core)
+target_link_libraries(ovCoreBenchmark PRIVATE OctreeVolumeCore)
+
+find_package(PNG REQUIRED) # Debian: libpng-dev
+add_executable(ovRenderScene ovRenderScene.cxx)
+target_include_directories(ovRenderScene PRIVATE ../Core)
+target_link_libraries(ovRenderScene PRIVATE OctreeVolumeCore PNG::PNG)

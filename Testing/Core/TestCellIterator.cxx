@@ -134,10 +134,10 @@ std::vector<RayCase> MakeRays(const std::array<std::int64_t, 3>& dims, unsigned 
 }
 
 std::vector<ov::Segment> Walk(const ov::Octree* tree, const std::array<std::int64_t, 3>& dims,
-  const RayCase& r)
+  const RayCase& r, int level = 0)
 {
   std::vector<ov::Segment> out;
-  ov::CellIterator it(tree, dims, r.o, r.d, r.t0, r.t1);
+  ov::CellIterator it(tree, dims, r.o, r.d, r.t0, r.t1, level);
   while (auto s = it.Next())
   {
     out.push_back(*s);
@@ -293,6 +293,55 @@ TEST_P(CellIteratorTest, MatchesBruteForceInBothDirections)
     }
   }
   EXPECT_GT(checkedRays, 700);
+}
+
+// Walking blocks of 2^L cells: the leaping walk equals the block-by-block walk restricted to the
+// non-empty blocks, and every non-empty cell's stretch lies inside a reported block's stretch.
+TEST_P(CellIteratorTest, LeafLevelsWalkNonEmptyBlocks)
+{
+  const auto dims = GetParam();
+  const OwnedVolume vol = RandomOccupancy(dims, 0.4, 3);
+  ov::Octree tree;
+  ASSERT_TRUE(tree.Build(vol.view, nullptr));
+  for (int level = 1; level <= 3; ++level)
+  {
+    for (const auto& r : MakeRays(dims, 7 + level, 300))
+    {
+      const auto leap = Walk(&tree, dims, r, level);
+      std::vector<ov::Segment> expected;
+      for (const auto& s : Walk(nullptr, dims, r, level))
+      {
+        const int L = std::min(level, tree.NumberOfLevels() - 1);
+        if (tree.Count(L, s.cell[0], s.cell[1], s.cell[2]) > 0)
+        {
+          expected.push_back(s);
+        }
+      }
+      ASSERT_EQ(leap.size(), expected.size()) << "level " << level;
+      for (std::size_t i = 0; i < leap.size(); ++i)
+      {
+        ASSERT_EQ(leap[i].cell, expected[i].cell);
+        ASSERT_EQ(leap[i].t0, expected[i].t0);
+        ASSERT_EQ(leap[i].t1, expected[i].t1);
+      }
+      std::size_t b = 0;
+      for (const auto& c : Walk(&tree, dims, r, 0))
+      {
+        const double mid = 0.5 * (c.t0 + c.t1);
+        while (b < leap.size() && leap[b].t1 <= mid)
+        {
+          ++b;
+        }
+        ASSERT_LT(b, leap.size()) << "a non-empty cell outside every block";
+        ASSERT_GE(mid, leap[b].t0);
+        const int L = std::min(level, tree.NumberOfLevels() - 1);
+        for (int a = 0; a < 3; ++a)
+        {
+          ASSERT_EQ(c.cell[a] >> L, leap[b].cell[a]);
+        }
+      }
+    }
+  }
 }
 
 TEST(CellIterator, EmptyVolumeIsLeaptInOneStep)

@@ -123,12 +123,18 @@ TEST(Renderer, OctreeOnAndOffGiveBitIdenticalImages)
         ov::RenderSettings rs;
         rs.mode = mode;
         rs.sampleDistance = 0.6;
-        const ov::Image on = RenderScene(sc, cam, rs);
         rs.useOctree = false;
         const ov::Image off = RenderScene(sc, cam, rs);
-        ASSERT_GT(MaxAlpha(on), 0.2) << sc.name << ": the scene must be visible";
-        EXPECT_EQ(on.rgba, off.rgba) << sc.name << " mode " << int(mode) << " view " << view;
-        EXPECT_EQ(on.depth, off.depth) << sc.name << " mode " << int(mode) << " view " << view;
+        ASSERT_GT(MaxAlpha(off), 0.2) << sc.name << ": the scene must be visible";
+        rs.useOctree = true;
+        for (int leaf : { -1, 0, 1, 3 })
+        {
+          rs.leafLevel = leaf;
+          const ov::Image on = RenderScene(sc, cam, rs);
+          EXPECT_EQ(on.rgba, off.rgba) << sc.name << " mode " << int(mode) << " view " << view
+                                       << " leaf level " << leaf;
+          EXPECT_EQ(on.depth, off.depth) << sc.name << " mode " << int(mode) << " view " << view;
+        }
       }
     }
   }

@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# One command from a fresh clone: install dependencies, build, run the whole test suite.
+# Usage: Testing/Scripts/test.sh [ctest options, e.g. -L core]
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+build="${BUILD_DIR:-$root/build}"
+bash "$here/install-dependencies.sh"
+bash "$here/build.sh"
+# Rendering tests need a display; one Xvfb for the whole run (see Testing/README.md).
+cd "$build"
+xvfb-run -a -s "-screen 0 1280x1024x24" ctest --output-on-failure --timeout 900 "$@"
