@@ -359,4 +359,8 @@ TEST(CellIterator, EmptyVolumeIsLeaptInOneStep)
 INSTANTIATE_TEST_SUITE_P(Shapes, CellIteratorTest,
   ::testing::Values(std::array<std::int64_t, 3>{ 16, 16, 16 },
     std::array<std::int64_t, 3>{ 13, 7, 22 }, std::array<std::int64_t, 3>{ 1, 9, 5 },
-    std::array<std::int64_t, 3>{ 33, 1, 1 }, std::array<std::int64_t, 3>{ 1, 1, 1 }));
+    std::array<std::int64_t, 3>{ 33, 1, 1 }, std::array<std::int64_t, 3>{ 1, 1, 1 }),
+  [](const ::testing::TestParamInfo<std::array<std::int64_t, 3>>& info) {
+    const auto& d = info.param;
+    return std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" + std::to_string(d[2]);
+  });

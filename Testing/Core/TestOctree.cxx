@@ -109,6 +109,12 @@ struct Shape
   ov::Centering centering;
 };
 
+void PrintTo(const Shape& s, std::ostream* os)
+{
+  *os << ov::VoxelTypeName(s.type) << (s.centering == ov::Centering::Point ? " point " : " cell ")
+      << s.dims[0] << "x" << s.dims[1] << "x" << s.dims[2];
+}
+
 class OctreeTest : public ::testing::TestWithParam<Shape>
 {
 };
@@ -223,7 +229,13 @@ INSTANTIATE_TEST_SUITE_P(Shapes, OctreeTest,
     Shape{ { 19, 13, 7 }, ov::VoxelType::RGBA32, ov::Centering::Cell },
     Shape{ { 10, 10, 3 }, ov::VoxelType::RGBA64, ov::Centering::Cell },
     Shape{ { 1, 1, 1 }, ov::VoxelType::RGBA32, ov::Centering::Cell },
-    Shape{ { 1, 7, 1 }, ov::VoxelType::Float32, ov::Centering::Point }));
+    Shape{ { 1, 7, 1 }, ov::VoxelType::Float32, ov::Centering::Point }),
+  [](const ::testing::TestParamInfo<Shape>& info) {
+    const Shape& s = info.param;
+    return std::string(ov::VoxelTypeName(s.type)) +
+      (s.centering == ov::Centering::Point ? "_point_" : "_cell_") + std::to_string(s.dims[0]) +
+      "x" + std::to_string(s.dims[1]) + "x" + std::to_string(s.dims[2]);
+  });
 
 TEST(Octree, MemoryOverheadWithinBudget)
 {

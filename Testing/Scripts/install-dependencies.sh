@@ -10,7 +10,7 @@ packages=(
   paraview paraview-dev python3-paraview python3-numpy
   libopenmpi-dev openmpi-bin python3-mpi4py
   xvfb xauth libgl1-mesa-dri libgl-dev
-  qtbase5-dev qttools5-dev libqt5svg5-dev qtxmlpatterns5-dev-tools libqt5x11extras5-dev
+  qtbase5-dev qttools5-dev libqt5opengl5-dev libqt5svg5-dev qtxmlpatterns5-dev-tools libqt5x11extras5-dev
   libhdf5-mpi-dev libhdf5-openmpi-dev libutfcpp-dev libboost-dev libexpat1-dev libeigen3-dev
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev libavdevice-dev
   libfreetype-dev libgdal-dev libgl2ps-dev libglew-dev libjpeg-dev liblz4-dev liblzma-dev

@@ -1,0 +1,3 @@
+<ServerManagerConfiguration>
+  <!-- Proxies (the volume representation, the mapper's properties) go here. -->
+</ServerManagerConfiguration>

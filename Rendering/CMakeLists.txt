@@ -1,0 +1,21 @@
+# Processed by vtk_module_build() (through paraview_add_plugin()), not by the root directly.
+#
+# The kernel (Rendering/Core, target OctreeVolumeCore) is NOT added from here: this file only runs
+# when the plugin is built, but the kernel and its tests must also build with
+# OCTREEVOLUME_CORE_ONLY=ON, where no VTK module exists. The root CMakeLists.txt adds it, exactly
+# once, before the plugin; this file only links it.
+
+set(classes
+  vtkOctreeVolumeInfo)
+
+vtk_module_add_module(OctreeVolume::Rendering
+  CLASSES ${classes})
+
+# PRIVATE keeps the kernel out of the module's link interface: the kernel is a static,
+# position-independent archive that is folded into this shared library and is never installed or
+# exported, so nothing downstream may ask for it. (A static module, as in a static ParaView build,
+# would carry the kernel in its interface, and an install(EXPORT) of it fails: "requires target
+# OctreeVolumeCore that is not in any export set".)
+vtk_module_link(OctreeVolume::Rendering
+  PRIVATE
+    OctreeVolumeCore)
