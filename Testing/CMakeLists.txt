@@ -13,4 +13,23 @@ gtest_discover_tests(ovCoreTests
   PROPERTIES LABELS core
   DISCOVERY_TIMEOUT 60)
 
+add_test(NAME TestCoreHasNoVTK
+  COMMAND "${CMAKE_COMMAND}" "-DCORE_DIR=${PROJECT_SOURCE_DIR}/Rendering/Core"
+          -P "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/check-core-has-no-vtk.cmake")
+set_tests_properties(TestCoreHasNoVTK PROPERTIES LABELS core)
+
 add_subdirectory(Benchmarks)
+
+# The kernel benchmark's quick mode runs in CI so it never rots (its timings are not checked).
+add_test(NAME BenchmarkCoreQuick
+  COMMAND ovCoreBenchmark --size 48 --image 64 --frames 1)
+set_tests_properties(BenchmarkCoreQuick PROPERTIES LABELS benchmark)
+
+if (OCTREEVOLUME_WITH_PARAVIEW)
+  find_program(OCTREEVOLUME_PVPYTHON pvpython REQUIRED)
+  set(_plugin "$<TARGET_FILE:OctreeVolume>")
+  add_test(NAME TestLoadPlugin
+    COMMAND "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestLoadPlugin.py"
+            "${_plugin}")
+  set_tests_properties(TestLoadPlugin PROPERTIES LABELS paraview TIMEOUT 120)
+endif ()

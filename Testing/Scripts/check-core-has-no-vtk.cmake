@@ -1,0 +1,18 @@
+# Fails if any file under Rendering/Core includes a VTK header: the kernel must stay VTK-free.
+# Usage: cmake -DCORE_DIR=<dir> -P check-core-has-no-vtk.cmake
+file(GLOB_RECURSE _files "${CORE_DIR}/*.h" "${CORE_DIR}/*.cxx" "${CORE_DIR}/*.txx")
+list(LENGTH _files _count)
+if (_count EQUAL 0)
+  message(FATAL_ERROR "no kernel sources found under ${CORE_DIR}")
+endif ()
+set(_bad "")
+foreach (_f IN LISTS _files)
+  file(STRINGS "${_f}" _lines REGEX "^[ \t]*#[ \t]*include[ \t]*[<\"](vtk|VTK)")
+  if (_lines)
+    list(APPEND _bad "${_f}: ${_lines}")
+  endif ()
+endforeach ()
+if (_bad)
+  message(FATAL_ERROR "VTK includes in the kernel:\n${_bad}")
+endif ()
+message(STATUS "${_count} kernel files, no VTK includes")
