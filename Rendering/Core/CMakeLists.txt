@@ -30,3 +30,11 @@ target_link_libraries(OctreeVolumeCore PUBLIC OpenMP::OpenMP_CXX)
 if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(OctreeVolumeCore PRIVATE -Wall -Wextra)
 endif ()
+
+# Code for the build machine's own processor (AVX2/FMA on current x86): about 20 % faster on
+# dense scenes, but the plugin then crashes with "illegal instruction" on older processors, so it
+# is off by default (clusters often build on a login node unlike the compute nodes).
+option(OCTREEVOLUME_NATIVE "Compile the kernel for the build machine's processor (-march=native)" OFF)
+if (OCTREEVOLUME_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(OctreeVolumeCore PRIVATE -march=native)
+endif ()

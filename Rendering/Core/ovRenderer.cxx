@@ -92,9 +92,15 @@ public:
     Real f[3];
     for (int a = 0; a < 3; ++a)
     {
-      const double fl = std::floor(p[a]);
-      c[a] = fl < 0 ? 0 : (fl >= double(this->Cells[a]) ? this->Cells[a] - 1 : std::int64_t(fl));
-      const double w = p[a] - double(c[a]);
+      // Positions are finite and within a rounding error of the box, so a truncation with a
+      // correction is floor(); std::floor costs ~18 instructions without SSE4.1.
+      const double pa = p[a];
+      std::int64_t i = static_cast<std::int64_t>(pa);
+      i -= pa < double(i) ? 1 : 0;
+      i = i < 0 ? 0 : i;
+      i = i >= this->Cells[a] ? this->Cells[a] - 1 : i;
+      c[a] = i;
+      const double w = pa - double(i);
       f[a] = Real(w < 0 ? 0 : (w > 1 ? 1 : w));
     }
     if (c[0] != this->Cached[0] || c[1] != this->Cached[1] || c[2] != this->Cached[2])
