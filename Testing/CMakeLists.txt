@@ -6,7 +6,8 @@ include(GoogleTest)
 add_executable(ovCoreTests
   Core/TestCellIterator.cxx
   Core/TestOctree.cxx
-  Core/TestRenderer.cxx)
+  Core/TestRenderer.cxx
+  Core/TestRendererOptions.cxx)
 target_include_directories(ovCoreTests PRIVATE Core)
 target_link_libraries(ovCoreTests PRIVATE OctreeVolumeCore GTest::gtest GTest::gtest_main)
 gtest_discover_tests(ovCoreTests

@@ -38,13 +38,20 @@ struct Frame
   int LeafLevel = 0;           // octree level of the segments for point data
   // Packed RGBA: ln(1 - alpha/255) / voxelUnitDistance per alpha byte.
   std::array<double, 256> LogTransmit{};
-};
-
-struct RayOut
-{
-  float rgba[4] = { 0, 0, 0, 0 };
-  double t = std::numeric_limits<double>::quiet_NaN(); // distance of the depth point
-  std::uint64_t samples = 0, segments = 0, steps = 0;
+  // Clip planes and cropping planes in grid coordinates.
+  std::vector<ClipPlane> GridPlanes;
+  std::array<double, 6> GridCrop{};
+  // Shading and gradient opacity.
+  bool NeedGradient = false;
+  struct PreparedLight
+  {
+    Vec3 dir;
+    float rgb[3];
+  };
+  std::vector<PreparedLight> Lights;
+  std::vector<float> GradientTable;
+  double GradientScale = 0;
+  double FlatGradient = 0;
 };
 
 // Table position of scalar s; false for NaN (transparent).
@@ -148,16 +155,19 @@ private:
   Real V[8];
 };
 
-// Sample positions along a ray of length len: midpoints of full steps, then of the partial one.
+// Sample positions over one stretch [A, A + len] of a ray: midpoints of full steps, then of the
+// partial last one.
 struct SampleGrid
 {
+  double A;
   double H;
   double Partial;
   std::int64_t NFull;
   std::int64_t Count;
 
-  SampleGrid(double len, double h)
-    : H(h)
+  SampleGrid(double start, double len, double h)
+    : A(start)
+    , H(h)
   {
     double n = std::floor(len / h);
     double rest = len - n * h;
@@ -178,16 +188,20 @@ struct SampleGrid
 
   double At(std::int64_t k) const
   {
-    return k < this->NFull ? (double(k) + 0.5) * this->H
-                           : double(this->NFull) * this->H + 0.5 * this->Partial;
+    return this->A +
+      (k < this->NFull ? (double(k) + 0.5) * this->H
+                       : double(this->NFull) * this->H + 0.5 * this->Partial);
   }
+
+  double StepLength(std::int64_t k) const { return k < this->NFull ? this->H : this->Partial; }
 
   // First sample index >= k with At() >= t (Count if none); k is a lower bound to search from.
   std::int64_t FirstAtOrAfter(double t, std::int64_t k = 0) const
   {
     if (k < this->Count && this->At(k) < t - 2 * this->H)
     {
-      const double e = std::clamp(std::ceil(t / this->H - 0.5), double(k), double(this->Count));
+      const double e =
+        std::clamp(std::ceil((t - this->A) / this->H - 0.5), double(k), double(this->Count));
       k = static_cast<std::int64_t>(e);
       while (k > 0 && this->At(k - 1) >= t)
       {
@@ -206,7 +220,7 @@ struct SampleGrid
   {
     if (k >= 0 && this->At(k) > t + 2 * this->H)
     {
-      const double e = std::clamp(std::floor(t / this->H - 0.5), -1.0, double(k));
+      const double e = std::clamp(std::floor((t - this->A) / this->H - 0.5), -1.0, double(k));
       k = static_cast<std::int64_t>(e);
       while (k + 1 < this->Count && this->At(k + 1) <= t)
       {
@@ -221,9 +235,27 @@ struct SampleGrid
   }
 };
 
-// Colour and step opacity of sample k: the per-frame corrected table for full steps, exact
-// correction for the partial last one. Returns false for NaN (transparent).
-inline bool Shade(const Frame& f, const SampleGrid& g, std::int64_t k, double s, float rgba[4])
+// Raw classification of a scalar: colour and opacity per unit distance; false for NaN.
+inline bool RawColor(const Frame& f, double s, float rgb[3], float& opacity)
+{
+  std::size_t i;
+  float w;
+  if (!Lookup(f, s, i, w))
+  {
+    return false;
+  }
+  const float* a = &f.Table[4 * i];
+  for (int q = 0; q < 3; ++q)
+  {
+    rgb[q] = a[q] + w * (a[q + 4] - a[q]);
+  }
+  opacity = f.Opacity[i] + w * (f.Opacity[i + 1] - f.Opacity[i]);
+  return true;
+}
+
+// Colour and opacity of one step of sample k: the per-frame corrected table for full steps,
+// exact correction for the partial last one. False for NaN (transparent).
+inline bool StepColor(const Frame& f, const SampleGrid& g, std::int64_t k, double s, float rgba[4])
 {
   std::size_t i;
   float w;
@@ -244,20 +276,10 @@ inline bool Shade(const Frame& f, const SampleGrid& g, std::int64_t k, double s,
   return true;
 }
 
-inline float RawOpacity(const Frame& f, double s, float rgb[3])
+// Opacity of a path of `length` through material of opacity `a` per unit distance.
+inline float PathAlpha(double a, double length, double unit)
 {
-  std::size_t i;
-  float w;
-  if (!Lookup(f, s, i, w))
-  {
-    return 0.f;
-  }
-  const float* a = &f.Table[4 * i];
-  for (int q = 0; q < 3; ++q)
-  {
-    rgb[q] = a[q] + w * (a[q + 4] - a[q]);
-  }
-  return f.Opacity[i] + w * (f.Opacity[i + 1] - f.Opacity[i]);
+  return float(-std::expm1(length / unit * std::log1p(-std::min(a, 1.0))));
 }
 
 // Ray in grid coordinates, clipped to the box and re-based to its entry point.
@@ -267,37 +289,171 @@ struct GridRay
   std::array<double, 3> d; // direction per unit of world distance
   double tEntry;           // world distance from the near plane to the entry
   double length;           // world length inside the box
+  Vec3 toEye;              // unit direction towards the eye, data coordinates
 };
 
+// What a ray has accumulated so far.
+struct Accum
+{
+  float c[3] = { 0, 0, 0 };
+  float trans = 1;  // front-to-back transmittance
+  float alpha = 0;  // back-to-front opacity
+  double t = std::numeric_limits<double>::quiet_NaN(); // depth point (rebased distance)
+  bool done = false;
+  std::uint64_t samples = 0, segments = 0, steps = 0;
+};
+
+// Applies gradient opacity and Phong shading to a sample with gradient g (scalar units per
+// world unit). Scales `opacity`; rewrites rgb.
+inline void ApplyLighting(const Frame& f, const GridRay& r, const Vec3& g, float rgb[3], float& opacity)
+{
+  const double mag2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+  const double mag = std::sqrt(mag2);
+  const RenderSettings& s = f.Settings;
+  if (s.gradientOpacity.enabled)
+  {
+    opacity *= f.GradientTable.empty() ? 1.f : [&] {
+      const double x = std::clamp((mag - s.gradientOpacity.rangeMin) * f.GradientScale, 0.0,
+        double(f.GradientTable.size() - 1));
+      const std::size_t i = std::min(std::size_t(x), f.GradientTable.size() - 2);
+      const float w = float(x - double(i));
+      return f.GradientTable[i] + w * (f.GradientTable[i + 1] - f.GradientTable[i]);
+    }();
+  }
+  if (!s.shading.enabled)
+  {
+    return;
+  }
+  float diffuse[3] = { 0, 0, 0 }, specular[3] = { 0, 0, 0 };
+  const bool flat = !(mag > f.FlatGradient);
+  Vec3 n{ 0, 0, 0 };
+  if (!flat)
+  {
+    n = { -g[0] / mag, -g[1] / mag, -g[2] / mag };
+  }
+  for (const auto& L : f.Lights)
+  {
+    const double nl = flat ? 1.0 : n[0] * L.dir[0] + n[1] * L.dir[1] + n[2] * L.dir[2];
+    if (nl <= 0)
+    {
+      continue;
+    }
+    double spec = 0;
+    if (!flat && s.shading.specular > 0)
+    {
+      Vec3 h{ L.dir[0] + r.toEye[0], L.dir[1] + r.toEye[1], L.dir[2] + r.toEye[2] };
+      const double hn = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+      const double nh = hn > 0 ? (n[0] * h[0] + n[1] * h[1] + n[2] * h[2]) / hn : 0.0;
+      spec = nh > 0 ? std::pow(nh, double(s.shading.specularPower)) : 0.0;
+    }
+    for (int q = 0; q < 3; ++q)
+    {
+      diffuse[q] += float(nl) * L.rgb[q];
+      specular[q] += float(spec) * L.rgb[q];
+    }
+  }
+  for (int q = 0; q < 3; ++q)
+  {
+    rgb[q] = rgb[q] * (s.shading.ambient + s.shading.diffuse * diffuse[q]) +
+      s.shading.specular * specular[q];
+  }
+}
+
+// Trilinear value at any grid position (no cache): the gradient's neighbours.
 template <typename T>
-void IntegratePoint(const Frame& f, const T* data, const GridRay& r, RayOut& out)
+double ValueAtGrid(const Frame& f, const T* data, std::array<double, 3> p)
+{
+  const Volume& vol = *f.Vol;
+  std::int64_t c[3];
+  double w[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    const double pa = std::clamp(p[a], 0.0, f.Extent[a]);
+    std::int64_t i = static_cast<std::int64_t>(pa);
+    i = std::min(i, f.CellDims[a] - 1);
+    c[a] = i;
+    w[a] = std::clamp(pa - double(i), 0.0, 1.0);
+  }
+  const std::int64_t i1 = std::min(c[0] + 1, vol.dims[0] - 1);
+  const std::int64_t j1 = std::min(c[1] + 1, vol.dims[1] - 1);
+  const std::int64_t k1 = std::min(c[2] + 1, vol.dims[2] - 1);
+  auto v = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+    return double(data[vol.Index(i, j, k)]);
+  };
+  const double x00 = v(c[0], c[1], c[2]) + w[0] * (v(i1, c[1], c[2]) - v(c[0], c[1], c[2]));
+  const double x10 = v(c[0], j1, c[2]) + w[0] * (v(i1, j1, c[2]) - v(c[0], j1, c[2]));
+  const double x01 = v(c[0], c[1], k1) + w[0] * (v(i1, c[1], k1) - v(c[0], c[1], k1));
+  const double x11 = v(c[0], j1, k1) + w[0] * (v(i1, j1, k1) - v(c[0], j1, k1));
+  const double y0 = x00 + w[1] * (x10 - x00), y1 = x01 + w[1] * (x11 - x01);
+  return y0 + w[2] * (y1 - y0);
+}
+
+// Gradient (scalar units per world unit) of point data at grid position p, central differences
+// one voxel apart, one-sided where the box ends.
+template <typename T>
+Vec3 PointGradient(const Frame& f, const T* data, const std::array<double, 3>& p)
+{
+  Vec3 g{ 0, 0, 0 };
+  for (int a = 0; a < 3; ++a)
+  {
+    auto lo = p, hi = p;
+    lo[a] = std::max(p[a] - 1.0, 0.0);
+    hi[a] = std::min(p[a] + 1.0, f.Extent[a]);
+    const double span = hi[a] - lo[a];
+    if (span > 0)
+    {
+      g[a] = (ValueAtGrid(f, data, hi) - ValueAtGrid(f, data, lo)) / (span * f.Vol->spacing[a]);
+    }
+  }
+  return g;
+}
+
+template <typename T>
+void IntegratePoint(const Frame& f, const T* data, const GridRay& r, double t0, double t1,
+  PointSampler<T>& sampler, Accum& acc)
 {
   const RenderSettings& s = f.Settings;
-  const SampleGrid grid(r.length, s.sampleDistance);
-  PointSampler<T> sampler(*f.Vol, data, f.CellDims, s.interpolation == Interpolation::Nearest);
+  const SampleGrid grid(t0, t1 - t0, s.sampleDistance);
+  const bool lit = f.NeedGradient;
   auto position = [&](double t) {
     return std::array<double, 3>{ r.o[0] + t * r.d[0], r.o[1] + t * r.d[1], r.o[2] + t * r.d[2] };
+  };
+  // Colour and step opacity of sample k at distance t; false if it adds nothing.
+  auto sampleColor = [&](std::int64_t k, double t, float rgba[4]) {
+    const auto p = position(t);
+    const double v = double(sampler.At(p));
+    if (!lit)
+    {
+      return StepColor(f, grid, k, v, rgba) && rgba[3] > 0;
+    }
+    float op;
+    if (!RawColor(f, v, rgba, op) || !(op > 0))
+    {
+      return false;
+    }
+    ApplyLighting(f, r, PointGradient(f, data, p), rgba, op);
+    rgba[3] = PathAlpha(op, grid.StepLength(k), f.UnitDistance);
+    return rgba[3] > 0;
   };
   float rgba[4];
 
   if (s.mode == CompositingMode::BackToFront)
   {
-    // Walk from the far intersection towards the eye; sample k sits at forward distance At(k).
+    // Walk from the stretch's far end towards the eye; sample k sits at forward distance At(k).
     std::array<double, 3> farO, backD;
     for (int a = 0; a < 3; ++a)
     {
-      farO[a] = r.o[a] + r.length * r.d[a];
+      farO[a] = r.o[a] + t1 * r.d[a];
       backD[a] = -r.d[a];
     }
-    CellIterator it(f.Tree, f.CellDims, farO, backD, 0.0, r.length, f.LeafLevel);
-    float c[3] = { 0, 0, 0 }, alpha = 0;
+    CellIterator it(f.Tree, f.CellDims, farO, backD, 0.0, t1 - t0, f.LeafLevel);
     std::int64_t k = grid.Count - 1;
     while (auto seg = it.Next())
     {
-      ++out.segments;
-      // Reverse stretch [s0, s1) is forward (len - s1, len - s0].
-      const double fwdLo = r.length - seg->t1;
-      k = grid.LastAtOrBefore(r.length - seg->t0, k);
+      ++acc.segments;
+      // Reverse stretch [s0, s1) is forward (t1 - s1, t1 - s0].
+      const double fwdLo = t1 - seg->t1;
+      k = grid.LastAtOrBefore(t1 - seg->t0, k);
       for (; k >= 0; --k)
       {
         const double t = grid.At(k);
@@ -305,47 +461,41 @@ void IntegratePoint(const Frame& f, const T* data, const GridRay& r, RayOut& out
         {
           break;
         }
-        ++out.samples;
-        if (!Shade(f, grid, k, double(sampler.At(position(t))), rgba) || !(rgba[3] > 0))
+        ++acc.samples;
+        if (!sampleColor(k, t, rgba))
         {
           continue;
         }
         const float a = rgba[3];
         for (int q = 0; q < 3; ++q)
         {
-          c[q] = a * rgba[q] + (1 - a) * c[q];
+          acc.c[q] = a * rgba[q] + (1 - a) * acc.c[q];
         }
-        alpha = a + (1 - a) * alpha;
-        out.t = t;
+        acc.alpha = a + (1 - a) * acc.alpha;
+        acc.t = t;
       }
       if (k < 0)
       {
         break;
       }
     }
-    out.steps = it.Steps();
-    out.rgba[0] = c[0];
-    out.rgba[1] = c[1];
-    out.rgba[2] = c[2];
-    out.rgba[3] = alpha;
+    acc.steps += it.Steps();
     return;
   }
 
   const bool firstHit = s.mode == CompositingMode::FirstHit;
   const float threshold = float(s.firstHitOpacityThreshold);
   const float stopAt = float(1.0 - s.earlyTerminationOpacity);
-  CellIterator it(f.Tree, f.CellDims, r.o, r.d, 0.0, r.length, f.LeafLevel);
-  float c[3] = { 0, 0, 0 }, trans = 1;
-  bool done = false;
+  CellIterator it(f.Tree, f.CellDims, r.o, r.d, t0, t1, f.LeafLevel);
   std::int64_t k = 0;
-  while (!done)
+  while (!acc.done)
   {
     auto seg = it.Next();
     if (!seg)
     {
       break;
     }
-    ++out.segments;
+    ++acc.segments;
     k = grid.FirstAtOrAfter(seg->t0, k);
     for (; k < grid.Count; ++k)
     {
@@ -354,41 +504,48 @@ void IntegratePoint(const Frame& f, const T* data, const GridRay& r, RayOut& out
       {
         break;
       }
-      ++out.samples;
-      const double v = double(sampler.At(position(t)));
+      ++acc.samples;
       if (firstHit)
       {
-        float rgb[3];
-        const float a = RawOpacity(f, v, rgb);
-        if (a > 0 && a >= threshold)
+        float op;
+        const auto p = position(t);
+        if (!RawColor(f, double(sampler.At(p)), rgba, op))
         {
-          c[0] = rgb[0];
-          c[1] = rgb[1];
-          c[2] = rgb[2];
-          trans = 0;
-          out.t = t;
-          done = true;
+          continue;
+        }
+        if (lit)
+        {
+          ApplyLighting(f, r, PointGradient(f, data, p), rgba, op);
+        }
+        if (op > 0 && op >= threshold)
+        {
+          acc.c[0] = rgba[0];
+          acc.c[1] = rgba[1];
+          acc.c[2] = rgba[2];
+          acc.trans = 0;
+          acc.t = t;
+          acc.done = true;
           break;
         }
         continue;
       }
-      if (!Shade(f, grid, k, v, rgba) || !(rgba[3] > 0))
+      if (!sampleColor(k, t, rgba))
       {
         continue;
       }
-      const float w = trans * rgba[3];
+      const float w = acc.trans * rgba[3];
       for (int q = 0; q < 3; ++q)
       {
-        c[q] += w * rgba[q];
+        acc.c[q] += w * rgba[q];
       }
-      trans *= 1 - rgba[3];
-      if (out.t != out.t)
+      acc.trans *= 1 - rgba[3];
+      if (acc.t != acc.t)
       {
-        out.t = t;
+        acc.t = t;
       }
-      if (trans <= stopAt)
+      if (acc.trans <= stopAt)
       {
-        done = true;
+        acc.done = true;
         break;
       }
     }
@@ -397,24 +554,41 @@ void IntegratePoint(const Frame& f, const T* data, const GridRay& r, RayOut& out
       break;
     }
   }
-  out.steps = it.Steps();
-  out.rgba[0] = c[0];
-  out.rgba[1] = c[1];
-  out.rgba[2] = c[2];
-  out.rgba[3] = 1 - trans;
+  acc.steps += it.Steps();
 }
 
-// Colour and opacity-per-unit of one cell-centred voxel; false if it is transparent.
+// Value a cell-centred voxel is shaded by: the scalar, or the alpha of a packed voxel.
 template <typename T>
-inline bool CellMaterial(
-  const Frame& f, const T* data, const Segment& seg, float rgb[3], double& a, double& logT)
+inline double ShadingValue(const Volume& vol, const T* data, std::int64_t i, std::int64_t j,
+  std::int64_t k)
 {
-  const Volume& vol = *f.Vol;
-  const T v = data[vol.Index(seg.cell[0], seg.cell[1], seg.cell[2])];
+  const T v = data[vol.Index(i, j, k)];
   if constexpr (std::is_same_v<T, std::uint32_t> || std::is_same_v<T, std::uint64_t>)
   {
     if (IsPackedRGBA(vol.type))
     {
+      return double(AlphaOf(std::uint32_t(std::uint64_t(v) & 0xffffffffu))) / 255.0;
+    }
+  }
+  return double(v);
+}
+
+// Colour and opacity per unit distance of one cell-centred voxel (shaded when asked);
+// false if it is transparent. logT = ln(1 - opacity) / unit distance.
+template <typename T>
+inline bool CellMaterial(const Frame& f, const T* data, const GridRay& r,
+  const std::array<std::int64_t, 3>& cell, float rgb[3], double& a, double& logT)
+{
+  const Volume& vol = *f.Vol;
+  const T v = data[vol.Index(cell[0], cell[1], cell[2])];
+  float op = 0;
+  double unit = f.UnitDistance;
+  bool packed = false;
+  if constexpr (std::is_same_v<T, std::uint32_t> || std::is_same_v<T, std::uint64_t>)
+  {
+    if (IsPackedRGBA(vol.type))
+    {
+      packed = true;
       const std::uint32_t w = std::uint32_t(std::uint64_t(v) & 0xffffffffu);
       const std::uint8_t alpha = AlphaOf(w);
       if (alpha == 0)
@@ -424,22 +598,44 @@ inline bool CellMaterial(
       rgb[0] = RedOf(w) / 255.f;
       rgb[1] = GreenOf(w) / 255.f;
       rgb[2] = BlueOf(w) / 255.f;
-      a = alpha / 255.0;
-      logT = f.LogTransmit[alpha];
-      return true;
+      op = alpha / 255.f;
+      unit = f.Settings.voxelUnitDistance;
+      if (!f.NeedGradient)
+      {
+        a = op;
+        logT = f.LogTransmit[alpha];
+        return true;
+      }
     }
   }
-  a = RawOpacity(f, double(v), rgb);
-  if (!(a > 0))
+  if (!packed && (!RawColor(f, double(v), rgb, op) || !(op > 0)))
   {
     return false;
   }
-  logT = std::log1p(-std::min(a, 1.0)) / f.UnitDistance;
-  return true;
+  if (f.NeedGradient)
+  {
+    Vec3 g{ 0, 0, 0 };
+    for (int q = 0; q < 3; ++q)
+    {
+      auto lo = cell, hi = cell;
+      lo[q] = std::max<std::int64_t>(cell[q] - 1, 0);
+      hi[q] = std::min<std::int64_t>(cell[q] + 1, vol.dims[q] - 1);
+      if (hi[q] > lo[q])
+      {
+        g[q] = (ShadingValue(vol, data, hi[0], hi[1], hi[2]) -
+                 ShadingValue(vol, data, lo[0], lo[1], lo[2])) /
+          (double(hi[q] - lo[q]) * vol.spacing[q]);
+      }
+    }
+    ApplyLighting(f, r, g, rgb, op);
+  }
+  a = op;
+  logT = std::log1p(-std::min(a, 1.0)) / unit;
+  return a > 0;
 }
 
 template <typename T>
-void IntegrateCells(const Frame& f, const T* data, const GridRay& r, RayOut& out)
+void IntegrateCells(const Frame& f, const T* data, const GridRay& r, double t0, double t1, Accum& acc)
 {
   const RenderSettings& s = f.Settings;
   float rgb[3];
@@ -449,81 +645,73 @@ void IntegrateCells(const Frame& f, const T* data, const GridRay& r, RayOut& out
     std::array<double, 3> farO, backD;
     for (int q = 0; q < 3; ++q)
     {
-      farO[q] = r.o[q] + r.length * r.d[q];
+      farO[q] = r.o[q] + t1 * r.d[q];
       backD[q] = -r.d[q];
     }
-    CellIterator it(f.Tree, f.CellDims, farO, backD, 0.0, r.length);
-    float c[3] = { 0, 0, 0 }, alpha = 0;
+    CellIterator it(f.Tree, f.CellDims, farO, backD, 0.0, t1 - t0);
     while (auto seg = it.Next())
     {
-      ++out.segments;
-      if (!CellMaterial(f, data, *seg, rgb, a, logT))
+      ++acc.segments;
+      if (!CellMaterial(f, data, r, seg->cell, rgb, a, logT))
       {
         continue;
       }
-      ++out.samples;
+      ++acc.samples;
       const float al = float(-std::expm1((seg->t1 - seg->t0) * logT));
       for (int q = 0; q < 3; ++q)
       {
-        c[q] = al * rgb[q] + (1 - al) * c[q];
+        acc.c[q] = al * rgb[q] + (1 - al) * acc.c[q];
       }
-      alpha = al + (1 - al) * alpha;
-      out.t = r.length - seg->t1;
+      acc.alpha = al + (1 - al) * acc.alpha;
+      acc.t = t1 - seg->t1;
     }
-    out.steps = it.Steps();
-    out.rgba[0] = c[0];
-    out.rgba[1] = c[1];
-    out.rgba[2] = c[2];
-    out.rgba[3] = alpha;
+    acc.steps += it.Steps();
     return;
   }
   const bool firstHit = s.mode == CompositingMode::FirstHit;
   const double threshold = s.firstHitOpacityThreshold;
   const float stopAt = float(1.0 - s.earlyTerminationOpacity);
-  CellIterator it(f.Tree, f.CellDims, r.o, r.d, 0.0, r.length);
-  float c[3] = { 0, 0, 0 }, trans = 1;
+  CellIterator it(f.Tree, f.CellDims, r.o, r.d, t0, t1);
   while (auto seg = it.Next())
   {
-    ++out.segments;
-    if (!CellMaterial(f, data, *seg, rgb, a, logT))
+    ++acc.segments;
+    if (!CellMaterial(f, data, r, seg->cell, rgb, a, logT))
     {
       continue;
     }
-    ++out.samples;
+    ++acc.samples;
     if (firstHit)
     {
       if (a >= threshold)
       {
-        c[0] = rgb[0];
-        c[1] = rgb[1];
-        c[2] = rgb[2];
-        trans = 0;
-        out.t = seg->t0;
+        acc.c[0] = rgb[0];
+        acc.c[1] = rgb[1];
+        acc.c[2] = rgb[2];
+        acc.trans = 0;
+        acc.t = seg->t0;
+        acc.done = true;
         break;
       }
       continue;
     }
     const float al = float(-std::expm1((seg->t1 - seg->t0) * logT));
-    const float w = trans * al;
+    const float w = acc.trans * al;
     for (int q = 0; q < 3; ++q)
     {
-      c[q] += w * rgb[q];
+      acc.c[q] += w * rgb[q];
     }
-    trans *= 1 - al;
-    if (out.t != out.t)
+    acc.trans *= 1 - al;
+    if (acc.t != acc.t)
     {
-      out.t = seg->t0;
+      acc.t = seg->t0;
     }
-    if (trans <= stopAt)
+    if (acc.trans <= stopAt)
     {
+      acc.done = true;
       break;
     }
   }
-  out.steps = it.Steps();
-  out.rgba[0] = c[0];
-  out.rgba[1] = c[1];
-  out.rgba[2] = c[2];
-  out.rgba[3] = 1 - trans;
+  acc.steps += it.Steps();
 }
 
 // Window depth of the world point at distance t from `from` along `dir`.
@@ -536,6 +724,96 @@ inline float WindowDepth(const Frame& f, const Vec3& from, const Vec3& dir, doub
     return 1.f;
   }
   return float(std::clamp(0.5 * ndc[2] + 0.5, 0.0, 1.0));
+}
+
+// The stretches of [0, len] that clip planes and cropping leave; returns how many (<= 7).
+int RayIntervals(const Frame& f, const GridRay& r, std::array<std::array<double, 2>, 8>& out)
+{
+  double a = 0, b = r.length;
+  for (const auto& p : f.GridPlanes)
+  {
+    const double s0 = p.normal[0] * r.o[0] + p.normal[1] * r.o[1] + p.normal[2] * r.o[2] + p.offset;
+    const double s1 = p.normal[0] * r.d[0] + p.normal[1] * r.d[1] + p.normal[2] * r.d[2];
+    if (s1 == 0)
+    {
+      if (s0 < 0)
+      {
+        return 0;
+      }
+      continue;
+    }
+    const double t = -s0 / s1;
+    if (s1 > 0)
+    {
+      a = std::max(a, t);
+    }
+    else
+    {
+      b = std::min(b, t);
+    }
+  }
+  if (!(b > a))
+  {
+    return 0;
+  }
+  if (!f.Settings.cropping.enabled)
+  {
+    out[0] = { a, b };
+    return 1;
+  }
+  // Break at every cropping plane the ray crosses, keep the pieces whose region is flagged.
+  double cuts[8];
+  int n = 0;
+  cuts[n++] = a;
+  for (int q = 0; q < 6; ++q)
+  {
+    const int axis = q / 2;
+    if (r.d[axis] != 0)
+    {
+      const double t = (f.GridCrop[q] - r.o[axis]) / r.d[axis];
+      if (t > a && t < b)
+      {
+        cuts[n++] = t;
+      }
+    }
+  }
+  cuts[n++] = b;
+  for (int q = 1; q < n; ++q) // insertion sort of at most 8 values
+  {
+    for (int j = q; j > 0 && cuts[j] < cuts[j - 1]; --j)
+    {
+      std::swap(cuts[j], cuts[j - 1]);
+    }
+  }
+  int count = 0;
+  for (int q = 0; q + 1 < n; ++q)
+  {
+    if (!(cuts[q + 1] > cuts[q]))
+    {
+      continue;
+    }
+    const double mid = 0.5 * (cuts[q] + cuts[q + 1]);
+    int region = 0, scale = 1;
+    for (int axis = 0; axis < 3; ++axis, scale *= 3)
+    {
+      const double x = r.o[axis] + mid * r.d[axis];
+      const int i = x < f.GridCrop[2 * axis] ? 0 : (x <= f.GridCrop[2 * axis + 1] ? 1 : 2);
+      region += i * scale;
+    }
+    if (!((f.Settings.cropping.flags >> region) & 1))
+    {
+      continue;
+    }
+    if (count > 0 && out[count - 1][1] == cuts[q])
+    {
+      out[count - 1][1] = cuts[q + 1];
+    }
+    else
+    {
+      out[count++] = { cuts[q], cuts[q + 1] };
+    }
+  }
+  return count;
 }
 
 template <typename T>
@@ -593,30 +871,40 @@ void CastPixel(const Frame& f, const T* data, int px, int py, float* rgba, float
   {
     r.o[a] = og[a] + t0 * dg[a];
     r.d[a] = dg[a];
+    r.toEye[a] = -dir[a];
   }
   r.tEntry = t0;
   r.length = t1 - t0;
 
-  RayOut out;
-  if (f.Vol->centering == Centering::Cell)
+  std::array<std::array<double, 2>, 8> spans;
+  const int n = RayIntervals(f, r, spans);
+  Accum acc;
+  const bool backToFront = f.Settings.mode == CompositingMode::BackToFront;
+  PointSampler<T> sampler(
+    *f.Vol, data, f.CellDims, f.Settings.interpolation == Interpolation::Nearest);
+  for (int q = 0; q < n && !acc.done; ++q)
   {
-    IntegrateCells(f, data, r, out);
-  }
-  else
-  {
-    IntegratePoint(f, data, r, out);
+    const auto& span = spans[backToFront ? n - 1 - q : q];
+    if (f.Vol->centering == Centering::Cell)
+    {
+      IntegrateCells(f, data, r, span[0], span[1], acc);
+    }
+    else
+    {
+      IntegratePoint(f, data, r, span[0], span[1], sampler, acc);
+    }
   }
   ++stats.raysCast;
-  stats.samples += out.samples;
-  stats.segments += out.segments;
-  stats.steps += out.steps;
-  for (int q = 0; q < 4; ++q)
+  stats.samples += acc.samples;
+  stats.segments += acc.segments;
+  stats.steps += acc.steps;
+  rgba[0] = acc.c[0];
+  rgba[1] = acc.c[1];
+  rgba[2] = acc.c[2];
+  rgba[3] = backToFront ? acc.alpha : 1 - acc.trans;
+  if (acc.t == acc.t && rgba[3] > 0)
   {
-    rgba[q] = out.rgba[q];
-  }
-  if (out.t == out.t && out.rgba[3] > 0)
-  {
-    *depth = WindowDepth(f, nearP, dir, r.tEntry + out.t);
+    *depth = WindowDepth(f, nearP, dir, r.tEntry + acc.t);
   }
 }
 
@@ -678,6 +966,29 @@ RenderSettings Sanitized(RenderSettings s, const Volume& vol)
     s.voxelUnitDistance = 1.0;
   }
   s.tileSize = std::clamp(s.tileSize, 1, 1024);
+  // Planes that are not finite would make every ray NaN: drop them.
+  std::vector<ClipPlane> planes;
+  for (const ClipPlane& p : s.clipPlanes)
+  {
+    if (std::isfinite(p.normal[0] + p.normal[1] + p.normal[2] + p.offset))
+    {
+      planes.push_back(p);
+    }
+  }
+  s.clipPlanes = planes;
+  for (int a = 0; a < 3; ++a)
+  {
+    double& lo = s.cropping.planes[2 * a];
+    double& hi = s.cropping.planes[2 * a + 1];
+    if (!std::isfinite(lo) || !std::isfinite(hi))
+    {
+      s.cropping.enabled = false;
+    }
+    if (lo > hi)
+    {
+      std::swap(lo, hi);
+    }
+  }
   return s;
 }
 
@@ -771,6 +1082,53 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
   {
     f.LogTransmit[a] = std::log1p(-a / 255.0) / f.Settings.voxelUnitDistance;
   }
+
+  // Clip and cropping planes move to grid coordinates: x = origin + spacing * u.
+  for (const ClipPlane& p : f.Settings.clipPlanes)
+  {
+    ClipPlane g;
+    g.offset = p.offset;
+    for (int a = 0; a < 3; ++a)
+    {
+      g.normal[a] = p.normal[a] * volume.spacing[a];
+      g.offset += p.normal[a] * volume.origin[a];
+    }
+    f.GridPlanes.push_back(g);
+  }
+  for (int q = 0; q < 6; ++q)
+  {
+    const int a = q / 2;
+    f.GridCrop[q] = (f.Settings.cropping.planes[q] - volume.origin[a]) * f.InvSpacing[a];
+  }
+
+  const Shading& sh = f.Settings.shading;
+  const GradientOpacity& go = f.Settings.gradientOpacity;
+  f.NeedGradient = sh.enabled || go.enabled;
+  for (const Light& l : sh.lights)
+  {
+    const double n = std::sqrt(l.direction[0] * l.direction[0] +
+      l.direction[1] * l.direction[1] + l.direction[2] * l.direction[2]);
+    if (n > 0 && std::isfinite(n))
+    {
+      Frame::PreparedLight pl{ { l.direction[0] / n, l.direction[1] / n, l.direction[2] / n },
+        { l.color[0] * l.intensity, l.color[1] * l.intensity, l.color[2] * l.intensity } };
+      f.Lights.push_back(pl);
+    }
+  }
+  if (go.enabled && !go.table.empty())
+  {
+    f.GradientTable = go.table;
+    if (f.GradientTable.size() == 1)
+    {
+      f.GradientTable.push_back(f.GradientTable[0]);
+    }
+    const double span = go.rangeMax - go.rangeMin;
+    f.GradientScale = span > 0 ? double(f.GradientTable.size() - 1) / span : 0.0;
+  }
+  const double minSpacing = std::min({ volume.spacing[0], volume.spacing[1], volume.spacing[2] });
+  const double valueSpan =
+    IsPackedRGBA(volume.type) || !tf ? 1.0 : std::max(tf->RangeMax() - tf->RangeMin(), 1e-300);
+  f.FlatGradient = 1e-12 * valueSpan / minSpacing;
 
   int x0, y0, x1, y1;
   ProjectedRect(f, x0, y0, x1, y1);

@@ -35,6 +35,7 @@
 #include "ovTransferFunction.h"
 #include "ovVolume.h"
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -53,6 +54,60 @@ enum class Interpolation : int
 {
   Linear,
   Nearest
+};
+
+/// Keeps the half-space normal . x + offset >= 0 (volume data coordinates). For a vtkPlane
+/// with origin o and normal n, which keeps n . (x - o) >= 0: normal = n, offset = -n . o.
+struct ClipPlane
+{
+  Vec3 normal{ 0, 0, 1 };
+  double offset = 0.0;
+};
+
+/// vtkVolumeMapper's 27-region cropping. planes = xmin, xmax, ymin, ymax, zmin, zmax (data
+/// coordinates); region (i, j, k), each 0 (below min), 1 (between) or 2 (above max), is kept if
+/// bit i + 3j + 9k of flags is set (VTK_CROP_SUBVOLUME = 0x2000 keeps the middle box).
+struct Cropping
+{
+  bool enabled = false;
+  std::array<double, 6> planes{ 0, 0, 0, 0, 0, 0 };
+  int flags = 0x2000;
+};
+
+/// A directional light; `direction` points from the scene towards the light (data coordinates).
+struct Light
+{
+  Vec3 direction{ 0, 0, 1 };
+  std::array<float, 3> color{ 1.f, 1.f, 1.f };
+  float intensity = 1.f;
+};
+
+/**
+ * Phong shading of samples with the normal -grad(s)/|grad(s)|, the gradient taken by central
+ * differences one voxel apart (one-sided at the box faces). Colour becomes
+ * c * (ambient + diffuse * sum(max(n.l, 0) * light)) + specular * sum(max(n.h, 0)^power * light),
+ * with the view direction from the sample towards the eye. Where the gradient vanishes (|grad|
+ * below 1e-12 of the value range per voxel) the sample is lit as if it faced each light.
+ * Packed RGBA voxels are shaded with the gradient of their alpha.
+ */
+struct Shading
+{
+  bool enabled = false;
+  float ambient = 0.1f;
+  float diffuse = 0.7f;
+  float specular = 0.2f;
+  float specularPower = 10.f;
+  std::vector<Light> lights;
+};
+
+/// Opacity scaled by a function of the gradient magnitude (scalar units per world unit), as
+/// vtkVolumeProperty's gradient opacity: a table over [rangeMin, rangeMax], clamped outside.
+struct GradientOpacity
+{
+  bool enabled = false;
+  double rangeMin = 0.0;
+  double rangeMax = 1.0;
+  std::vector<float> table{ 1.f, 1.f };
 };
 
 struct RenderSettings
@@ -76,6 +131,11 @@ struct RenderSettings
   /// Octree level whose cells bound the sampled stretches of point data (0 = single cells;
   /// samples in empty cells of a non-empty block cost time but add nothing); -1 = automatic.
   int leafLevel = -1;
+  /// Half-spaces the rendering is restricted to (all must hold).
+  std::vector<ClipPlane> clipPlanes;
+  Cropping cropping;
+  Shading shading;
+  GradientOpacity gradientOpacity;
 };
 
 struct Camera

@@ -1,0 +1,237 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Clip planes, cropping, shading and gradient opacity in ov::Render.
+#include "ovRenderer.h"
+
+#include "ovCamera.h"
+#include "ovOctree.h"
+#include "ovTestScenes.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace
+{
+
+using ovtest::OwnedVolume;
+
+ov::Camera TopDown(const ov::Volume& vol, int w, int h, double halfHeight)
+{
+  const auto lo = vol.BoundsMin(), hi = vol.BoundsMax();
+  const ov::Vec3 c{ 0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), hi[2] + 10 };
+  ov::Camera cam;
+  cam.viewProjection =
+    ov::Multiply(ov::Orthographic(halfHeight, double(w) / h, 1, 30 + hi[2] - lo[2]),
+      ov::LookAt(c, { c[0], c[1], lo[2] }, { 0, 1, 0 }));
+  cam.width = w;
+  cam.height = h;
+  return cam;
+}
+
+ov::Image Draw(const OwnedVolume& v, const ov::TransferFunction* tf, const ov::Camera& cam,
+  const ov::RenderSettings& rs)
+{
+  ov::Octree tree;
+  EXPECT_TRUE(tree.Build(v.view, tf));
+  ov::Image img;
+  EXPECT_EQ(ov::Render(v.view, tree, tf, cam, rs, img).error, "");
+  return img;
+}
+
+double MaxDifference(const ov::Image& a, const ov::Image& b)
+{
+  double m = 0;
+  for (std::size_t i = 0; i < a.rgba.size(); ++i)
+  {
+    m = std::max(m, double(std::fabs(a.rgba[i] - b.rgba[i])));
+  }
+  return m;
+}
+
+double MaxAlpha(const ov::Image& img)
+{
+  double m = 0;
+  for (std::size_t p = 3; p < img.rgba.size(); p += 4)
+  {
+    m = std::max(m, double(img.rgba[p]));
+  }
+  return m;
+}
+
+} // namespace
+
+// A plane keeping z <= 5 halves a constant slab spanning z in [0, 10].
+TEST(RendererOptions, ClipPlaneCutsTheSlab)
+{
+  const double a = 0.15;
+  const ov::TransferFunction tf =
+    ov::TransferFunction::FromNodes({ { 0, 1, 1, 1, a }, { 1, 1, 1, 1, a } }, 8);
+  for (auto centering : { ov::Centering::Cell, ov::Centering::Point })
+  {
+    const std::array<std::int64_t, 3> dims{ 4, 4, centering == ov::Centering::Cell ? 10 : 11 };
+    const OwnedVolume vol = ovtest::MakeVolume(dims, ov::VoxelType::Float32, centering,
+      [](std::int64_t, std::int64_t, std::int64_t) { return 0.5; });
+    ov::RenderSettings rs;
+    rs.earlyTerminationOpacity = 1;
+    rs.sampleDistance = 0.7;
+    rs.clipPlanes.push_back({ { 0, 0, -1 }, 5.0 });
+    const ov::Image img = Draw(vol, &tf, TopDown(vol.view, 8, 8, 1.5), rs);
+    EXPECT_NEAR(img.rgba[4 * (4 * 8 + 4) + 3], 1 - std::pow(1 - a, 5.0), 2e-6);
+    // A second plane that excludes everything.
+    rs.clipPlanes.push_back({ { 0, 0, 1 }, -6.0 });
+    EXPECT_EQ(MaxAlpha(Draw(vol, &tf, TopDown(vol.view, 8, 8, 1.5), rs)), 0.0);
+  }
+}
+
+// Cropping to the middle region equals zeroing the voxels outside it, and the inverse flags
+// equal zeroing the voxels inside; planes on cell boundaries make it exact for cell data.
+TEST(RendererOptions, CroppingRegionsEqualMaskedData)
+{
+  const std::array<std::int64_t, 3> d{ 16, 14, 12 };
+  const std::array<double, 3> spacing{ 0.5, 0.7, 1.1 };
+  const std::array<double, 3> origin{ 3, -2, 5 };
+  auto f = ovtest::Blobs(d, 5, 3.5, 4);
+  auto value = [&](std::int64_t i, std::int64_t j, std::int64_t k) { return std::round(200 * f(i, j, k)); };
+  const std::array<std::int64_t, 6> box{ 4, 11, 3, 9, 2, 8 }; // cells [4,11) x [3,9) x [2,8)
+  auto inside = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+    return i >= box[0] && i < box[1] && j >= box[2] && j < box[3] && k >= box[4] && k < box[5];
+  };
+  const ov::TransferFunction tf = ovtest::RampTF(0, 200, 0.15, 0.6);
+  const OwnedVolume vol = ovtest::MakeVolume(d, ov::VoxelType::UInt8, ov::Centering::Cell, value, spacing, origin);
+  const OwnedVolume in = ovtest::MakeVolume(d, ov::VoxelType::UInt8, ov::Centering::Cell,
+    [&](std::int64_t i, std::int64_t j, std::int64_t k) { return inside(i, j, k) ? value(i, j, k) : 0.0; },
+    spacing, origin);
+  const OwnedVolume out = ovtest::MakeVolume(d, ov::VoxelType::UInt8, ov::Centering::Cell,
+    [&](std::int64_t i, std::int64_t j, std::int64_t k) { return inside(i, j, k) ? 0.0 : value(i, j, k); },
+    spacing, origin);
+  ov::RenderSettings rs;
+  rs.cropping.enabled = true;
+  for (int q = 0; q < 6; ++q)
+  {
+    rs.cropping.planes[q] = origin[q / 2] + spacing[q / 2] * double(box[q]);
+  }
+  for (bool perspective : { true, false })
+  {
+    for (auto mode : { ov::CompositingMode::FrontToBack, ov::CompositingMode::BackToFront })
+    {
+      rs.mode = mode;
+      const ov::Camera cam = ovtest::OrbitCamera(vol.view, 40, 30, 48, 48, perspective);
+      ov::RenderSettings plain;
+      plain.mode = mode;
+      rs.cropping.flags = 0x2000;
+      const ov::Image cropped = Draw(vol, &tf, cam, rs);
+      const ov::Image masked = Draw(in, &tf, cam, plain);
+      ASSERT_GT(MaxAlpha(masked), 0.3);
+      EXPECT_LT(MaxDifference(cropped, masked), 1e-5);
+      rs.cropping.flags = 0x7ffffff & ~0x2000;
+      const ov::Image inverse = Draw(vol, &tf, cam, rs);
+      const ov::Image maskedOut = Draw(out, &tf, cam, plain);
+      ASSERT_GT(MaxAlpha(maskedOut), 0.3);
+      EXPECT_LT(MaxDifference(inverse, maskedOut), 1e-5);
+    }
+  }
+}
+
+TEST(RendererOptions, ShadingTerms)
+{
+  const std::array<std::int64_t, 3> d{ 24, 24, 24 };
+  const OwnedVolume vol = ovtest::MakeVolume(d, ov::VoxelType::Float32, ov::Centering::Point,
+    [](std::int64_t i, std::int64_t j, std::int64_t k) {
+      const double r = std::sqrt((i - 11.5) * (i - 11.5) + (j - 11.5) * (j - 11.5) + (k - 11.5) * (k - 11.5));
+      return std::exp(-r * r / 40.0);
+    });
+  const ov::TransferFunction tf = ovtest::RampTF(0, 1, 0.4, 0.9);
+  const ov::Camera cam = TopDown(vol.view, 32, 32, 13);
+  ov::RenderSettings rs;
+  const ov::Image plain = Draw(vol, &tf, cam, rs);
+  ASSERT_GT(MaxAlpha(plain), 0.5);
+  // Ambient 1 alone is the unshaded colour.
+  rs.shading.enabled = true;
+  rs.shading.ambient = 1;
+  rs.shading.diffuse = 0;
+  rs.shading.specular = 0;
+  rs.shading.lights.push_back({ { 1, 0, 0 }, { 1, 1, 1 }, 1 });
+  EXPECT_LT(MaxDifference(Draw(vol, &tf, cam, rs), plain), 2e-6);
+  // Diffuse light from +x: the +x half of the blob is brighter than the -x half.
+  rs.shading.ambient = 0.05f;
+  rs.shading.diffuse = 0.95f;
+  const ov::Image lit = Draw(vol, &tf, cam, rs);
+  double left = 0, right = 0;
+  for (int y = 0; y < 32; ++y)
+  {
+    for (int x = 0; x < 32; ++x)
+    {
+      const float* p = &lit.rgba[4 * std::size_t(y * 32 + x)];
+      (x < 16 ? left : right) += p[0] + p[1] + p[2];
+    }
+  }
+  EXPECT_GT(right, 3 * left);
+  // Specular highlights only add light.
+  rs.shading.specular = 0.5f;
+  const ov::Image shiny = Draw(vol, &tf, cam, rs);
+  for (std::size_t i = 0; i < shiny.rgba.size(); ++i)
+  {
+    EXPECT_GE(shiny.rgba[i] + 1e-6f, lit.rgba[i]);
+  }
+  EXPECT_GT(MaxDifference(shiny, lit), 0.01);
+}
+
+TEST(RendererOptions, GradientOpacity)
+{
+  const std::array<std::int64_t, 3> d{ 20, 20, 20 };
+  const OwnedVolume vol = ovtest::MakeVolume(d, ov::VoxelType::Float32, ov::Centering::Point, ovtest::SmoothField(d));
+  const ov::TransferFunction tf = ovtest::RampTF(0, 1, 0.2, 0.3);
+  const ov::Camera cam = ovtest::OrbitCamera(vol.view, 20, 20, 32, 32, true);
+  ov::RenderSettings rs;
+  const ov::Image plain = Draw(vol, &tf, cam, rs);
+  ASSERT_GT(MaxAlpha(plain), 0.3);
+  rs.gradientOpacity.enabled = true;
+  rs.gradientOpacity.table = { 1.f, 1.f };
+  EXPECT_LT(MaxDifference(Draw(vol, &tf, cam, rs), plain), 1e-5) << "a table of ones changes nothing";
+  rs.gradientOpacity.table = { 0.f, 0.f };
+  EXPECT_EQ(MaxAlpha(Draw(vol, &tf, cam, rs)), 0.0) << "a table of zeros hides everything";
+  // Opacity rising with the gradient magnitude: less opacity than plain, but not none.
+  rs.gradientOpacity.rangeMin = 0;
+  rs.gradientOpacity.rangeMax = 0.2;
+  rs.gradientOpacity.table = { 0.f, 1.f };
+  const ov::Image ramp = Draw(vol, &tf, cam, rs);
+  EXPECT_GT(MaxAlpha(ramp), 0.05);
+  for (std::size_t p = 3; p < ramp.rgba.size(); p += 4)
+  {
+    EXPECT_LE(ramp.rgba[p], plain.rgba[p] + 1e-6f);
+  }
+}
+
+// Every option together still gives bit-identical images with and without the octree.
+TEST(RendererOptions, OctreeOnAndOffIdenticalWithAllOptions)
+{
+  const std::array<std::int64_t, 3> d{ 21, 18, 15 };
+  for (auto centering : { ov::Centering::Point, ov::Centering::Cell })
+  {
+    const OwnedVolume vol = ovtest::MakeVolume(d, ov::VoxelType::Float32, centering, ovtest::Blobs(d, 4, 3.0, 8));
+    const ov::TransferFunction tf = ovtest::RampTF(0, 1, 0.3, 0.8);
+    ov::RenderSettings rs;
+    rs.shading.enabled = true;
+    rs.shading.lights.push_back({ { 0.3, 0.5, 1 }, { 1, 0.9, 0.8 }, 1 });
+    rs.gradientOpacity.enabled = true;
+    rs.gradientOpacity.rangeMax = 0.3;
+    rs.gradientOpacity.table = { 0.3f, 1.f };
+    rs.clipPlanes.push_back({ { 1, 0.2, 0 }, -4.0 });
+    rs.cropping.enabled = true;
+    rs.cropping.planes = { 5, 15, 4, 12, 3, 11 };
+    rs.cropping.flags = 0x2000 | 0x1 | 0x4000;
+    for (auto mode : { ov::CompositingMode::FrontToBack, ov::CompositingMode::BackToFront,
+           ov::CompositingMode::FirstHit })
+    {
+      rs.mode = mode;
+      const ov::Camera cam = ovtest::OrbitCamera(vol.view, 70, 35, 40, 40, true);
+      rs.useOctree = true;
+      const ov::Image on = Draw(vol, &tf, cam, rs);
+      rs.useOctree = false;
+      const ov::Image off = Draw(vol, &tf, cam, rs);
+      ASSERT_GT(MaxAlpha(off), 0.2);
+      EXPECT_EQ(on.rgba, off.rgba);
+      EXPECT_EQ(on.depth, off.depth);
+    }
+  }
+}
