@@ -132,6 +132,21 @@ else ()
       # (Debian's own plugins install none either).
       INSTALL_HEADERS      OFF
       PLUGINS              ${octreevolume_plugins})
+
+    # paraview_add_plugin() wraps the modules for the server manager only. Python wrapping makes
+    # `from octreevolume.OctreeVolumeRendering import vtkOctreeVolumeMapper` work in pvpython
+    # (and python3) with <build>/python, or <prefix>/<libdir>/paraview-5.11/plugins/
+    # OctreeVolume/python once installed, on PYTHONPATH.
+    if (PARAVIEW_USE_PYTHON)
+      vtk_module_wrap_python(
+        MODULES             OctreeVolume::Rendering
+        PYTHON_PACKAGE      "octreevolume"
+        MODULE_DESTINATION  "python"
+        LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+        INSTALL_HEADERS     OFF
+        BUILD_STATIC        OFF
+        TARGET              OctreeVolume::pythonmodules)
+    endif ()
   endfunction ()
   octreevolume_build_plugin()
 endif ()

@@ -6,7 +6,7 @@
 # once, before the plugin; this file only links it.
 
 set(classes
-  vtkOctreeVolumeInfo)
+  vtkOctreeVolumeMapper)
 
 vtk_module_add_module(OctreeVolume::Rendering
   CLASSES ${classes})

@@ -1,0 +1,838 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkOctreeVolumeMapper.h"
+
+#include "vtkCamera.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkCommand.h"
+#include "vtkDataArray.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationObjectBaseVectorKey.h"
+#include "vtkLight.h"
+#include "vtkLightCollection.h"
+#include "vtkMatrix3x3.h"
+#include "vtkMatrix4x4.h"
+#include "vtkObjectFactory.h"
+#include "vtkOpenGLQuadHelper.h"
+#include "vtkOpenGLRenderPass.h"
+#include "vtkOpenGLRenderUtilities.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkOpenGLShaderCache.h"
+#include "vtkOpenGLState.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPlane.h"
+#include "vtkPlaneCollection.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkShaderProgram.h"
+#include "vtkTextureObject.h"
+#include "vtkTimerLog.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+#include "vtk_glew.h"
+
+#include "ovOctree.h"
+#include "ovRenderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+vtkStandardNewMacro(vtkOctreeVolumeMapper);
+
+namespace
+{
+// Draws the premultiplied image; in first-hit mode also its depth.
+const char* QuadFragmentDecl = "uniform sampler2D colorTexture;\n"
+                               "uniform sampler2D depthTexture;\n"
+                               "uniform int writeDepth;\n";
+const char* QuadFragmentImpl = "  vec4 color = texture(colorTexture, texCoord);\n"
+                               "  if (color.a <= 0.0) { discard; }\n"
+                               "  gl_FragData[0] = color;\n"
+                               "  gl_FragDepth = writeDepth != 0 ? texture(depthTexture, texCoord).r"
+                               " : gl_FragCoord.z;\n";
+
+// What the input is, as far as the kernel is concerned.
+enum class InputKind
+{
+  Invalid,
+  Scalars,
+  PackedRGBA32,
+  PackedRGBA64,
+  RGBA8
+};
+
+bool IsIdentity(const vtkMatrix3x3* m)
+{
+  for (int i = 0; i < 3; ++i)
+  {
+    for (int j = 0; j < 3; ++j)
+    {
+      if (m->GetElement(i, j) != (i == j ? 1.0 : 0.0))
+      {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+class vtkOctreeVolumeMapper::vtkInternals
+{
+public:
+  // Kernel view of the input, and what it was built from.
+  ov::Volume Volume;
+  InputKind Kind = InputKind::Invalid;
+  std::vector<double> Converted; // scalars of types the kernel does not read directly
+  vtkDataArray* Scalars = nullptr;
+  vtkMTimeType ScalarsTime = 0;
+  vtkMTimeType InputTime = 0;
+  const void* ScalarsPointer = nullptr;
+  bool CellData = false;
+
+  ov::TransferFunction TF;
+  vtkMTimeType TFTime = 0;
+  double TFRange[2] = { 0, 0 };
+  int TFResolution = 0;
+
+  ov::Octree Octree;
+  bool OctreeValid = false;
+  vtkMTimeType OctreeTFTime = 0;
+
+  // The last cast image and what it depended on.
+  ov::Image Image;
+  std::vector<double> Signature;
+  std::vector<float> Depth;      // full-resolution opaque depth of the last cast
+  std::vector<float> DepthSmall; // at the cast resolution
+  std::vector<float> CastDepth;  // DepthSmall as it was for the cached image
+  bool ImageValid = false;
+
+  // Frame bookkeeping: several calls within one renderer frame (depth peeling passes).
+  vtkRenderer* ObservedRenderer = nullptr;
+  unsigned long ObserverTag = 0;
+  unsigned long Frame = 0;
+  unsigned long DrawnFrame = ~0ul;
+  bool WarnedAboutPeeling = false;
+  std::string LastError;
+
+  // OpenGL resources.
+  vtkOpenGLQuadHelper* Quad = nullptr;
+  vtkTextureObject* ColorTexture = nullptr;
+  vtkTextureObject* DepthTexture = nullptr;
+
+  ~vtkInternals() { this->StopObserving(); }
+
+  void StopObserving()
+  {
+    if (this->ObservedRenderer)
+    {
+      this->ObservedRenderer->RemoveObserver(this->ObserverTag);
+      this->ObservedRenderer = nullptr;
+    }
+  }
+
+  void Observe(vtkRenderer* ren)
+  {
+    if (ren == this->ObservedRenderer)
+    {
+      return;
+    }
+    this->StopObserving();
+    this->ObservedRenderer = ren;
+    this->ObserverTag = ren->AddObserver(vtkCommand::StartEvent, this, &vtkInternals::OnStart);
+  }
+
+  void OnStart(vtkObject*, unsigned long, void*) { ++this->Frame; }
+
+  void ReleaseGraphics(vtkWindow* w)
+  {
+    if (this->Quad)
+    {
+      this->Quad->ReleaseGraphicsResources(w);
+      delete this->Quad;
+      this->Quad = nullptr;
+    }
+    for (vtkTextureObject** t : { &this->ColorTexture, &this->DepthTexture })
+    {
+      if (*t)
+      {
+        (*t)->ReleaseGraphicsResources(w);
+        (*t)->Delete();
+        *t = nullptr;
+      }
+    }
+  }
+};
+
+//------------------------------------------------------------------------------
+vtkOctreeVolumeMapper::vtkOctreeVolumeMapper()
+  : Internals(new vtkInternals)
+{
+}
+
+//------------------------------------------------------------------------------
+vtkOctreeVolumeMapper::~vtkOctreeVolumeMapper()
+{
+  this->Internals->StopObserving();
+  // GL resources must have been released with the window (ReleaseGraphicsResources); if not,
+  // the context may be gone and only the memory is freed here.
+  if (this->Internals->Quad)
+  {
+    delete this->Internals->Quad;
+    this->Internals->Quad = nullptr;
+  }
+  for (vtkTextureObject* t : { this->Internals->ColorTexture, this->Internals->DepthTexture })
+  {
+    if (t)
+    {
+      t->Delete();
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
+{
+  this->Internals->ReleaseGraphics(window);
+  this->Internals->ImageValid = false;
+}
+
+namespace
+{
+
+bool IsIntegerType(int t)
+{
+  return t == VTK_INT || t == VTK_UNSIGNED_INT || t == VTK_LONG || t == VTK_UNSIGNED_LONG ||
+    t == VTK_LONG_LONG || t == VTK_UNSIGNED_LONG_LONG || t == VTK_ID_TYPE;
+}
+
+// What the array is to the kernel: scalars, or colours carried by the voxels.
+InputKind ClassifyArray(vtkDataArray* a, bool independent)
+{
+  if (!a)
+  {
+    return InputKind::Invalid;
+  }
+  const int nc = a->GetNumberOfComponents();
+  const int type = a->GetDataType();
+  if (nc == 4 && !independent && type == VTK_UNSIGNED_CHAR)
+  {
+    return InputKind::RGBA8;
+  }
+  if (nc != 1)
+  {
+    return InputKind::Invalid;
+  }
+  if (!independent && a->GetDataTypeSize() == 4 && IsIntegerType(type))
+  {
+    return InputKind::PackedRGBA32;
+  }
+  if (!independent && a->GetDataTypeSize() == 8 && IsIntegerType(type))
+  {
+    return InputKind::PackedRGBA64;
+  }
+  return InputKind::Scalars;
+}
+
+bool KernelScalarType(int vtkType, ov::VoxelType& t)
+{
+  switch (vtkType)
+  {
+    case VTK_UNSIGNED_CHAR:
+      t = ov::VoxelType::UInt8;
+      return true;
+    case VTK_CHAR:
+    case VTK_SIGNED_CHAR:
+      t = ov::VoxelType::Int8;
+      return true;
+    case VTK_UNSIGNED_SHORT:
+      t = ov::VoxelType::UInt16;
+      return true;
+    case VTK_SHORT:
+      t = ov::VoxelType::Int16;
+      return true;
+    case VTK_INT:
+      t = ov::VoxelType::Int32;
+      return true;
+    case VTK_FLOAT:
+      t = ov::VoxelType::Float32;
+      return true;
+    case VTK_DOUBLE:
+      t = ov::VoxelType::Float64;
+      return true;
+    default:
+      return false;
+  }
+}
+
+ov::Mat4 RowMajor(const vtkMatrix4x4* m)
+{
+  ov::Mat4 r;
+  for (int i = 0; i < 4; ++i)
+  {
+    for (int j = 0; j < 4; ++j)
+    {
+      r[4 * i + j] = m->GetElement(i, j);
+    }
+  }
+  return r;
+}
+
+} // namespace
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
+{
+  vtkInternals& in = *this->Internals;
+  this->LastRaysCast = 0;
+  this->LastSamples = 0;
+  this->LastFrameWasCached = false;
+  this->TimeToDraw = 0.0;
+  auto fail = [&](const std::string& message) {
+    // One message per distinct problem, not one per frame.
+    if (message != in.LastError)
+    {
+      vtkErrorMacro(<< message);
+      in.LastError = message;
+    }
+  };
+
+  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
+  vtkVolumeProperty* prop = vol ? vol->GetProperty() : nullptr;
+  vtkOpenGLRenderWindow* win =
+    ren ? vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow()) : nullptr;
+  if (!input || !prop || !win)
+  {
+    fail(!input ? "input is not vtkImageData" : (!prop ? "volume has no property"
+                                                       : "needs an OpenGL render window"));
+    return;
+  }
+  int dims[3];
+  input->GetDimensions(dims);
+  if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1 || input->GetNumberOfPoints() < 1)
+  {
+    return; // an empty input renders nothing, silently (ranks without data)
+  }
+
+  // ---- Scalars and the kernel's view of them.
+  int cellFlag = 0;
+  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(input, this->ScalarMode,
+    this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+  const bool independent = prop->GetIndependentComponents() != 0;
+  const InputKind kind = ClassifyArray(scalars, independent);
+  if (kind == InputKind::Invalid)
+  {
+    fail(!scalars ? "no scalars to render"
+                  : "scalars with " + std::to_string(scalars->GetNumberOfComponents()) +
+          " components of type " + scalars->GetDataTypeAsString() +
+          " are not supported (use 1 component, or 4 unsigned char with IndependentComponents "
+          "off)");
+    return;
+  }
+  const bool packed = kind != InputKind::Scalars;
+  const vtkMTimeType scalarsTime = scalars->GetMTime();
+  const bool dataChanged = scalars != in.Scalars || scalarsTime != in.ScalarsTime ||
+    input->GetMTime() != in.InputTime || kind != in.Kind || (cellFlag != 0) != in.CellData ||
+    scalars->GetVoidPointer(0) != in.ScalarsPointer;
+  if (dataChanged)
+  {
+    ov::Volume v;
+    double spacing[3], origin[3];
+    int extent[6];
+    input->GetSpacing(spacing);
+    input->GetOrigin(origin);
+    input->GetExtent(extent);
+    for (int a = 0; a < 3; ++a)
+    {
+      v.dims[a] = cellFlag ? std::max(dims[a] - 1, 1) : dims[a];
+      v.spacing[a] = spacing[a];
+      // Index (0,0,0) of the kernel is the first point of the extent. (The direction matrix
+      // rotates about the image origin; it is applied in data -> world below.)
+      v.origin[a] = origin[a] + spacing[a] * extent[2 * a];
+    }
+    v.centering = cellFlag ? ov::Centering::Cell : ov::Centering::Point;
+    if (packed && !cellFlag)
+    {
+      // Colours per point: voxels centred on the points.
+      v.centering = ov::Centering::Cell;
+      for (int a = 0; a < 3; ++a)
+      {
+        v.origin[a] -= 0.5 * spacing[a];
+      }
+    }
+    if (v.NumberOfValues() != scalars->GetNumberOfTuples())
+    {
+      fail("scalars do not match the image dimensions");
+      return;
+    }
+    in.Converted.clear();
+    if (kind == InputKind::RGBA8 || kind == InputKind::PackedRGBA32)
+    {
+      v.type = ov::VoxelType::RGBA32;
+      v.data = scalars->GetVoidPointer(0);
+    }
+    else if (kind == InputKind::PackedRGBA64)
+    {
+      v.type = ov::VoxelType::RGBA64;
+      v.data = scalars->GetVoidPointer(0);
+    }
+    else if (KernelScalarType(scalars->GetDataType(), v.type))
+    {
+      v.data = scalars->GetVoidPointer(0);
+    }
+    else
+    {
+      // unsigned int, 64-bit integers, ...: a double copy, refreshed only when the data changes.
+      const vtkIdType n = scalars->GetNumberOfTuples();
+      in.Converted.resize(std::size_t(n));
+      for (vtkIdType i = 0; i < n; ++i)
+      {
+        in.Converted[std::size_t(i)] = scalars->GetComponent(i, 0);
+      }
+      v.type = ov::VoxelType::Float64;
+      v.data = in.Converted.data();
+    }
+    const std::string err = v.Validate();
+    if (!err.empty())
+    {
+      fail("invalid image: " + err);
+      return;
+    }
+    in.Volume = v;
+    in.Kind = kind;
+    in.Scalars = scalars;
+    in.ScalarsTime = scalarsTime;
+    in.InputTime = input->GetMTime();
+    in.ScalarsPointer = scalars->GetVoidPointer(0);
+    in.CellData = cellFlag != 0;
+    in.OctreeValid = false;
+    in.ImageValid = false;
+  }
+
+  // ---- Transfer function tables (scalars only), sampled over the data range.
+  vtkMTimeType tfTime = prop->GetMTime();
+  if (!packed)
+  {
+    vtkPiecewiseFunction* opacity = prop->GetScalarOpacity(0);
+    tfTime = std::max(tfTime, opacity->GetMTime());
+    if (prop->GetColorChannels(0) == 1)
+    {
+      tfTime = std::max(tfTime, prop->GetGrayTransferFunction(0)->GetMTime());
+    }
+    else
+    {
+      tfTime = std::max(tfTime, prop->GetRGBTransferFunction(0)->GetMTime());
+    }
+    double range[2];
+    scalars->GetRange(range, 0);
+    if (!std::isfinite(range[0]) || !std::isfinite(range[1]))
+    {
+      range[0] = range[1] = 0;
+    }
+    if (!(range[1] > range[0]))
+    {
+      range[1] = range[0] + 1;
+    }
+    if (tfTime != in.TFTime || range[0] != in.TFRange[0] || range[1] != in.TFRange[1] ||
+      this->TransferFunctionResolution != in.TFResolution || dataChanged)
+    {
+      const int n = this->TransferFunctionResolution;
+      std::vector<float> rgb(3 * std::size_t(n));
+      std::vector<float> op(static_cast<std::size_t>(n));
+      if (prop->GetColorChannels(0) == 1)
+      {
+        std::vector<float> gray(static_cast<std::size_t>(n));
+        prop->GetGrayTransferFunction(0)->GetTable(range[0], range[1], n, gray.data());
+        for (int i = 0; i < n; ++i)
+        {
+          rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = gray[i];
+        }
+      }
+      else
+      {
+        prop->GetRGBTransferFunction(0)->GetTable(range[0], range[1], n, rgb.data());
+      }
+      opacity->GetTable(range[0], range[1], n, op.data());
+      const double unit = prop->GetScalarOpacityUnitDistance(0);
+      in.TF.SetTables(range[0], range[1], std::move(rgb), std::move(op), unit > 0 ? unit : 1.0);
+      in.TFTime = tfTime;
+      in.TFRange[0] = range[0];
+      in.TFRange[1] = range[1];
+      in.TFResolution = n;
+      in.ImageValid = false;
+    }
+  }
+
+  // ---- Octree: built when the data changes, re-derived when only the classification does.
+  const ov::TransferFunction* tf = packed ? nullptr : &in.TF;
+  if (!in.OctreeValid)
+  {
+    this->UpdateProgress(0.0);
+    if (!in.Octree.Build(in.Volume, tf, this->NumberOfThreads))
+    {
+      fail("octree build failed");
+      return;
+    }
+    ++this->NumberOfOctreeBuilds;
+    in.OctreeValid = true;
+    in.OctreeTFTime = in.TFTime;
+    this->UpdateProgress(1.0);
+  }
+  else if (!packed && in.OctreeTFTime != in.TFTime)
+  {
+    in.Octree.Reclassify(in.Volume, in.TF, this->NumberOfThreads);
+    ++this->NumberOfOctreeReclassifications;
+    in.OctreeTFTime = in.TFTime;
+  }
+
+  // ---- Camera: world -> clip for this renderer's (tiled) viewport, and data -> world.
+  int width, height, x0, y0;
+  ren->GetTiledSizeAndOrigin(&width, &height, &x0, &y0);
+  if (width < 1 || height < 1)
+  {
+    return;
+  }
+  vtkCamera* cam = ren->GetActiveCamera();
+  vtkNew<vtkMatrix4x4> viewProj;
+  vtkMatrix4x4::Multiply4x4(cam->GetProjectionTransformMatrix(ren->GetTiledAspectRatio(), -1, 1),
+    cam->GetViewTransformMatrix(), viewProj);
+  vtkNew<vtkMatrix4x4> dataToWorld;
+  vol->GetModelToWorldMatrix(dataToWorld);
+  vtkMatrix3x3* direction = input->GetDirectionMatrix();
+  if (!IsIdentity(direction))
+  {
+    // Index space is rotated about the origin: fold that into data -> world.
+    double origin[3];
+    input->GetOrigin(origin);
+    vtkNew<vtkMatrix4x4> d;
+    for (int i = 0; i < 3; ++i)
+    {
+      double t = origin[i];
+      for (int j = 0; j < 3; ++j)
+      {
+        d->SetElement(i, j, direction->GetElement(i, j));
+        t -= direction->GetElement(i, j) * origin[j];
+      }
+      d->SetElement(i, 3, t);
+    }
+    vtkMatrix4x4::Multiply4x4(dataToWorld, d, dataToWorld);
+  }
+  vtkNew<vtkMatrix4x4> dataToClip;
+  vtkMatrix4x4::Multiply4x4(viewProj, dataToWorld, dataToClip);
+
+  // ---- Settings for the kernel.
+  ov::RenderSettings rs;
+  const double minSpacing = std::min(
+    { in.Volume.spacing[0], in.Volume.spacing[1], in.Volume.spacing[2] });
+  rs.sampleDistance = this->SampleDistance * minSpacing;
+  rs.mode = static_cast<ov::CompositingMode>(this->CompositingMode);
+  rs.earlyTerminationOpacity = this->EarlyTerminationOpacity;
+  rs.firstHitOpacityThreshold = this->FirstHitOpacityThreshold;
+  rs.numberOfThreads = this->NumberOfThreads;
+  rs.useOctree = this->UseOctree;
+  rs.interpolation = prop->GetInterpolationType() == VTK_NEAREST_INTERPOLATION
+    ? ov::Interpolation::Nearest
+    : ov::Interpolation::Linear;
+  {
+    const double unit = prop->GetScalarOpacityUnitDistance(0);
+    rs.voxelUnitDistance = unit > 0 ? unit : 1.0;
+  }
+  if (this->Cropping)
+  {
+    rs.cropping.enabled = true;
+    for (int q = 0; q < 6; ++q)
+    {
+      rs.cropping.planes[q] = this->CroppingRegionPlanes[q];
+    }
+    rs.cropping.flags = this->CroppingRegionFlags;
+  }
+  if (this->ClippingPlanes)
+  {
+    // World plane n . (x - o) >= 0 with x = A y + b becomes (A^T n) . y + n . (b - o) >= 0.
+    this->ClippingPlanes->InitTraversal();
+    while (vtkPlane* plane = this->ClippingPlanes->GetNextItem())
+    {
+      double n[3], o[3];
+      plane->GetNormal(n);
+      plane->GetOrigin(o);
+      ov::ClipPlane p;
+      p.offset = 0;
+      for (int j = 0; j < 3; ++j)
+      {
+        p.normal[j] = 0;
+        for (int i = 0; i < 3; ++i)
+        {
+          p.normal[j] += dataToWorld->GetElement(i, j) * n[i];
+        }
+        p.offset += n[j] * (dataToWorld->GetElement(j, 3) - o[j]);
+      }
+      rs.clipPlanes.push_back(p);
+    }
+  }
+  double lightSignature = 0;
+  if (prop->GetShade(0))
+  {
+    rs.shading.enabled = true;
+    rs.shading.ambient = float(prop->GetAmbient(0));
+    rs.shading.diffuse = float(prop->GetDiffuse(0));
+    rs.shading.specular = float(prop->GetSpecular(0));
+    rs.shading.specularPower = float(prop->GetSpecularPower(0));
+    // Directions towards the lights, taken back from world to data coordinates (the inverse of
+    // the linear part; exact for rotations and uniform scales).
+    vtkNew<vtkMatrix4x4> worldToData;
+    vtkMatrix4x4::Invert(dataToWorld, worldToData);
+    vtkLightCollection* lights = ren->GetLights();
+    lights->InitTraversal();
+    while (vtkLight* light = lights->GetNextItem())
+    {
+      if (!light->GetSwitch() || light->GetIntensity() <= 0)
+      {
+        continue;
+      }
+      double p[3], f[3];
+      light->GetTransformedPosition(p);
+      light->GetTransformedFocalPoint(f);
+      const double w[3] = { p[0] - f[0], p[1] - f[1], p[2] - f[2] };
+      ov::Light l;
+      for (int i = 0; i < 3; ++i)
+      {
+        l.direction[i] = worldToData->GetElement(i, 0) * w[0] +
+          worldToData->GetElement(i, 1) * w[1] + worldToData->GetElement(i, 2) * w[2];
+      }
+      double c[3];
+      light->GetDiffuseColor(c);
+      l.color = { float(c[0]), float(c[1]), float(c[2]) };
+      l.intensity = float(light->GetIntensity());
+      rs.shading.lights.push_back(l);
+      lightSignature += w[0] * 1.1 + w[1] * 2.3 + w[2] * 3.7 + c[0] + 5 * c[1] + 7 * c[2] +
+        11 * l.intensity;
+    }
+  }
+  if (!packed && prop->HasGradientOpacity(0) && !prop->GetDisableGradientOpacity(0))
+  {
+    vtkPiecewiseFunction* go = prop->GetGradientOpacity(0);
+    double range[2];
+    go->GetRange(range);
+    rs.gradientOpacity.enabled = true;
+    rs.gradientOpacity.rangeMin = range[0];
+    rs.gradientOpacity.rangeMax = range[1] > range[0] ? range[1] : range[0] + 1;
+    rs.gradientOpacity.table.resize(256);
+    go->GetTable(rs.gradientOpacity.rangeMin, rs.gradientOpacity.rangeMax, 256,
+      rs.gradientOpacity.table.data());
+    tfTime = std::max(tfTime, go->GetMTime());
+  }
+
+  // ---- Image size: coarser while the user interacts.
+  const bool interactive = this->AutoAdjustImageSampleDistance && vol->GetAllocatedRenderTime() < 1.0;
+  const double isd = interactive ? this->InteractiveImageSampleDistance : this->ImageSampleDistance;
+  const int castW = std::max(1, int(std::lround(width / isd)));
+  const int castH = std::max(1, int(std::lround(height / isd)));
+
+  // ---- Opaque geometry drawn so far: its depth stops the rays.
+  vtkOpenGLState* state = win->GetState();
+  in.Depth.resize(std::size_t(width) * std::size_t(height));
+  {
+    // GetZbufferData reads the window's render framebuffer (resolving multisampling) and leaves
+    // the scissor test off; keep the caller's scissor state.
+    vtkOpenGLState::ScopedglEnableDisable scissor(state, GL_SCISSOR_TEST);
+    if (!win->GetZbufferData(x0, y0, x0 + width - 1, y0 + height - 1, in.Depth.data()))
+    {
+      std::fill(in.Depth.begin(), in.Depth.end(), 1.f);
+    }
+  }
+  in.DepthSmall.resize(std::size_t(castW) * std::size_t(castH));
+  for (int y = 0; y < castH; ++y)
+  {
+    const int sy = std::min(height - 1, int((y + 0.5) * height / castH));
+    for (int x = 0; x < castW; ++x)
+    {
+      const int sx = std::min(width - 1, int((x + 0.5) * width / castW));
+      in.DepthSmall[std::size_t(y) * castW + x] = in.Depth[std::size_t(sy) * width + sx];
+    }
+  }
+
+  // ---- Depth peeling calls the volume pass several times per frame; cast and draw once.
+  in.Observe(ren);
+  vtkInformation* keys = vol->GetPropertyKeys();
+  bool peeling = false;
+  if (keys && keys->Has(vtkOpenGLRenderPass::RenderPasses()))
+  {
+    const int n = keys->Length(vtkOpenGLRenderPass::RenderPasses());
+    for (int i = 0; i < n; ++i)
+    {
+      vtkObjectBase* pass = keys->Get(vtkOpenGLRenderPass::RenderPasses(), i);
+      peeling = peeling || (pass && pass->IsA("vtkDualDepthPeelingPass"));
+    }
+  }
+  if (peeling)
+  {
+    if (!in.WarnedAboutPeeling)
+    {
+      vtkWarningMacro("vtkOctreeVolumeMapper draws one image per frame and cannot take part in "
+                      "depth peeling of volumes; turning UseDepthPeelingForVolumes off on the "
+                      "renderer (the volume then composites after the translucent geometry).");
+      in.WarnedAboutPeeling = true;
+    }
+    ren->SetUseDepthPeelingForVolumes(false);
+    if (in.DrawnFrame == in.Frame)
+    {
+      return;
+    }
+  }
+
+  // ---- Cast, unless nothing the image depends on has changed.
+  std::vector<double> signature;
+  signature.reserve(64);
+  for (int i = 0; i < 4; ++i)
+  {
+    for (int j = 0; j < 4; ++j)
+    {
+      signature.push_back(dataToClip->GetElement(i, j));
+    }
+  }
+  for (double v : { double(castW), double(castH), double(width), double(height), double(x0),
+         double(y0), double(in.ScalarsTime), double(in.InputTime), double(tfTime),
+         double(this->GetMTime()), double(vol->GetMTime()), lightSignature })
+  {
+    signature.push_back(v);
+  }
+  // Other geometry may have moved without any of these changing: compare its depth too.
+  const bool cached = in.ImageValid && signature == in.Signature && in.Image.width == castW &&
+    in.Image.height == castH && in.DepthSmall == in.CastDepth;
+  if (!cached)
+  {
+    ov::Camera camera;
+    camera.viewProjection = RowMajor(dataToClip);
+    camera.width = castW;
+    camera.height = castH;
+    camera.depthLimit = in.DepthSmall.data();
+    vtkNew<vtkTimerLog> timer;
+    timer->StartTimer();
+    const ov::FrameStats stats = ov::Render(in.Volume, in.Octree, tf, camera, rs, in.Image);
+    timer->StopTimer();
+    if (!stats.error.empty())
+    {
+      fail("cannot render: " + stats.error);
+      in.ImageValid = false;
+      return;
+    }
+    in.LastError.clear();
+    this->LastRaysCast = vtkIdType(stats.raysCast);
+    this->LastSamples = vtkIdType(stats.samples);
+    this->LastCastTime = timer->GetElapsedTime();
+    in.Signature = signature;
+    in.CastDepth = in.DepthSmall;
+    in.ImageValid = true;
+  }
+  this->LastFrameWasCached = cached;
+  this->LastImageSize[0] = castW;
+  this->LastImageSize[1] = castH;
+
+  // ---- Draw the image over the viewport as one quad.
+  vtkNew<vtkTimerLog> drawTimer;
+  drawTimer->StartTimer();
+  if (!in.Quad)
+  {
+    std::string fs = vtkOpenGLRenderUtilities::GetFullScreenQuadFragmentShaderTemplate();
+    vtkShaderProgram::Substitute(fs, "//VTK::FSQ::Decl", QuadFragmentDecl);
+    vtkShaderProgram::Substitute(fs, "//VTK::FSQ::Impl", QuadFragmentImpl);
+    in.Quad = new vtkOpenGLQuadHelper(
+      win, vtkOpenGLRenderUtilities::GetFullScreenQuadVertexShader().c_str(), fs.c_str(), "");
+    if (!in.Quad->Program)
+    {
+      fail("could not compile the image shader");
+      delete in.Quad;
+      in.Quad = nullptr;
+      return;
+    }
+  }
+  else
+  {
+    win->GetShaderCache()->ReadyShaderProgram(in.Quad->Program);
+  }
+  if (!in.ColorTexture)
+  {
+    in.ColorTexture = vtkTextureObject::New();
+    in.DepthTexture = vtkTextureObject::New();
+  }
+  in.ColorTexture->SetContext(win);
+  in.DepthTexture->SetContext(win);
+  if (!cached || int(in.ColorTexture->GetWidth()) != castW ||
+    int(in.ColorTexture->GetHeight()) != castH)
+  {
+    in.ColorTexture->Create2DFromRaw(unsigned(castW), unsigned(castH), 4, VTK_FLOAT,
+      static_cast<void*>(in.Image.rgba.data()));
+    in.DepthTexture->Create2DFromRaw(unsigned(castW), unsigned(castH), 1, VTK_FLOAT,
+      static_cast<void*>(in.Image.depth.data()));
+  }
+  const bool magnify = castW != width || castH != height;
+  in.ColorTexture->SetMinificationFilter(magnify ? vtkTextureObject::Linear : vtkTextureObject::Nearest);
+  in.ColorTexture->SetMagnificationFilter(magnify ? vtkTextureObject::Linear : vtkTextureObject::Nearest);
+  in.DepthTexture->SetMinificationFilter(vtkTextureObject::Nearest);
+  in.DepthTexture->SetMagnificationFilter(vtkTextureObject::Nearest);
+  in.ColorTexture->Activate();
+  in.DepthTexture->Activate();
+  vtkShaderProgram* program = in.Quad->Program;
+  program->SetUniformi("colorTexture", in.ColorTexture->GetTextureUnit());
+  program->SetUniformi("depthTexture", in.DepthTexture->GetTextureUnit());
+  const bool firstHit = this->CompositingMode == FirstHit;
+  program->SetUniformi("writeDepth", firstHit ? 1 : 0);
+  {
+    vtkOpenGLState::ScopedglViewport viewport(state);
+    vtkOpenGLState::ScopedglEnableDisable blend(state, GL_BLEND);
+    vtkOpenGLState::ScopedglEnableDisable depthTest(state, GL_DEPTH_TEST);
+    vtkOpenGLState::ScopedglBlendFuncSeparate blendFunc(state);
+    vtkOpenGLState::ScopedglDepthMask depthMask(state);
+    vtkOpenGLState::ScopedglDepthFunc depthFunc(state);
+    state->vtkglViewport(x0, y0, width, height);
+    state->vtkglEnable(GL_BLEND);
+    state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    if (firstHit)
+    {
+      // Opaque voxels with their true depth: tested and written like any surface.
+      state->vtkglEnable(GL_DEPTH_TEST);
+      state->vtkglDepthFunc(GL_LEQUAL);
+      state->vtkglDepthMask(GL_TRUE);
+    }
+    else
+    {
+      // The rays already stopped at opaque geometry; translucent results write no depth.
+      state->vtkglDisable(GL_DEPTH_TEST);
+      state->vtkglDepthMask(GL_FALSE);
+    }
+    in.Quad->Render();
+  }
+  in.ColorTexture->Deactivate();
+  in.DepthTexture->Deactivate();
+  drawTimer->StopTimer();
+  in.DrawnFrame = in.Frame;
+  this->TimeToDraw = (cached ? 0.0 : this->LastCastTime) + drawTimer->GetElapsedTime();
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "SampleDistance: " << this->SampleDistance << "\n";
+  os << indent << "CompositingMode: "
+     << (this->CompositingMode == FrontToBack
+            ? "FrontToBack"
+            : (this->CompositingMode == BackToFront ? "BackToFront" : "FirstHit"))
+     << "\n";
+  os << indent << "EarlyTerminationOpacity: " << this->EarlyTerminationOpacity << "\n";
+  os << indent << "FirstHitOpacityThreshold: " << this->FirstHitOpacityThreshold << "\n";
+  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
+  os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
+  os << indent << "InteractiveImageSampleDistance: " << this->InteractiveImageSampleDistance
+     << "\n";
+  os << indent << "AutoAdjustImageSampleDistance: " << this->AutoAdjustImageSampleDistance << "\n";
+  os << indent << "UseOctree: " << this->UseOctree << "\n";
+  os << indent << "TransferFunctionResolution: " << this->TransferFunctionResolution << "\n";
+  os << indent << "NumberOfOctreeBuilds: " << this->NumberOfOctreeBuilds << "\n";
+  os << indent << "NumberOfOctreeReclassifications: " << this->NumberOfOctreeReclassifications
+     << "\n";
+}

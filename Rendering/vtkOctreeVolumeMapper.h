@@ -1,0 +1,217 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class   vtkOctreeVolumeMapper
+ * @brief   CPU ray-cast volume mapper that leaps over empty space with a dense octree.
+ *
+ * vtkOctreeVolumeMapper renders vtkImageData with the OctreeVolume kernel (Rendering/Core):
+ * one ray per pixel, cast on the CPU by OpenMP threads, composited front to back, back to front
+ * or to the first hit, and drawn into the render window as one textured quad.
+ *
+ * Input (scalars chosen with SetScalarMode / SelectScalarArray, point or cell data):
+ * - one component of any numeric type, mapped by the volume property's colour and scalar
+ *   opacity functions (ScalarOpacityUnitDistance, gradient opacity and shading apply);
+ * - four unsigned char components with IndependentComponents off: RGBA taken as is;
+ * - one 32-bit integer component with IndependentComponents off: packed RGBA, red in the least
+ *   significant byte (VTK's RGBA byte order); 0 (alpha 0) is empty;
+ * - one 64-bit integer component with IndependentComponents off: packed RGBA in the low half,
+ *   the high half left to the application.
+ * Cell data renders as constant voxels, integrated exactly. Point data is interpolated as the
+ * property's InterpolationType says (linear: trilinear, nearest). Colours given per point
+ * (RGBA point data) render as voxels centred on the points.
+ *
+ * The opaque geometry already drawn stops the rays (its depth buffer is read back). In FirstHit
+ * mode the quad writes the per-pixel depth of the first hit (gl_FragDepth), so later geometry and
+ * depth compositing see the voxels where they are; the translucent modes write no depth.
+ *
+ * Work is skipped where a frame does not need it: only pixels inside the projected box are cast;
+ * the octree is rebuilt only when the data changes and re-derived (not rebuilt) when only the
+ * transfer function changes; when camera, data, property, lights, viewport and the depth buffer
+ * are all unchanged, the last image is drawn again without casting a ray.
+ *
+ * Cropping and clipping planes of vtkVolumeMapper are honoured, in the volume's data coordinates
+ * and world coordinates respectively. The vtkVolume's matrix and the image's direction matrix
+ * may be any affine transforms; shading assumes they preserve angles (rigid plus uniform scale).
+ */
+
+#ifndef vtkOctreeVolumeMapper_h
+#define vtkOctreeVolumeMapper_h
+
+#include "OctreeVolumeRenderingModule.h" // for export macro
+#include "vtkVolumeMapper.h"
+
+#include <memory> // for std::unique_ptr
+
+class vtkImageData;
+class vtkRenderer;
+class vtkVolume;
+class vtkWindow;
+
+class OCTREEVOLUMERENDERING_EXPORT vtkOctreeVolumeMapper : public vtkVolumeMapper
+{
+public:
+  static vtkOctreeVolumeMapper* New();
+  vtkTypeMacro(vtkOctreeVolumeMapper, vtkVolumeMapper);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  enum CompositingModes
+  {
+    FrontToBack = 0,
+    BackToFront = 1,
+    FirstHit = 2
+  };
+
+  ///@{
+  /**
+   * Distance between samples of point data along a ray, in units of the smallest voxel spacing.
+   * Range [0.01, 100], default 1. Cell data is integrated exactly and ignores it.
+   */
+  vtkSetClampMacro(SampleDistance, double, 0.01, 100.0);
+  vtkGetMacro(SampleDistance, double);
+  ///@}
+
+  ///@{
+  /**
+   * How samples combine: FrontToBack (default; stops at EarlyTerminationOpacity), BackToFront
+   * (from the far intersection towards the eye, no early termination) or FirstHit (the colour of
+   * the first voxel or sample whose opacity reaches FirstHitOpacityThreshold, drawn opaque with
+   * its true depth).
+   */
+  vtkSetClampMacro(CompositingMode, int, FrontToBack, FirstHit);
+  vtkGetMacro(CompositingMode, int);
+  void SetCompositingModeToFrontToBack() { this->SetCompositingMode(FrontToBack); }
+  void SetCompositingModeToBackToFront() { this->SetCompositingMode(BackToFront); }
+  void SetCompositingModeToFirstHit() { this->SetCompositingMode(FirstHit); }
+  ///@}
+
+  ///@{
+  /**
+   * Front-to-back rays stop once their opacity reaches this. Range [0.01, 1], default 0.99
+   * (1 disables early termination).
+   */
+  vtkSetClampMacro(EarlyTerminationOpacity, double, 0.01, 1.0);
+  vtkGetMacro(EarlyTerminationOpacity, double);
+  ///@}
+
+  ///@{
+  /**
+   * FirstHit mode: the first voxel or sample whose opacity (before correction for the path
+   * length) is at least this, and above 0, is the hit. Range [0, 1], default 0 (the first
+   * non-transparent one).
+   */
+  vtkSetClampMacro(FirstHitOpacityThreshold, double, 0.0, 1.0);
+  vtkGetMacro(FirstHitOpacityThreshold, double);
+  ///@}
+
+  ///@{
+  /**
+   * Threads casting rays. Range [0, 1024], default 0 (all that OpenMP offers). The image is
+   * the same for any count.
+   */
+  vtkSetClampMacro(NumberOfThreads, int, 0, 1024);
+  vtkGetMacro(NumberOfThreads, int);
+  ///@}
+
+  ///@{
+  /**
+   * Pixels per ray along each axis for still frames: 1 casts one ray per pixel, 2 one per 2x2
+   * pixels (the image is magnified with linear filtering). Range [1, 16], default 1.
+   */
+  vtkSetClampMacro(ImageSampleDistance, double, 1.0, 16.0);
+  vtkGetMacro(ImageSampleDistance, double);
+  ///@}
+
+  ///@{
+  /**
+   * Pixels per ray along each axis while the user interacts (the render window asks for a
+   * desired update rate above its still rate, or the volume's allocated render time is short).
+   * Range [1, 16], default 2.
+   */
+  vtkSetClampMacro(InteractiveImageSampleDistance, double, 1.0, 16.0);
+  vtkGetMacro(InteractiveImageSampleDistance, double);
+  ///@}
+
+  ///@{
+  /**
+   * Use InteractiveImageSampleDistance for interactive frames. Default on.
+   */
+  vtkSetMacro(AutoAdjustImageSampleDistance, bool);
+  vtkGetMacro(AutoAdjustImageSampleDistance, bool);
+  vtkBooleanMacro(AutoAdjustImageSampleDistance, bool);
+  ///@}
+
+  ///@{
+  /**
+   * Leap over empty space with the octree. Default on; off walks every cell and exists to show
+   * that skipping changes nothing (the images are bit-identical).
+   */
+  vtkSetMacro(UseOctree, bool);
+  vtkGetMacro(UseOctree, bool);
+  vtkBooleanMacro(UseOctree, bool);
+  ///@}
+
+  ///@{
+  /**
+   * Entries of the colour and opacity tables sampled from the volume property's functions over
+   * the scalar range. Range [2, 65536], default 4096.
+   */
+  vtkSetClampMacro(TransferFunctionResolution, int, 2, 65536);
+  vtkGetMacro(TransferFunctionResolution, int);
+  ///@}
+
+  void Render(vtkRenderer* ren, vtkVolume* vol) override;
+  void ReleaseGraphicsResources(vtkWindow* window) override;
+
+  ///@{
+  /**
+   * What the last Render() did, for tests and benchmarks: rays cast and samples taken (both 0
+   * when the cached image was drawn again), whether the cached image was used, the image size
+   * cast, and the time spent casting.
+   */
+  vtkGetMacro(LastRaysCast, vtkIdType);
+  vtkGetMacro(LastSamples, vtkIdType);
+  vtkGetMacro(LastFrameWasCached, bool);
+  vtkGetVector2Macro(LastImageSize, int);
+  vtkGetMacro(LastCastTime, double);
+  ///@}
+
+  ///@{
+  /**
+   * How often the octree was built from scratch and re-derived after a transfer-function change
+   * since this mapper was created.
+   */
+  vtkGetMacro(NumberOfOctreeBuilds, int);
+  vtkGetMacro(NumberOfOctreeReclassifications, int);
+  ///@}
+
+protected:
+  vtkOctreeVolumeMapper();
+  ~vtkOctreeVolumeMapper() override;
+
+  double SampleDistance = 1.0;
+  int CompositingMode = FrontToBack;
+  double EarlyTerminationOpacity = 0.99;
+  double FirstHitOpacityThreshold = 0.0;
+  int NumberOfThreads = 0;
+  double ImageSampleDistance = 1.0;
+  double InteractiveImageSampleDistance = 2.0;
+  bool AutoAdjustImageSampleDistance = true;
+  bool UseOctree = true;
+  int TransferFunctionResolution = 4096;
+
+  vtkIdType LastRaysCast = 0;
+  vtkIdType LastSamples = 0;
+  bool LastFrameWasCached = false;
+  int LastImageSize[2] = { 0, 0 };
+  double LastCastTime = 0.0;
+  int NumberOfOctreeBuilds = 0;
+  int NumberOfOctreeReclassifications = 0;
+
+private:
+  vtkOctreeVolumeMapper(const vtkOctreeVolumeMapper&) = delete;
+  void operator=(const vtkOctreeVolumeMapper&) = delete;
+
+  class vtkInternals;
+  std::unique_ptr<vtkInternals> Internals;
+};
+
+#endif
