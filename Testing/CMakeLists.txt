@@ -34,3 +34,18 @@ if (OCTREEVOLUME_WITH_PARAVIEW)
             "${_plugin}")
   set_tests_properties(TestLoadPlugin PROPERTIES LABELS paraview TIMEOUT 120)
 endif ()
+
+if (OCTREEVOLUME_WITH_PARAVIEW)
+  # vtkOctreeVolumeMapper in VTK render windows: one CTest test per case of the script.
+  set(_mapper_cases modes input_kinds sphere_inside cropping_clipping views shading anisotropic
+    octree_off_identical peers caching depth depth_peeling)
+  foreach (_case IN LISTS _mapper_cases)
+    add_test(NAME TestOctreeVolumeMapper.${_case}
+      COMMAND "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestOctreeVolumeMapper.py"
+              --case ${_case}
+              --python-dir "${CMAKE_BINARY_DIR}/python"
+              --baselines "${CMAKE_CURRENT_SOURCE_DIR}/Data/Baselines"
+              --out "${CMAKE_CURRENT_BINARY_DIR}/Output")
+    set_tests_properties(TestOctreeVolumeMapper.${_case} PROPERTIES LABELS "mapper" TIMEOUT 300)
+  endforeach ()
+endif ()
