@@ -472,7 +472,8 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   if (!in.OctreeValid)
   {
     this->UpdateProgress(0.0);
-    if (!in.Octree.Build(in.Volume, tf, this->NumberOfThreads))
+    if (!in.Octree.Build(in.Volume, tf, this->NumberOfThreads,
+          [this](double fraction) { this->UpdateProgress(fraction); }))
     {
       fail("octree build failed");
       return;

@@ -306,7 +306,30 @@ void Octree::BuildCounts(int threads)
 }
 
 //------------------------------------------------------------------------------
-bool Octree::Build(const Volume& volume, const TransferFunction* tf, int threads)
+namespace
+{
+// Runs fn(row) for rows [0, n) in parallel, in up to `chunks` consecutive pieces, reporting the
+// fraction from `from` to `to` after each piece (on the calling thread).
+template <typename Fn>
+void ChunkedParallelFor(std::int64_t n, int threads, const std::function<void(double)>& progress,
+  double from, double to, Fn&& fn)
+{
+  const std::int64_t chunks = progress ? std::min<std::int64_t>(n, 10) : 1;
+  for (std::int64_t c = 0; c < chunks; ++c)
+  {
+    const std::int64_t b = n * c / chunks, e = n * (c + 1) / chunks;
+    ParallelFor(e - b, threads, [&](std::int64_t i) { fn(b + i); });
+    if (progress)
+    {
+      progress(from + (to - from) * double(c + 1) / double(chunks));
+    }
+  }
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+bool Octree::Build(const Volume& volume, const TransferFunction* tf, int threads,
+  const std::function<void(double)>& progress)
 {
   this->Clear();
   if (!volume.Validate().empty() || (!IsPackedRGBA(volume.type) && !tf))
@@ -323,7 +346,7 @@ bool Octree::Build(const Volume& volume, const TransferFunction* tf, int threads
     const std::int64_t rows = n[1] * n[2];
     std::vector<double> rowMin(rows, Inf), rowMax(rows, -Inf);
     DispatchVoxelType(volume, [&](auto* data) {
-      ParallelFor(rows, threads, [&](std::int64_t r) {
+      ChunkedParallelFor(rows, threads, progress, 0.0, 0.3, [&](std::int64_t r) {
         const auto* p = data + r * n[0];
         double lo = Inf, hi = -Inf;
         for (std::int64_t i = 0; i < n[0]; ++i)
@@ -347,7 +370,7 @@ bool Octree::Build(const Volume& volume, const TransferFunction* tf, int threads
   }
 
   const auto d1 = this->LevelDims[1];
-  ParallelFor(d1[1] * d1[2], threads, [&](std::int64_t row) {
+  ChunkedParallelFor(d1[1] * d1[2], threads, progress, 0.3, 0.95, [&](std::int64_t row) {
     const std::int64_t by = row % d1[1];
     const std::int64_t bz = row / d1[1];
     for (std::int64_t bx = 0; bx < d1[0]; ++bx)
@@ -357,6 +380,10 @@ bool Octree::Build(const Volume& volume, const TransferFunction* tf, int threads
     }
   });
   this->BuildCounts(threads);
+  if (progress)
+  {
+    progress(1.0);
+  }
   return true;
 }
 

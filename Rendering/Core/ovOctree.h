@@ -31,6 +31,7 @@
 #include <array>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <vector>
 
 namespace ov
@@ -42,7 +43,10 @@ public:
   /// Builds the pyramid for `volume`; `tf` classifies scalar voxels and is ignored for packed
   /// RGBA. Runs on `threads` threads (0 = all). Returns false (and leaves the octree empty) if
   /// the volume is invalid or a scalar volume comes without a transfer function.
-  bool Build(const Volume& volume, const TransferFunction* tf, int threads = 0);
+  /// `progress`, if given, is called on the calling thread with the fraction done (0..1), about
+  /// twenty times per build, so a GUI can show a progress bar on big volumes.
+  bool Build(const Volume& volume, const TransferFunction* tf, int threads = 0,
+    const std::function<void(double)>& progress = {});
 
   /**
    * Re-derives emptiness after a transfer-function change, reusing every allocation. Level-1

@@ -268,3 +268,22 @@ TEST(Octree, RejectsInvalidInput)
   EXPECT_FALSE(tree.Build(v, &tf));
   EXPECT_FALSE(tree.IsBuilt());
 }
+
+TEST(Octree, BuildReportsProgressAndEqualsSilentBuild)
+{
+  const std::array<std::int64_t, 3> d{ 40, 33, 29 };
+  const OwnedVolume vol =
+    ovtest::MakeVolume(d, ov::VoxelType::Float32, ov::Centering::Point, ovtest::SmoothField(d));
+  const ov::TransferFunction tf = ovtest::RampTF(0, 1, 0.5, 1);
+  std::vector<double> reports;
+  ov::Octree withProgress, silent;
+  ASSERT_TRUE(withProgress.Build(vol.view, &tf, 2, [&](double f) { reports.push_back(f); }));
+  ASSERT_TRUE(silent.Build(vol.view, &tf, 2));
+  ExpectSameTree(withProgress, silent);
+  ASSERT_GE(reports.size(), 10u);
+  EXPECT_EQ(reports.back(), 1.0);
+  for (std::size_t i = 1; i < reports.size(); ++i)
+  {
+    EXPECT_GE(reports[i], reports[i - 1]);
+  }
+}

@@ -334,6 +334,20 @@ def case_views():
     check(visible(arr) > 0.9, "a camera inside the volume sees it everywhere")
     compare_baseline("camera_inside", arr, w2i)
 
+    # Stereo: each eye gets its own projection, so the two eyes' images differ by a shift.
+    eyes = {}
+    for eye in ("Left", "Right"):
+        ren, rw = make_window(None)
+        vol, m = volume_for(data, prop)
+        ren.AddVolume(vol)
+        getattr(rw, "SetStereoTypeTo" + eye)()
+        rw.StereoRenderOn()
+        standard_view(ren)
+        ren.GetActiveCamera().SetEyeAngle(6)
+        eyes[eye], _ = capture(rw)
+        check(visible(eyes[eye]) > 0.2, eye + " eye sees nothing")
+    check(rmse(eyes["Left"], eyes["Right"]) > 2.0, "left and right eyes must differ")
+
 
 def case_shading():
     v = blobs(40, seed=5)
@@ -404,7 +418,11 @@ def case_caching():
     vol, m = volume_for(data, prop)
     ren.AddVolume(vol)
     standard_view(ren)
+    progress = []
+    m.AddObserver(vtkCommand.ProgressEvent, lambda o, e: progress.append(o.GetProgress()))
     rw.Render()
+    check(len(progress) >= 10 and progress[-1] == 1.0 and progress == sorted(progress),
+          "octree build reports progress: %s" % progress)
     check(m.GetNumberOfOctreeBuilds() == 1, "one build on the first frame")
     check(m.GetLastRaysCast() > 0 and not m.GetLastFrameWasCached(), "first frame casts")
     rw.Render()
