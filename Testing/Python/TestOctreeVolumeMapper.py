@@ -334,6 +334,18 @@ def case_views():
     check(visible(arr) > 0.9, "a camera inside the volume sees it everywhere")
     compare_baseline("camera_inside", arr, w2i)
 
+    # A renderer on the right half of a wide window: the volume appears there and only there.
+    ren, rw = make_window(None)
+    rw.SetSize(2 * SIZE, SIZE)
+    ren.SetViewport(0.5, 0, 1, 1)
+    vol, m = volume_for(data, prop)
+    ren.AddVolume(vol)
+    standard_view(ren)
+    wide, _ = capture(rw)
+    check(visible(wide[:, SIZE:]) > 0.2, "viewport: volume missing from its half")
+    check(visible(wide[:, :SIZE], (0, 0, 0)) == 0.0, "viewport: volume drawn outside its viewport")
+    check(m.GetLastImageSize()[0] == SIZE, "viewport: cast at the viewport's size")
+
     # Stereo: each eye gets its own projection, so the two eyes' images differ by a shift.
     eyes = {}
     for eye in ("Left", "Right"):
@@ -354,6 +366,27 @@ def case_shading():
     data = image_from(v.astype(np.float32), spacing=(1, 1, 1))
     arr, w2i, *_ = render_case(data, scalar_property(0, 1, opacity=0.9, threshold=0.4, shade=True))
     compare_baseline("shading", arr, w2i)
+    # The same lighting as VTK's GPU mapper (measured RMSE 1.50 in 8-bit units).
+    ren, rw = make_window(None)
+    gm = vtkOpenGLGPUVolumeRayCastMapper()
+    gm.SetSampleDistance(0.5)
+    gm.AutoAdjustSampleDistancesOff()
+    vol, _ = volume_for(data, scalar_property(0, 1, opacity=0.9, threshold=0.4, shade=True), gm)
+    ren.AddVolume(vol)
+    standard_view(ren)
+    gpu, _ = capture(rw)
+    check(rmse(arr, gpu) < 3.0, "shading differs from the GPU mapper's (RMSE %.2f)" % rmse(arr, gpu))
+    # Gradient opacity: transparent where the field is flat (blob centres), opaque on the flanks.
+    prop = scalar_property(0, 1, opacity=0.9, threshold=0.1)
+    plain, *_ = render_case(data, prop)
+    go = vtkPiecewiseFunction()
+    go.AddPoint(0.0, 0.0)
+    go.AddPoint(0.15, 1.0)
+    prop.SetGradientOpacity(go)
+    graded, w2i, *_ = render_case(data, prop)
+    check(visible(graded) > 0.02 and rmse(graded, plain) > 2.0,
+          "gradient opacity has no effect (RMSE %.2f)" % rmse(graded, plain))
+    compare_baseline("gradient_opacity", graded, w2i)
 
 
 def case_anisotropic():
