@@ -135,17 +135,19 @@ else ()
 
     # paraview_add_plugin() wraps the modules for the server manager only. Python wrapping makes
     # `from octreevolume.OctreeVolumeRendering import vtkOctreeVolumeMapper` work in pvpython
-    # (and python3) with <build>/python, or <prefix>/<libdir>/paraview-5.11/plugins/
-    # OctreeVolume/python once installed, on PYTHONPATH.
+    # (and python3) with <libdir>/paraview-5.11/plugins/OctreeVolume/python on PYTHONPATH, the
+    # same folder in the build tree and in the installed tree, beside the plugin.
     if (PARAVIEW_USE_PYTHON)
       vtk_module_wrap_python(
         MODULES             OctreeVolume::Rendering
         PYTHON_PACKAGE      "octreevolume"
-        MODULE_DESTINATION  "python"
+        MODULE_DESTINATION  "${CMAKE_INSTALL_LIBDIR}/${PARAVIEW_PLUGIN_SUBDIR}/OctreeVolume/python"
         LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
         INSTALL_HEADERS     OFF
         BUILD_STATIC        OFF
         TARGET              OctreeVolume::pythonmodules)
+      # The module sits two folders below the plugin's own libraries (python/octreevolume/).
+      set_property(TARGET OctreeVolumeRenderingPython PROPERTY INSTALL_RPATH "\$ORIGIN/../..")
     endif ()
   endfunction ()
   octreevolume_build_plugin()

@@ -43,9 +43,16 @@ if (OCTREEVOLUME_WITH_PARAVIEW)
     add_test(NAME TestOctreeVolumeMapper.${_case}
       COMMAND "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestOctreeVolumeMapper.py"
               --case ${_case}
-              --python-dir "${CMAKE_BINARY_DIR}/python"
+              --python-dir "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/${PARAVIEW_PLUGIN_SUBDIR}/OctreeVolume/python"
               --baselines "${CMAKE_CURRENT_SOURCE_DIR}/Data/Baselines"
               --out "${CMAKE_CURRENT_BINARY_DIR}/Output")
     set_tests_properties(TestOctreeVolumeMapper.${_case} PROPERTIES LABELS "mapper" TIMEOUT 300)
   endforeach ()
+endif ()
+
+if (OCTREEVOLUME_WITH_PARAVIEW)
+  add_test(NAME TestInstall
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/test-install.sh" "${CMAKE_BINARY_DIR}"
+            "${PROJECT_SOURCE_DIR}")
+  set_tests_properties(TestInstall PROPERTIES LABELS paraview TIMEOUT 300)
 endif ()
