@@ -139,7 +139,7 @@ else ()
     # same folder in the build tree and in the installed tree, beside the plugin.
     if (PARAVIEW_USE_PYTHON)
       vtk_module_wrap_python(
-        MODULES             OctreeVolume::Rendering
+        MODULES             OctreeVolume::Rendering OctreeVolume::Filters
         PYTHON_PACKAGE      "octreevolume"
         MODULE_DESTINATION  "${CMAKE_INSTALL_LIBDIR}/${PARAVIEW_PLUGIN_SUBDIR}/OctreeVolume/python"
         LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
@@ -147,7 +147,8 @@ else ()
         BUILD_STATIC        OFF
         TARGET              OctreeVolume::pythonmodules)
       # The module sits two folders below the plugin's own libraries (python/octreevolume/).
-      set_property(TARGET OctreeVolumeRenderingPython PROPERTY INSTALL_RPATH "\$ORIGIN/../..")
+      set_property(TARGET OctreeVolumeRenderingPython OctreeVolumeFiltersPython
+        PROPERTY INSTALL_RPATH "\$ORIGIN/../..")
     endif ()
   endfunction ()
   octreevolume_build_plugin()

@@ -551,6 +551,37 @@ def case_depth_peeling():
     compare_baseline("depth_peeling", peeled, w2i)
 
 
+def case_pack_voxel_colors():
+    """vtkPackVoxelColors bakes the classification: the packed volume renders like the scalar one
+    (cell data, so both are exact per voxel; differences are the 8-bit quantisation)."""
+    from octreevolume.OctreeVolumeFilters import vtkPackVoxelColors
+    data = image_from((blobs(32) * 200).astype(np.float32), cells=True)
+    prop = scalar_property(0, 200, opacity=0.6, threshold=0.3)
+    scalar_img, *_ = render_case(data, prop)
+    pack = vtkPackVoxelColors()
+    pack.SetInputData(data)
+    pack.SetInputArrayToProcess(0, 0, 0, 1, "values")  # 1 = cell data
+    pack.SetColorMap(prop.GetRGBTransferFunction())
+    pack.SetOpacityFunction(prop.GetScalarOpacity())
+    pack.Update()
+    out = pack.GetOutput()
+    arr = out.GetCellData().GetArray("PackedRGBA")
+    check(arr is not None and arr.GetDataTypeAsString() == "unsigned int", "packed array missing")
+    words = vtk_to_numpy(arr)
+    values = vtk_to_numpy(data.GetCellData().GetArray("values"))
+    check(bool(np.all(words[values < 0.3 * 200 - 1e-3] == 0)), "transparent voxels must be 0")
+    check(bool(np.all((words[values > 0.5 * 200] >> 24) > 0)), "visible voxels need alpha > 0")
+    direct = vtkVolumeProperty()
+    direct.IndependentComponentsOff()
+    direct.SetScalarOpacityUnitDistance(prop.GetScalarOpacityUnitDistance())
+    packed_img, w2i, *_ = render_case(out, direct)
+    err = rmse(scalar_img, packed_img)
+    print("RMSE packed vs scalar rendering: %.3f" % err)
+    check(visible(packed_img) > 0.05, "packed volume not visible")
+    check(err < 0.5, "packed volume renders differently (RMSE %.3f)" % err)
+    compare_baseline("pack_voxel_colors", packed_img, w2i)
+
+
 CASES = {
     "modes": case_modes,
     "input_kinds": case_input_kinds,
@@ -564,6 +595,7 @@ CASES = {
     "caching": case_caching,
     "depth": case_depth,
     "depth_peeling": case_depth_peeling,
+    "pack_voxel_colors": case_pack_voxel_colors,
 }
 
 os.makedirs(args.out, exist_ok=True)
