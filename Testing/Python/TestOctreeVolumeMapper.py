@@ -334,6 +334,30 @@ def case_views():
     check(visible(arr) > 0.9, "a camera inside the volume sees it everywhere")
     compare_baseline("camera_inside", arr, w2i)
 
+    # An explicit projection matrix (as IceT installs) is used as given: the camera's own
+    # projection, made explicit, gives the same picture; a shifted one moves the volume.
+    normal, *_ = render_case(data, prop)
+
+    def explicit(ren, shift=0.0):
+        standard_view(ren)
+        cam = ren.GetActiveCamera()
+        from vtkmodules.vtkCommonMath import vtkMatrix4x4
+        m = vtkMatrix4x4()
+        m.DeepCopy(cam.GetProjectionTransformMatrix(1.0, -1, 1))
+        m.SetElement(0, 2, m.GetElement(0, 2) + shift)
+        cam.SetExplicitProjectionTransformMatrix(m)
+        cam.UseExplicitProjectionTransformMatrixOn()
+    same, *_ = render_case(data, prop, view=explicit)
+    check(rmse(same, normal) < 0.01, "explicit projection differs (RMSE %.3f)" % rmse(same, normal))
+    # An off-centre window (as tiles and IceT produce) moves the volume by the expected pixels.
+    moved, *_ = render_case(data, prop, view=lambda ren: (standard_view(ren),
+                                                         ren.GetActiveCamera().SetWindowCenter(0.5, 0)))
+    dx = int(round(0.5 * SIZE / 2))
+    shifted = np.roll(normal, -dx, axis=1)
+    check(rmse(moved[:, :SIZE - dx], shifted[:, :SIZE - dx]) < 1.0 < rmse(moved, normal),
+          "off-centre window: RMSE %.2f against the shifted picture, %.2f against the original"
+          % (rmse(moved[:, :SIZE - dx], shifted[:, :SIZE - dx]), rmse(moved, normal)))
+
     # A renderer on the right half of a wide window: the volume appears there and only there.
     ren, rw = make_window(None)
     rw.SetSize(2 * SIZE, SIZE)
