@@ -1,3 +1,168 @@
 <ServerManagerConfiguration>
-  <!-- Proxies (the volume representation, the mapper's properties) go here. -->
+  <ProxyGroup name="representations">
+    <RepresentationProxy name="OctreeVolumeRepresentation"
+                         class="vtkOctreeVolumeRepresentation"
+                         processes="client|renderserver|dataserver"
+                         base_proxygroup="representations"
+                         base_proxyname="UniformGridVolumeRepresentation">
+      <Documentation short_help="Image volume drawn by OctreeVolume's CPU ray caster.">
+        ParaView's image volume representation with vtkOctreeVolumeMapper: a CPU ray caster that
+        leaps over empty space with an octree. It shares the colour map, opacity map, unit
+        distance, shading and interpolation of "Volume".
+      </Documentation>
+      <DoubleVectorProperty name="SampleDistance"
+                            command="SetSampleDistance"
+                            number_of_elements="1"
+                            default_values="1.0">
+        <DoubleRangeDomain name="range" min="0.01" max="100" />
+        <Documentation>
+          Distance between samples of point data along each ray, in units of the smallest voxel
+          spacing (0.01 to 100; values outside are clamped). Cell data is integrated exactly and
+          ignores it.
+        </Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="CompositingMode"
+                         command="SetCompositingMode"
+                         number_of_elements="1"
+                         default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Front To Back" />
+          <Entry value="1" text="Back To Front" />
+          <Entry value="2" text="First Hit" />
+        </EnumerationDomain>
+        <Documentation>
+          Front To Back composites towards the far side and stops once opaque enough; Back To
+          Front composites from the far intersection towards the eye; First Hit draws the first
+          voxel or sample whose opacity reaches First Hit Opacity Threshold, opaque and with its
+          true depth (composited across ranks by depth).
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="EarlyTerminationOpacity"
+                            command="SetEarlyTerminationOpacity"
+                            number_of_elements="1"
+                            default_values="0.99"
+                            panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0.01" max="1" />
+        <Documentation>
+          Front To Back rays stop once their opacity reaches this (1 disables early termination).
+        </Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="FirstHitOpacityThreshold"
+                            command="SetFirstHitOpacityThreshold"
+                            number_of_elements="1"
+                            default_values="0.0"
+                            panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>
+          First Hit mode: the first voxel or sample whose opacity is at least this (and above 0)
+          is the hit.
+        </Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="NumberOfThreads"
+                         command="SetNumberOfThreads"
+                         number_of_elements="1"
+                         default_values="0"
+                         panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0" max="1024" />
+        <Documentation>
+          Threads casting rays on each process; 0 uses all that OpenMP offers.
+        </Documentation>
+      </IntVectorProperty>
+      <!-- End of OctreeVolumeRepresentation -->
+    </RepresentationProxy>
+
+    <Extension name="UniformGridRepresentation">
+      <Documentation>
+        Adds "Octree Volume" to the representation types of image data.
+      </Documentation>
+      <RepresentationType subproxy="OctreeVolumeRepresentation" text="Octree Volume" />
+      <SubProxy>
+        <Proxy name="OctreeVolumeRepresentation"
+               proxygroup="representations"
+               proxyname="OctreeVolumeRepresentation" />
+        <ShareProperties subproxy="VolumeRepresentation">
+          <Exception name="Input" />
+          <Exception name="Visibility" />
+          <Exception name="Representation" />
+        </ShareProperties>
+        <ExposedProperties>
+          <PropertyGroup label="Octree Volume">
+            <Property name="CompositingMode" />
+            <Property name="SampleDistance" />
+            <Property name="EarlyTerminationOpacity" />
+            <Property name="FirstHitOpacityThreshold" />
+            <Property name="NumberOfThreads" />
+            <Hints>
+              <PropertyWidgetDecorator type="GenericDecorator"
+                                       mode="visibility"
+                                       property="Representation"
+                                       value="Octree Volume" />
+            </Hints>
+          </PropertyGroup>
+        </ExposedProperties>
+      </SubProxy>
+    </Extension>
+  </ProxyGroup>
+
+  <ProxyGroup name="filters">
+    <SourceProxy name="PackVoxelColors"
+                 class="vtkPackVoxelColors"
+                 label="Pack Voxel Colors">
+      <Documentation short_help="Bake a colour map and opacity into packed RGBA voxels.">
+        Maps the chosen scalars through a colour map and an opacity function and adds one
+        unsigned int array of packed RGBA per voxel (red in the low byte, 0 where the opacity
+        is 0), the voxel format "Octree Volume" renders directly with Map Scalars off.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkImageData" />
+        </DataTypeDomain>
+        <InputArrayDomain name="input_array" number_of_components="1" />
+        <Documentation>Image data with a one-component scalar array.</Documentation>
+      </InputProperty>
+      <StringVectorProperty name="SelectInputScalars"
+                            label="Scalars"
+                            command="SetInputArrayToProcess"
+                            number_of_elements="5"
+                            element_types="0 0 0 0 2"
+                            animateable="0">
+        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array">
+          <RequiredProperties>
+            <Property name="Input" function="Input" />
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>The scalars to classify.</Documentation>
+      </StringVectorProperty>
+      <ProxyProperty name="ColorMap" command="SetColorMap">
+        <ProxyGroupDomain name="groups">
+          <Group name="lookup_tables" />
+        </ProxyGroupDomain>
+        <Documentation>
+          The colour map, for example GetColorTransferFunction('RTData') in Python.
+        </Documentation>
+      </ProxyProperty>
+      <ProxyProperty name="OpacityFunction" command="SetOpacityFunction">
+        <ProxyGroupDomain name="groups">
+          <Group name="piecewise_functions" />
+        </ProxyGroupDomain>
+        <Documentation>
+          The opacity function, for example GetOpacityTransferFunction('RTData'); without one
+          every voxel is opaque.
+        </Documentation>
+      </ProxyProperty>
+      <StringVectorProperty name="OutputArrayName"
+                            command="SetOutputArrayName"
+                            number_of_elements="1"
+                            default_values="PackedRGBA">
+        <Documentation>Name of the packed array.</Documentation>
+      </StringVectorProperty>
+      <Hints>
+        <ShowInMenu category="Octree Volume" />
+      </Hints>
+    </SourceProxy>
+  </ProxyGroup>
 </ServerManagerConfiguration>

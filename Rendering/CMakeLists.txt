@@ -6,7 +6,8 @@
 # once, before the plugin; this file only links it.
 
 set(classes
-  vtkOctreeVolumeMapper)
+  vtkOctreeVolumeMapper
+  vtkOctreeVolumeRepresentation)
 
 vtk_module_add_module(OctreeVolume::Rendering
   CLASSES ${classes})

@@ -301,7 +301,16 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     }
   };
 
-  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
+  if (!this->GetNumberOfInputConnections(0) || !this->GetInputDataObject(0, 0))
+  {
+    return; // no input (the client, or a rank without data): nothing to draw, nothing to say
+  }
+  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInputDataObject(0, 0));
+  if (!input && vtkDataSet::SafeDownCast(this->GetInputDataObject(0, 0)) == nullptr &&
+    this->GetInputDataObject(0, 0)->GetNumberOfElements(vtkDataObject::POINT) == 0)
+  {
+    return; // an empty placeholder (ParaView hands the client an empty partitioned dataset)
+  }
   vtkVolumeProperty* prop = vol ? vol->GetProperty() : nullptr;
   vtkOpenGLRenderWindow* win =
     ren ? vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow()) : nullptr;
@@ -529,6 +538,7 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   ov::RenderSettings rs;
   const double minSpacing = std::min(
     { in.Volume.spacing[0], in.Volume.spacing[1], in.Volume.spacing[2] });
+  // vtkSetClampMacro lets NaN through; the kernel replaces non-finite values by its defaults.
   rs.sampleDistance = this->SampleDistance * minSpacing;
   rs.mode = static_cast<ov::CompositingMode>(this->CompositingMode);
   rs.earlyTerminationOpacity = this->EarlyTerminationOpacity;
@@ -629,7 +639,8 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 
   // ---- Image size: coarser while the user interacts.
   const bool interactive = this->AutoAdjustImageSampleDistance && vol->GetAllocatedRenderTime() < 1.0;
-  const double isd = interactive ? this->InteractiveImageSampleDistance : this->ImageSampleDistance;
+  double isd = interactive ? this->InteractiveImageSampleDistance : this->ImageSampleDistance;
+  isd = std::isfinite(isd) ? std::min(std::max(isd, 1.0), 16.0) : 1.0; // NaN passes the clamp macro
   const int castW = std::max(1, int(std::lround(width / isd)));
   const int castH = std::max(1, int(std::lround(height / isd)));
 

@@ -1,0 +1,159 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkOctreeVolumeRepresentation.h"
+
+#include "vtkCellData.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkDataArray.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkObjectFactory.h"
+#include "vtkOctreeVolumeMapper.h"
+#include "vtkPVLODVolume.h"
+#include "vtkPVRenderView.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
+#include "vtkVolumeProperty.h"
+
+vtkStandardNewMacro(vtkOctreeVolumeRepresentation);
+
+//------------------------------------------------------------------------------
+vtkOctreeVolumeRepresentation::vtkOctreeVolumeRepresentation()
+{
+  vtkNew<vtkOctreeVolumeMapper> mapper;
+  this->OctreeMapper = mapper;
+  this->VolumeMapper = mapper;
+  this->Actor->SetMapper(this->VolumeMapper);
+}
+
+//------------------------------------------------------------------------------
+vtkOctreeVolumeRepresentation::~vtkOctreeVolumeRepresentation() = default;
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::SetSampleDistance(double v)
+{
+  this->OctreeMapper->SetSampleDistance(v);
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::SetCompositingMode(int v)
+{
+  if (v != this->OctreeMapper->GetCompositingMode())
+  {
+    this->OctreeMapper->SetCompositingMode(v);
+    // The compositing across ranks (ordered vs depth) follows the mode: ask for an update.
+    this->MarkModified();
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::SetEarlyTerminationOpacity(double v)
+{
+  this->OctreeMapper->SetEarlyTerminationOpacity(v);
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::SetFirstHitOpacityThreshold(double v)
+{
+  this->OctreeMapper->SetFirstHitOpacityThreshold(v);
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::SetNumberOfThreads(int v)
+{
+  this->OctreeMapper->SetNumberOfThreads(v);
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::SetInteractiveImageSampleDistance(double v)
+{
+  this->OctreeMapper->SetInteractiveImageSampleDistance(v);
+}
+
+//------------------------------------------------------------------------------
+int vtkOctreeVolumeRepresentation::ProcessViewRequest(
+  vtkInformationRequestKey* request_type, vtkInformation* inInfo, vtkInformation* outInfo)
+{
+  if (!this->Superclass::ProcessViewRequest(request_type, inInfo, outInfo))
+  {
+    return 0;
+  }
+  if (request_type == vtkPVView::REQUEST_UPDATE() &&
+    this->OctreeMapper->GetCompositingMode() == vtkOctreeVolumeMapper::FirstHit)
+  {
+    // Opaque first hits carry their true depth: IceT's Z-buffer compositing merges them with
+    // every other rank's pieces and geometry, whatever the overlap.
+    outInfo->Remove(vtkPVRenderView::NEED_ORDERED_COMPOSITING());
+    vtkPVRenderView::SetOrderedCompositingConfiguration(inInfo, this, 0);
+  }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::UpdateMapperParameters()
+{
+  this->Superclass::UpdateMapperParameters();
+
+  vtkInformation* info = this->GetInputArrayInformation(0);
+  const char* name = (info && info->Has(vtkDataObject::FIELD_NAME()))
+    ? info->Get(vtkDataObject::FIELD_NAME())
+    : nullptr;
+  if (name && name[0])
+  {
+    return;
+  }
+  // No colour array chosen (ParaView picks one only for the type named "Volume"): fall back to
+  // the data's own scalars so that the volume shows at once.
+  vtkImageData* image = vtkImageData::SafeDownCast(this->Cache);
+  if (!image)
+  {
+    return;
+  }
+  vtkDataArray* array = image->GetPointData()->GetScalars();
+  bool cells = false;
+  for (int pass = 0; pass < 2 && !array; ++pass)
+  {
+    vtkDataSetAttributes* attributes = pass == 0
+      ? static_cast<vtkDataSetAttributes*>(image->GetPointData())
+      : static_cast<vtkDataSetAttributes*>(image->GetCellData());
+    for (int i = 0; i < attributes->GetNumberOfArrays() && !array; ++i)
+    {
+      vtkDataArray* a = attributes->GetArray(i);
+      if (a && a->GetNumberOfComponents() == 1 && a->GetName())
+      {
+        array = a;
+        cells = pass == 1;
+      }
+    }
+  }
+  if (!array || !array->GetName())
+  {
+    return;
+  }
+  this->VolumeMapper->SelectScalarArray(array->GetName());
+  this->VolumeMapper->SetScalarMode(
+    cells ? VTK_SCALAR_MODE_USE_CELL_FIELD_DATA : VTK_SCALAR_MODE_USE_POINT_FIELD_DATA);
+  double range[2];
+  array->GetRange(range, 0);
+  if (!(range[1] > range[0]))
+  {
+    range[1] = range[0] + 1;
+  }
+  this->FallbackColor->RemoveAllPoints();
+  this->FallbackColor->AddRGBPoint(range[0], 0.23, 0.30, 0.75);
+  this->FallbackColor->AddRGBPoint(0.5 * (range[0] + range[1]), 0.87, 0.87, 0.87);
+  this->FallbackColor->AddRGBPoint(range[1], 0.71, 0.02, 0.15);
+  this->FallbackOpacity->RemoveAllPoints();
+  this->FallbackOpacity->AddPoint(range[0], 0.0);
+  this->FallbackOpacity->AddPoint(range[1], 1.0);
+  this->Property->SetColor(this->FallbackColor);
+  this->Property->SetScalarOpacity(this->FallbackOpacity);
+  this->Property->SetIndependentComponents(true);
+  this->Actor->SetVisibility(this->GetVisibility());
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "OctreeMapper: " << this->OctreeMapper << "\n";
+}
