@@ -552,6 +552,15 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     const double unit = prop->GetScalarOpacityUnitDistance(0);
     rs.voxelUnitDistance = unit > 0 ? unit : 1.0;
   }
+  const double* grid = this->SampleGridBounds;
+  if (grid[0] <= grid[1] && grid[2] <= grid[3] && grid[4] <= grid[5])
+  {
+    rs.sampleAnchor.enabled = true;
+    for (int q = 0; q < 6; ++q)
+    {
+      rs.sampleAnchor.bounds[q] = grid[q];
+    }
+  }
   if (this->Cropping)
   {
     rs.cropping.enabled = true;
@@ -844,6 +853,10 @@ void vtkOctreeVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "AutoAdjustImageSampleDistance: " << this->AutoAdjustImageSampleDistance << "\n";
   os << indent << "UseOctree: " << this->UseOctree << "\n";
   os << indent << "TransferFunctionResolution: " << this->TransferFunctionResolution << "\n";
+  os << indent << "SampleGridBounds: " << this->SampleGridBounds[0] << " "
+     << this->SampleGridBounds[1] << " " << this->SampleGridBounds[2] << " "
+     << this->SampleGridBounds[3] << " " << this->SampleGridBounds[4] << " "
+     << this->SampleGridBounds[5] << "\n";
   os << indent << "NumberOfOctreeBuilds: " << this->NumberOfOctreeBuilds << "\n";
   os << indent << "NumberOfOctreeReclassifications: " << this->NumberOfOctreeReclassifications
      << "\n";

@@ -158,6 +158,18 @@ public:
   vtkGetMacro(TransferFunctionResolution, int);
   ///@}
 
+  ///@{
+  /**
+   * Box (xmin, xmax, ymin, ymax, zmin, zmax, in the image's data coordinates) from whose ray
+   * entry the samples of point data are laid. Default (0, -1, 0, -1, 0, -1): the input's own box.
+   * When the input is one piece of a larger dataset (an MPI rank's share), set the whole
+   * dataset's box so that the pieces sample where the whole would, and their ordered composite
+   * equals the single-process image (vtkOctreeVolumeRepresentation does this).
+   */
+  vtkSetVector6Macro(SampleGridBounds, double);
+  vtkGetVector6Macro(SampleGridBounds, double);
+  ///@}
+
   void Render(vtkRenderer* ren, vtkVolume* vol) override;
   void ReleaseGraphicsResources(vtkWindow* window) override;
 
@@ -197,6 +209,7 @@ protected:
   bool AutoAdjustImageSampleDistance = true;
   bool UseOctree = true;
   int TransferFunctionResolution = 4096;
+  double SampleGridBounds[6] = { 0, -1, 0, -1, 0, -1 };
 
   vtkIdType LastRaysCast = 0;
   vtkIdType LastSamples = 0;

@@ -93,6 +93,24 @@ void vtkOctreeVolumeRepresentation::UpdateMapperParameters()
 {
   this->Superclass::UpdateMapperParameters();
 
+  // Every rank samples on the whole dataset's grid, so the ordered composite of the pieces
+  // equals the one-rank image.
+  if (vtkImageData* piece = vtkImageData::SafeDownCast(this->Cache))
+  {
+    const int* e = this->WholeExtent;
+    if (e[0] <= e[1] && e[2] <= e[3] && e[4] <= e[5])
+    {
+      double origin[3], spacing[3], bounds[6];
+      piece->GetOrigin(origin);
+      piece->GetSpacing(spacing);
+      for (int q = 0; q < 6; ++q)
+      {
+        bounds[q] = origin[q / 2] + spacing[q / 2] * e[q];
+      }
+      this->OctreeMapper->SetSampleGridBounds(bounds);
+    }
+  }
+
   vtkInformation* info = this->GetInputArrayInformation(0);
   const char* name = (info && info->Has(vtkDataObject::FIELD_NAME()))
     ? info->Get(vtkDataObject::FIELD_NAME())

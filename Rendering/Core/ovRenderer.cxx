@@ -41,6 +41,7 @@ struct Frame
   // Clip planes and cropping planes in grid coordinates.
   std::vector<ClipPlane> GridPlanes;
   std::array<double, 6> GridCrop{};
+  Vec3 GridAnchorLo{ 0, 0, 0 }, GridAnchorHi{ 0, 0, 0 };
   // Shading and gradient opacity.
   bool NeedGradient = false;
   struct PreparedLight
@@ -155,53 +156,69 @@ private:
   Real V[8];
 };
 
-// Sample positions over one stretch [A, A + len] of a ray: midpoints of full steps, then of the
-// partial last one.
+// Sample positions over one stretch [T0, T1] of a ray, on a grid of steps H laid from an
+// anchor A <= T0 (grid points A + jH): the stretch is cut at every grid point inside it, and
+// each piece gets one sample at its midpoint. Inner pieces are full steps; the first and last
+// may be partial and get their own opacity correction, so the error stays second order. With
+// A = T0 the first step is full. An anchor shared by several stretches (pieces of a volume on
+// different ranks, or the stretches that clipping leaves) puts their samples on one grid.
 struct SampleGrid
 {
-  double A;
-  double H;
-  double Partial;
-  std::int64_t NFull;
-  std::int64_t Count;
+  double T0, T1, A, H;
+  std::int64_t J0;    // first grid index with A + J0 H > T0
+  std::int64_t Count; // pieces
 
-  SampleGrid(double start, double len, double h)
-    : A(start)
+  SampleGrid(double t0, double t1, double h, double anchor)
+    : T0(t0)
+    , T1(t1)
+    , A(std::min(anchor, t0))
     , H(h)
   {
-    double n = std::floor(len / h);
-    double rest = len - n * h;
-    if (rest < 0)
+    double j0 = std::floor((t0 - this->A) / h) + 1;
+    while (j0 > 1 && this->A + (j0 - 1) * h > t0)
     {
-      n -= 1;
-      rest = len - n * h;
+      j0 -= 1;
     }
-    if (rest >= h)
+    while (this->A + j0 * h <= t0)
     {
-      n += 1;
-      rest = len - n * h;
+      j0 += 1;
     }
-    this->NFull = static_cast<std::int64_t>(std::max(n, 0.0));
-    this->Partial = rest > 1e-9 * h ? rest : 0.0;
-    this->Count = this->NFull + (this->Partial > 0 ? 1 : 0);
+    this->J0 = static_cast<std::int64_t>(j0);
+    // Grid points inside (T0, T1), ignoring one that would leave a sliver under 1e-9 H.
+    std::int64_t inner = 0;
+    const double limit = t1 - 1e-9 * h;
+    if (this->Grid(this->J0) < limit)
+    {
+      inner = static_cast<std::int64_t>(std::ceil((limit - this->Grid(this->J0)) / h));
+      while (inner > 0 && this->Grid(this->J0 + inner - 1) >= limit)
+      {
+        --inner;
+      }
+      while (this->Grid(this->J0 + inner) < limit)
+      {
+        ++inner;
+      }
+    }
+    this->Count = (t1 > t0) ? inner + 1 : 0;
   }
 
-  double At(std::int64_t k) const
+  double Grid(std::int64_t j) const { return this->A + double(j) * this->H; }
+  // Boundary b of the pieces: T0, the inner grid points, T1.
+  double Boundary(std::int64_t b) const
   {
-    return this->A +
-      (k < this->NFull ? (double(k) + 0.5) * this->H
-                       : double(this->NFull) * this->H + 0.5 * this->Partial);
+    return b <= 0 ? this->T0 : (b >= this->Count ? this->T1 : this->Grid(this->J0 + b - 1));
   }
-
-  double StepLength(std::int64_t k) const { return k < this->NFull ? this->H : this->Partial; }
+  double At(std::int64_t k) const { return 0.5 * (this->Boundary(k) + this->Boundary(k + 1)); }
+  double StepLength(std::int64_t k) const { return this->Boundary(k + 1) - this->Boundary(k); }
+  bool IsFull(std::int64_t k) const { return k > 0 && k + 1 < this->Count; }
 
   // First sample index >= k with At() >= t (Count if none); k is a lower bound to search from.
   std::int64_t FirstAtOrAfter(double t, std::int64_t k = 0) const
   {
     if (k < this->Count && this->At(k) < t - 2 * this->H)
     {
-      const double e =
-        std::clamp(std::ceil((t - this->A) / this->H - 0.5), double(k), double(this->Count));
+      const double e = std::clamp(
+        std::floor((t - this->Grid(this->J0)) / this->H), double(k), double(this->Count));
       k = static_cast<std::int64_t>(e);
       while (k > 0 && this->At(k - 1) >= t)
       {
@@ -220,7 +237,8 @@ struct SampleGrid
   {
     if (k >= 0 && this->At(k) > t + 2 * this->H)
     {
-      const double e = std::clamp(std::floor((t - this->A) / this->H - 0.5), -1.0, double(k));
+      const double e =
+        std::clamp(std::floor((t - this->Grid(this->J0)) / this->H) + 1, -1.0, double(k));
       k = static_cast<std::int64_t>(e);
       while (k + 1 < this->Count && this->At(k + 1) <= t)
       {
@@ -268,10 +286,11 @@ inline bool StepColor(const Frame& f, const SampleGrid& g, std::int64_t k, doubl
   {
     rgba[q] = a[q] + w * (a[q + 4] - a[q]);
   }
-  if (k >= g.NFull)
+  if (!g.IsFull(k))
   {
     const double op = f.Opacity[i] + w * (f.Opacity[i + 1] - f.Opacity[i]);
-    rgba[3] = float(-std::expm1(g.Partial / f.UnitDistance * std::log1p(-std::min(op, 1.0))));
+    rgba[3] =
+      float(-std::expm1(g.StepLength(k) / f.UnitDistance * std::log1p(-std::min(op, 1.0))));
   }
   return true;
 }
@@ -290,6 +309,7 @@ struct GridRay
   double tEntry;           // world distance from the near plane to the entry
   double length;           // world length inside the box
   Vec3 toEye;              // unit direction towards the eye, data coordinates
+  double anchor;           // where the sample grid starts (<= 0: at or before the entry)
 };
 
 // What a ray has accumulated so far.
@@ -413,7 +433,7 @@ void IntegratePoint(const Frame& f, const T* data, const GridRay& r, double t0, 
   PointSampler<T>& sampler, Accum& acc)
 {
   const RenderSettings& s = f.Settings;
-  const SampleGrid grid(t0, t1 - t0, s.sampleDistance);
+  const SampleGrid grid(t0, t1, s.sampleDistance, r.anchor);
   const bool lit = f.NeedGradient;
   auto position = [&](double t) {
     return std::array<double, 3>{ r.o[0] + t * r.d[0], r.o[1] + t * r.d[1], r.o[2] + t * r.d[2] };
@@ -875,6 +895,16 @@ void CastPixel(const Frame& f, const T* data, int px, int py, float* rgba, float
   }
   r.tEntry = t0;
   r.length = t1 - t0;
+  r.anchor = 0.0;
+  if (f.Settings.sampleAnchor.enabled)
+  {
+    // Samples on the grid of the anchor box (the whole dataset when this volume is one piece).
+    double a0 = 0.0, a1 = worldLen;
+    if (ClipRay(og, dg, f.GridAnchorLo, f.GridAnchorHi, a0, a1) && a0 <= t0)
+    {
+      r.anchor = a0 - t0;
+    }
+  }
 
   std::array<std::array<double, 2>, 8> spans;
   const int n = RayIntervals(f, r, spans);
@@ -1099,6 +1129,8 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
   {
     const int a = q / 2;
     f.GridCrop[q] = (f.Settings.cropping.planes[q] - volume.origin[a]) * f.InvSpacing[a];
+    const double anchor = (f.Settings.sampleAnchor.bounds[q] - volume.origin[a]) * f.InvSpacing[a];
+    (q % 2 == 0 ? f.GridAnchorLo : f.GridAnchorHi)[a] = anchor;
   }
 
   const Shading& sh = f.Settings.shading;

@@ -110,6 +110,15 @@ struct GradientOpacity
   std::vector<float> table{ 1.f, 1.f };
 };
 
+/// Lays the sample grid of point data from the ray's entry into this box (data coordinates)
+/// instead of into the volume's own box: pieces of one dataset rendered separately (MPI ranks)
+/// then sample exactly where the whole dataset would.
+struct SampleAnchor
+{
+  bool enabled = false;
+  std::array<double, 6> bounds{ 0, 0, 0, 0, 0, 0 }; ///< xmin, xmax, ymin, ymax, zmin, zmax
+};
+
 struct RenderSettings
 {
   CompositingMode mode = CompositingMode::FrontToBack;
@@ -136,6 +145,7 @@ struct RenderSettings
   Cropping cropping;
   Shading shading;
   GradientOpacity gradientOpacity;
+  SampleAnchor sampleAnchor;
 };
 
 struct Camera

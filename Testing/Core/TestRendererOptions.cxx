@@ -235,3 +235,50 @@ TEST(RendererOptions, OctreeOnAndOffIdenticalWithAllOptions)
     }
   }
 }
+
+// Two pieces of one volume (sharing their boundary layer of points, as ParaView's pieces do),
+// rendered apart on the whole volume's sample grid and blended in visibility order, give the
+// whole volume's image: what IceT's ordered compositing does across ranks.
+TEST(RendererOptions, AnchoredPiecesCompositeToTheWhole)
+{
+  const std::array<std::int64_t, 3> d{ 33, 21, 19 };
+  const std::array<double, 3> spacing{ 0.7, 1.0, 1.3 };
+  const std::array<double, 3> origin{ -5, 2, 7 };
+  auto f = ovtest::SmoothField(d);
+  const OwnedVolume whole = ovtest::MakeVolume(d, ov::VoxelType::Float32, ov::Centering::Point, f, spacing, origin);
+  const std::int64_t split = 16;
+  const OwnedVolume lo = ovtest::MakeVolume({ split + 1, d[1], d[2] }, ov::VoxelType::Float32,
+    ov::Centering::Point, f, spacing, origin);
+  const OwnedVolume hi = ovtest::MakeVolume({ d[0] - split, d[1], d[2] }, ov::VoxelType::Float32,
+    ov::Centering::Point, [&](std::int64_t i, std::int64_t j, std::int64_t k) { return f(i + split, j, k); },
+    spacing, { origin[0] + split * spacing[0], origin[1], origin[2] });
+  const ov::TransferFunction tf = ovtest::RampTF(0, 1, 0.2, 0.25);
+  ov::RenderSettings rs;
+  rs.earlyTerminationOpacity = 1.0;
+  rs.sampleDistance = 0.9;
+  const auto bmin = whole.view.BoundsMin(), bmax = whole.view.BoundsMax();
+  rs.sampleAnchor.enabled = true;
+  rs.sampleAnchor.bounds = { bmin[0], bmax[0], bmin[1], bmax[1], bmin[2], bmax[2] };
+  for (double azimuth : { 70.0, 250.0 })
+  {
+    const ov::Camera cam = ovtest::OrbitCamera(whole.view, azimuth, 15, 48, 48, true);
+    const ov::Image all = Draw(whole, &tf, cam, rs);
+    const ov::Image a = Draw(lo, &tf, cam, rs);
+    const ov::Image b = Draw(hi, &tf, cam, rs);
+    // The camera's x (sin(azimuth) > 0: +x side) decides which piece is in front.
+    const bool hiInFront = std::sin(azimuth * M_PI / 180) > 0;
+    const ov::Image& front = hiInFront ? b : a;
+    const ov::Image& back = hiInFront ? a : b;
+    double worst = 0;
+    for (std::size_t p = 0; p < all.rgba.size(); p += 4)
+    {
+      for (int c = 0; c < 4; ++c)
+      {
+        const double blended = front.rgba[p + c] + (1 - front.rgba[p + 3]) * back.rgba[p + c];
+        worst = std::max(worst, std::fabs(blended - all.rgba[p + c]));
+      }
+    }
+    ASSERT_GT(MaxAlpha(all), 0.3);
+    EXPECT_LT(worst, 0.5 / 255) << "azimuth " << azimuth;
+  }
+}
