@@ -29,6 +29,7 @@
 #include "vtkTimerLog.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
+#include "vtkWeakPointer.h"
 #include "vtk_glew.h"
 
 #include "ovOctree.h"
@@ -112,7 +113,7 @@ public:
   bool ImageValid = false;
 
   // Frame bookkeeping: several calls within one renderer frame (depth peeling passes).
-  vtkRenderer* ObservedRenderer = nullptr;
+  vtkWeakPointer<vtkRenderer> ObservedRenderer; // may die before the mapper
   unsigned long ObserverTag = 0;
   unsigned long Frame = 0;
   unsigned long DrawnFrame = ~0ul;
@@ -128,11 +129,11 @@ public:
 
   void StopObserving()
   {
-    if (this->ObservedRenderer)
+    if (vtkRenderer* ren = this->ObservedRenderer)
     {
-      this->ObservedRenderer->RemoveObserver(this->ObserverTag);
-      this->ObservedRenderer = nullptr;
+      ren->RemoveObserver(this->ObserverTag);
     }
+    this->ObservedRenderer = nullptr;
   }
 
   void Observe(vtkRenderer* ren)
@@ -436,8 +437,25 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     {
       tfTime = std::max(tfTime, prop->GetRGBTransferFunction(0)->GetMTime());
     }
-    double range[2];
-    scalars->GetRange(range, 0);
+    // Tables span the functions' own nodes (VTK's functions clamp outside them), not this
+    // input's range: every piece of a distributed dataset then classifies identically.
+    double range[2] = { 0, 0 };
+    double colorRange[2], opacityRange[2];
+    if (prop->GetColorChannels(0) == 1)
+    {
+      prop->GetGrayTransferFunction(0)->GetRange(colorRange);
+    }
+    else
+    {
+      prop->GetRGBTransferFunction(0)->GetRange(colorRange);
+    }
+    opacity->GetRange(opacityRange);
+    range[0] = std::min(colorRange[0], opacityRange[0]);
+    range[1] = std::max(colorRange[1], opacityRange[1]);
+    if (!std::isfinite(range[0]) || !std::isfinite(range[1]) || !(range[1] > range[0]))
+    {
+      scalars->GetRange(range, 0);
+    }
     if (!std::isfinite(range[0]) || !std::isfinite(range[1]))
     {
       range[0] = range[1] = 0;
@@ -647,7 +665,10 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
 
   // ---- Image size: coarser while the user interacts.
-  const bool interactive = this->AutoAdjustImageSampleDistance && vol->GetAllocatedRenderTime() < 1.0;
+  // Interactive frames: the window asks for more than one frame a second (VTK's interactors and
+  // ParaView's interactive renders do; still renders ask for far less).
+  const bool interactive =
+    this->AutoAdjustImageSampleDistance && win->GetDesiredUpdateRate() > 1.0;
   double isd = interactive ? this->InteractiveImageSampleDistance : this->ImageSampleDistance;
   isd = std::isfinite(isd) ? std::min(std::max(isd, 1.0), 16.0) : 1.0; // NaN passes the clamp macro
   const int castW = std::max(1, int(std::lround(width / isd)));
@@ -657,12 +678,32 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   vtkOpenGLState* state = win->GetState();
   in.Depth.resize(std::size_t(width) * std::size_t(height));
   {
-    // GetZbufferData reads the window's render framebuffer (resolving multisampling) and leaves
-    // the scissor test off; keep the caller's scissor state.
-    vtkOpenGLState::ScopedglEnableDisable scissor(state, GL_SCISSOR_TEST);
-    if (!win->GetZbufferData(x0, y0, x0 + width - 1, y0 + height - 1, in.Depth.data()))
+    // The depth of the framebuffer being drawn into now. Under IceT that is IceT's own buffer,
+    // not the window's render framebuffer (which then holds the previous composited frame, with
+    // every rank's geometry in it), so read the bound one directly when it is single-sampled.
+    unsigned int drawBinding = 0, drawBuffer = 0;
+    state->GetCurrentDrawFramebufferState(drawBinding, drawBuffer);
+    GLint samples = 0;
+    glGetIntegerv(GL_SAMPLES, &samples);
+    bool read = false;
+    if (samples <= 1)
     {
-      std::fill(in.Depth.begin(), in.Depth.end(), 1.f);
+      state->PushReadFramebufferBinding();
+      state->vtkglBindFramebuffer(GL_READ_FRAMEBUFFER, drawBinding);
+      glPixelStorei(GL_PACK_ALIGNMENT, 1);
+      glReadPixels(x0, y0, width, height, GL_DEPTH_COMPONENT, GL_FLOAT, in.Depth.data());
+      read = glGetError() == GL_NO_ERROR;
+      state->PopReadFramebufferBinding();
+    }
+    if (!read)
+    {
+      // Multisampled: GetZbufferData resolves it (from the window's render framebuffer) and
+      // leaves the scissor test off; keep the caller's scissor state.
+      vtkOpenGLState::ScopedglEnableDisable scissor(state, GL_SCISSOR_TEST);
+      if (!win->GetZbufferData(x0, y0, x0 + width - 1, y0 + height - 1, in.Depth.data()))
+      {
+        std::fill(in.Depth.begin(), in.Depth.end(), 1.f);
+      }
     }
   }
   in.DepthSmall.resize(std::size_t(castW) * std::size_t(castH));

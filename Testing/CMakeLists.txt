@@ -56,3 +56,11 @@ if (OCTREEVOLUME_WITH_PARAVIEW)
             "${PROJECT_SOURCE_DIR}")
   set_tests_properties(TestInstall PROPERTIES LABELS paraview TIMEOUT 300)
 endif ()
+
+if (OCTREEVOLUME_WITH_PARAVIEW)
+  # pvbatch under mpirun on 1-4 ranks: composited images against the 1-rank image.
+  add_test(NAME TestParallelPvbatch
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/test-parallel.sh" "$<TARGET_FILE:OctreeVolume>"
+            "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/Output/parallel")
+  set_tests_properties(TestParallelPvbatch PROPERTIES LABELS "paraview;mpi" TIMEOUT 900)
+endif ()

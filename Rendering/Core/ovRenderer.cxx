@@ -168,12 +168,46 @@ struct SampleGrid
   std::int64_t J0;    // first grid index with A + J0 H > T0
   std::int64_t Count; // pieces
 
-  SampleGrid(double t0, double t1, double h, double anchor)
+  // Midpoints mode: the samples are the grid's step midpoints A + (j + 1/2) H inside [T0, T1),
+  // unsplit by the stretch's ends. First hits use it: a hit needs positions, not step lengths,
+  // and then pieces of a volume find exactly the hits the whole volume would.
+  bool Midpoints = false;
+
+  SampleGrid(double t0, double t1, double h, double anchor, bool midpoints = false)
     : T0(t0)
     , T1(t1)
     , A(std::min(anchor, t0))
     , H(h)
+    , Midpoints(midpoints)
   {
+    if (midpoints)
+    {
+      double j = std::ceil((t0 - this->A) / h - 0.5);
+      while (j > 0 && this->A + (j - 0.5) * h >= t0)
+      {
+        j -= 1;
+      }
+      while (this->A + (j + 0.5) * h < t0)
+      {
+        j += 1;
+      }
+      this->J0 = static_cast<std::int64_t>(j);
+      std::int64_t n = 0;
+      if (this->A + (j + 0.5) * h < t1)
+      {
+        n = static_cast<std::int64_t>(std::ceil((t1 - this->A) / h - 0.5 - j));
+        while (n > 0 && this->A + (j + double(n - 1) + 0.5) * h >= t1)
+        {
+          --n;
+        }
+        while (this->A + (j + double(n) + 0.5) * h < t1)
+        {
+          ++n;
+        }
+      }
+      this->Count = n;
+      return;
+    }
     double j0 = std::floor((t0 - this->A) / h) + 1;
     while (j0 > 1 && this->A + (j0 - 1) * h > t0)
     {
@@ -208,7 +242,11 @@ struct SampleGrid
   {
     return b <= 0 ? this->T0 : (b >= this->Count ? this->T1 : this->Grid(this->J0 + b - 1));
   }
-  double At(std::int64_t k) const { return 0.5 * (this->Boundary(k) + this->Boundary(k + 1)); }
+  double At(std::int64_t k) const
+  {
+    return this->Midpoints ? this->A + (double(this->J0 + k) + 0.5) * this->H
+                           : 0.5 * (this->Boundary(k) + this->Boundary(k + 1));
+  }
   double StepLength(std::int64_t k) const { return this->Boundary(k + 1) - this->Boundary(k); }
   bool IsFull(std::int64_t k) const { return k > 0 && k + 1 < this->Count; }
 
@@ -433,7 +471,8 @@ void IntegratePoint(const Frame& f, const T* data, const GridRay& r, double t0, 
   PointSampler<T>& sampler, Accum& acc)
 {
   const RenderSettings& s = f.Settings;
-  const SampleGrid grid(t0, t1, s.sampleDistance, r.anchor);
+  const SampleGrid grid(
+    t0, t1, s.sampleDistance, r.anchor, s.mode == CompositingMode::FirstHit);
   const bool lit = f.NeedGradient;
   auto position = [&](double t) {
     return std::array<double, 3>{ r.o[0] + t * r.d[0], r.o[1] + t * r.d[1], r.o[2] + t * r.d[2] };
