@@ -2,15 +2,14 @@
 
 Usage: pvpython TestParallelCompare.py <out dir> <reference tag> <tag>...
 
-Bounds, from measurement (Debian 12, ParaView 5.11, up to 4 ranks):
-- translucent modes: at most 4/255 in any channel, and at most 2.5 % of the pixels more than
-  1/255 off. The pieces sample on one grid (measured: the differences do not shrink with the
-  sample distance), and the remaining error is IceT blending 8-bit images of the pieces: each
-  piece's premultiplied colour is rounded before the blend, so pixels whose rays cross several
-  pieces carry up to about half a level per piece.
-- first hit: at most 1.5 % of the pixels more than 1/255 off. The hits themselves match (no seam
-  at the piece boundaries); what differs is a one-pixel rim along the silhouettes, which the
-  multi-rank image shows softened (not yet explained; see the issue notes).
+Bounds, from measurement (Debian 12, ParaView 5.11, up to 4 ranks, FXAA off):
+- first hit: every channel of every pixel within 1/255 (measured: identical images);
+- translucent modes: at most 3/255 in any channel and at most 2 % of the pixels more than
+  1/255 off (measured 3/255 and 1.7 % on 4 ranks). The pieces sample on one grid (the
+  differences do not shrink with the sample distance; the kernel's own test composites two
+  pieces in floating point within 0.5/255), and what remains is IceT blending 8-bit images:
+  each piece's premultiplied colour is rounded before the blend, so a pixel whose ray crosses k
+  pieces carries up to about k/2 levels of rounding.
 """
 import sys
 
@@ -43,7 +42,7 @@ for scene in ("FrontToBack", "BackToFront", "FirstHit"):
         share = float(np.mean(diff > 1))
         print("%s %s vs %s: max difference %d/255, pixels over 1/255: %.4f %%"
               % (scene, tag, ref, worst, 100 * share))
-        bad = share > 0.015 if scene == "FirstHit" else (worst > 4 or share > 0.025)
+        bad = worst > 1 if scene == "FirstHit" else (worst > 3 or share > 0.02)
         failed = failed or bad
 print("FAILED" if failed else "ok")
 sys.exit(1 if failed else 0)

@@ -18,6 +18,8 @@ try:
         v = CreateRenderView()
         v.ViewSize = [320, 320]
         v.OrientationAxesVisibility = 0
+        # FXAA (on by default in parallel runs) would smooth the multi-rank image only.
+        v.UseFXAA = 0
         v.Background = [0.1, 0.1, 0.15]
         try:
             v.UseColorPaletteForBackground = 0
