@@ -64,3 +64,12 @@ if (OCTREEVOLUME_WITH_PARAVIEW)
             "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/Output/parallel")
   set_tests_properties(TestParallelPvbatch PROPERTIES LABELS "paraview;mpi" TIMEOUT 900)
 endif ()
+
+if (OCTREEVOLUME_WITH_PARAVIEW)
+  # pvserver (1 and 2 ranks) with a pvpython client rendering remotely.
+  add_test(NAME TestClientServer
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/test-client-server.sh"
+            "$<TARGET_FILE:OctreeVolume>" "${PROJECT_SOURCE_DIR}"
+            "${CMAKE_CURRENT_BINARY_DIR}/Output/client-server")
+  set_tests_properties(TestClientServer PROPERTIES LABELS "paraview;mpi" TIMEOUT 600)
+endif ()

@@ -1,0 +1,49 @@
+"""pvpython client: renders "Octree Volume" on a pvserver (or builtin), saves a screenshot.
+
+Usage: pvpython TestClientServer.py <plugin.so> <out.png> [port]
+With a port, connects to localhost:<port> and loads the plugin on both sides; without, renders
+in builtin mode (the reference).
+"""
+import os
+import sys
+import traceback
+
+try:
+    from paraview.simple import *  # noqa: F401,F403
+    plugin, out = sys.argv[1], sys.argv[2]
+    if len(sys.argv) > 3:
+        Connect("localhost", int(sys.argv[3]))
+        LoadPlugin(plugin, remote=True, ns=globals())
+    LoadPlugin(plugin, remote=False, ns=globals())
+    v = CreateRenderView()
+    v.ViewSize = [300, 300]
+    v.OrientationAxesVisibility = 0
+    v.UseFXAA = 0
+    v.RemoteRenderThreshold = 0  # render on the server
+    v.Background = [0.1, 0.1, 0.15]
+    try:
+        v.UseColorPaletteForBackground = 0
+    except AttributeError:
+        pass
+    w = Wavelet()
+    w.WholeExtent = [-20, 20, -20, 20, -12, 12]
+    d = Show(w, v)
+    d.SetRepresentationType("Octree Volume")
+    ColorBy(d, ("POINTS", "RTData"))
+    GetColorTransferFunction("RTData").RescaleTransferFunction(37.0, 277.0)
+    GetOpacityTransferFunction("RTData").Points = [37, 0, 0.5, 0, 110, 0, 0.5, 0, 277, 0.4, 0.5, 0]
+    d.EarlyTerminationOpacity = 0.999
+    v.ResetCamera()
+    cam = GetActiveCamera()
+    cam.Azimuth(30)
+    cam.Elevation(20)
+    cam.OrthogonalizeViewUp()
+    v.ResetCamera()
+    Render(v)
+    SaveScreenshot(out, v)
+    if len(sys.argv) > 3:
+        Disconnect()
+    print("saved", out)
+except Exception:
+    os.write(2, traceback.format_exc().encode())
+    os._exit(1)

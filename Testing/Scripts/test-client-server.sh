@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# pvserver (1 rank, then 2 under mpirun) with a pvpython client that loads the plugin on both
+# sides and renders remotely; the image must match the builtin one.
+# Usage: test-client-server.sh <plugin.so> <source dir> <output dir>
+set -euo pipefail
+plugin="$1"
+src="$2"
+out="$3"
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1
+mkdir -p "$out"
+client="$src/Testing/Python/TestClientServer.py"
+timeout 120 pvpython "$client" "$plugin" "$out/builtin.png"
+
+run_server() { # <ranks> <tag>
+  local n="$1" tag="$2" log="$out/server-$2.log" pid port=""
+  if [ "$n" -eq 1 ]; then
+    pvserver --server-port=0 > "$log" 2>&1 &
+  else
+    mpirun -np "$n" --oversubscribe pvserver --server-port=0 > "$log" 2>&1 &
+  fi
+  pid=$!
+  # Port 0 lets the server pick a free port; it prints it when ready.
+  for _ in $(seq 1 300); do
+    port="$(sed -n 's/.*Accepting connection(s): [^:]*:\([0-9][0-9]*\).*/\1/p' "$log" | head -1)"
+    [ -n "$port" ] && break
+    kill -0 "$pid" 2> /dev/null || { cat "$log"; echo "server died"; return 1; }
+    sleep 0.2
+  done
+  [ -n "$port" ] || { cat "$log"; kill "$pid"; echo "server never listened"; return 1; }
+  local rc=0
+  timeout 180 pvpython "$client" "$plugin" "$out/$tag.png" "$port" || rc=$?
+  # The server exits when the client disconnects; make sure of it.
+  for _ in $(seq 1 50); do kill -0 "$pid" 2> /dev/null || break; sleep 0.2; done
+  kill "$pid" 2> /dev/null || true
+  wait "$pid" 2> /dev/null || true
+  return "$rc"
+}
+
+run_server 1 server1
+run_server 2 server2
+pvpython - "$out" << 'PY'
+import sys
+import numpy as np
+from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkIOImage import vtkPNGReader
+def read(p):
+    r = vtkPNGReader(); r.SetFileName(p); r.Update(); o = r.GetOutput(); d = o.GetDimensions()
+    return vtk_to_numpy(o.GetPointData().GetScalars()).reshape(d[1], d[0], -1)[:, :, :3].astype(int)
+out = sys.argv[1]
+ref = read(out + "/builtin.png")
+visible = float(np.mean(np.abs(ref - np.array([25, 25, 38])).max(axis=2) > 8))
+ok = visible > 0.15
+print("builtin image: %.1f %% of the pixels show the volume" % (100 * visible))
+for tag, worst_allowed in (("server1", 1), ("server2", 3)):
+    d = np.abs(read("%s/%s.png" % (out, tag)) - ref).max(axis=2)
+    share = float(np.mean(d > 1))
+    print("%s vs builtin: max %d/255, pixels over 1/255: %.3f %%" % (tag, d.max(), 100 * share))
+    ok = ok and d.max() <= worst_allowed and share <= 0.02
+print("ok" if ok else "FAILED")
+sys.exit(0 if ok else 1)
+PY
