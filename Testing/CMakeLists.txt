@@ -73,3 +73,28 @@ if (OCTREEVOLUME_WITH_PARAVIEW)
             "${CMAKE_CURRENT_BINARY_DIR}/Output/client-server")
   set_tests_properties(TestClientServer PROPERTIES LABELS "paraview;mpi" TIMEOUT 600)
 endif ()
+
+if (OCTREEVOLUME_WITH_PARAVIEW)
+  # The "Octree Volume" representation in pvpython: each case its own test.
+  foreach (_case IN ITEMS modes switching packed bad_state empty)
+    add_test(NAME TestRepresentation.${_case}
+      COMMAND "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestRepresentation.py"
+              "$<TARGET_FILE:OctreeVolume>" ${_case} "${CMAKE_CURRENT_SOURCE_DIR}/Data/Baselines"
+              "${CMAKE_CURRENT_BINARY_DIR}/Output/representation")
+    set_tests_properties(TestRepresentation.${_case} PROPERTIES LABELS paraview TIMEOUT 300)
+  endforeach ()
+  # Empty inputs must not even warn.
+  set_tests_properties(TestRepresentation.empty TestRepresentation.modes PROPERTIES
+    FAIL_REGULAR_EXPRESSION "ERR\\||WARN\\|")
+endif ()
+
+if (OCTREEVOLUME_WITH_PARAVIEW)
+  # The paraview GUI itself (under Xvfb) runs a script that switches a dataset to "Octree
+  # Volume" and checks the saved screenshot.
+  find_program(OCTREEVOLUME_PARAVIEW paraview REQUIRED)
+  add_test(NAME TestGUI
+    COMMAND "${OCTREEVOLUME_PARAVIEW}" --dr
+            "--script=${CMAKE_CURRENT_SOURCE_DIR}/Python/TestGUI.py" --exit)
+  set_tests_properties(TestGUI PROPERTIES LABELS paraview TIMEOUT 300
+    ENVIRONMENT "OCTREEVOLUME_TEST_DIR=${CMAKE_CURRENT_SOURCE_DIR}/Python;OCTREEVOLUME_PLUGIN=$<TARGET_FILE:OctreeVolume>;OCTREEVOLUME_GUI_OUT=${CMAKE_CURRENT_BINARY_DIR}/Output/gui.png")
+endif ()
