@@ -98,3 +98,17 @@ if (OCTREEVOLUME_WITH_PARAVIEW)
   set_tests_properties(TestGUI PROPERTIES LABELS paraview TIMEOUT 300
     ENVIRONMENT "OCTREEVOLUME_TEST_DIR=${CMAKE_CURRENT_SOURCE_DIR}/Python;OCTREEVOLUME_PLUGIN=$<TARGET_FILE:OctreeVolume>;OCTREEVOLUME_GUI_OUT=${CMAKE_CURRENT_BINARY_DIR}/Output/gui.png")
 endif ()
+
+if (OCTREEVOLUME_WITH_PARAVIEW)
+  # Loading without LoadPlugin(): PV_PLUGIN_PATH (auto-loads in pvpython/pvbatch/pvserver) and
+  # the GUI's --plugins= with --plugin-search-paths=.
+  set(_plugin_dir "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/${PARAVIEW_PLUGIN_SUBDIR}/OctreeVolume")
+  add_test(NAME TestPluginPath
+    COMMAND "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestPluginLoaded.py")
+  set_tests_properties(TestPluginPath PROPERTIES LABELS paraview TIMEOUT 120
+    ENVIRONMENT "PV_PLUGIN_PATH=${_plugin_dir}")
+  add_test(NAME TestGUIPluginsOption
+    COMMAND "${OCTREEVOLUME_PARAVIEW}" "--plugin-search-paths=${_plugin_dir}" --plugins=OctreeVolume
+            --dr "--script=${CMAKE_CURRENT_SOURCE_DIR}/Python/TestPluginLoaded.py")
+  set_tests_properties(TestGUIPluginsOption PROPERTIES LABELS paraview TIMEOUT 120)
+endif ()
