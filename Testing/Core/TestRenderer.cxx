@@ -72,43 +72,17 @@ ov::Image RenderScene(const Scene& sc, const ov::Camera& cam, ov::RenderSettings
   return img;
 }
 
-double MaxAlpha(const ov::Image& img)
-{
-  double m = 0;
-  for (std::size_t p = 3; p < img.rgba.size(); p += 4)
-  {
-    m = std::max(m, double(img.rgba[p]));
-  }
-  return m;
-}
 
-double MaxDifference(const ov::Image& a, const ov::Image& b)
-{
-  double m = 0;
-  for (std::size_t i = 0; i < a.rgba.size(); ++i)
-  {
-    m = std::max(m, double(std::fabs(a.rgba[i] - b.rgba[i])));
-  }
-  return m;
-}
 
 const ov::CompositingMode AllModes[] = { ov::CompositingMode::FrontToBack,
   ov::CompositingMode::BackToFront, ov::CompositingMode::FirstHit };
 
-// Orthographic camera looking down -z onto the box of `vol`, one pixel per `pixel` world units.
-ov::Camera TopDown(const ov::Volume& vol, int w, int h, double halfHeight)
-{
-  const auto lo = vol.BoundsMin(), hi = vol.BoundsMax();
-  const ov::Vec3 c{ 0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), hi[2] + 10 };
-  ov::Camera cam;
-  cam.viewProjection = ov::Multiply(ov::Orthographic(halfHeight, double(w) / h, 1, 30 + hi[2] - lo[2]),
-    ov::LookAt(c, { c[0], c[1], lo[2] }, { 0, 1, 0 }));
-  cam.width = w;
-  cam.height = h;
-  return cam;
-}
 
 } // namespace
+
+using ovtest::MaxAlpha;
+using ovtest::MaxDifference;
+using ovtest::TopDown;
 
 TEST(Renderer, OctreeOnAndOffGiveBitIdenticalImages)
 {

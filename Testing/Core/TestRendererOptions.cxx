@@ -15,18 +15,6 @@ namespace
 
 using ovtest::OwnedVolume;
 
-ov::Camera TopDown(const ov::Volume& vol, int w, int h, double halfHeight)
-{
-  const auto lo = vol.BoundsMin(), hi = vol.BoundsMax();
-  const ov::Vec3 c{ 0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), hi[2] + 10 };
-  ov::Camera cam;
-  cam.viewProjection =
-    ov::Multiply(ov::Orthographic(halfHeight, double(w) / h, 1, 30 + hi[2] - lo[2]),
-      ov::LookAt(c, { c[0], c[1], lo[2] }, { 0, 1, 0 }));
-  cam.width = w;
-  cam.height = h;
-  return cam;
-}
 
 ov::Image Draw(const OwnedVolume& v, const ov::TransferFunction* tf, const ov::Camera& cam,
   const ov::RenderSettings& rs)
@@ -38,27 +26,13 @@ ov::Image Draw(const OwnedVolume& v, const ov::TransferFunction* tf, const ov::C
   return img;
 }
 
-double MaxDifference(const ov::Image& a, const ov::Image& b)
-{
-  double m = 0;
-  for (std::size_t i = 0; i < a.rgba.size(); ++i)
-  {
-    m = std::max(m, double(std::fabs(a.rgba[i] - b.rgba[i])));
-  }
-  return m;
-}
 
-double MaxAlpha(const ov::Image& img)
-{
-  double m = 0;
-  for (std::size_t p = 3; p < img.rgba.size(); p += 4)
-  {
-    m = std::max(m, double(img.rgba[p]));
-  }
-  return m;
-}
 
 } // namespace
+
+using ovtest::MaxAlpha;
+using ovtest::MaxDifference;
+using ovtest::TopDown;
 
 // A plane keeping z <= 5 halves a constant slab spanning z in [0, 10].
 TEST(RendererOptions, ClipPlaneCutsTheSlab)

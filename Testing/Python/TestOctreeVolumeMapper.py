@@ -20,8 +20,10 @@ parser.add_argument("--out", required=True)
 parser.add_argument("--update-baselines", action="store_true")
 args = parser.parse_args()
 sys.path.insert(0, args.python_dir)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import numpy as np  # noqa: E402
+from ovimages import read_png  # noqa: E402
 from octreevolume.OctreeVolumeRendering import vtkOctreeVolumeMapper  # noqa: E402
 from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy  # noqa: E402
 from vtkmodules.vtkCommonCore import VTK_FLOAT, vtkCommand  # noqa: E402,F401
@@ -146,16 +148,6 @@ def save_png(w2i, path):
     writer.SetFileName(path)
     writer.SetInputConnection(w2i.GetOutputPort())
     writer.Write()
-
-
-def read_png(path):
-    r = vtkPNGReader()
-    r.SetFileName(path)
-    r.Update()
-    img = r.GetOutput()
-    dims = img.GetDimensions()
-    arr = vtk_to_numpy(img.GetPointData().GetScalars())
-    return arr.reshape(dims[1], dims[0], -1)[:, :, :3]
 
 
 def compare_baseline(name, arr, w2i, max_rmse=1.0, max_bad_fraction=0.002):

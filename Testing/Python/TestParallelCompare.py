@@ -13,24 +13,18 @@ Bounds, from measurement (Debian 12, ParaView 5.11, up to 4 ranks, FXAA off):
 """
 import sys
 
+import os
+
 import numpy as np
-from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkIOImage import vtkPNGReader
 
-
-def read(path):
-    r = vtkPNGReader()
-    r.SetFileName(path)
-    r.Update()
-    img = r.GetOutput()
-    d = img.GetDimensions()
-    return vtk_to_numpy(img.GetPointData().GetScalars()).reshape(d[1], d[0], -1)[:, :, :3]
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from ovimages import read_png as read  # noqa: E402
 
 
 out, ref, tags = sys.argv[1], sys.argv[2], sys.argv[3:]
 failed = False
 for scene in ("FrontToBack", "BackToFront", "FirstHit"):
-    a = read("%s/%s_%s.png" % (out, ref, scene)).astype(int)
+    a = read("%s/%s_%s.png" % (out, ref, scene))
     visible = float(np.mean(np.abs(a - np.array([25, 25, 38])).max(axis=2) > 8))
     if visible < 0.1:
         print("%s: the 1-rank image shows almost nothing (%.3f)" % (scene, visible))

@@ -14,26 +14,14 @@ try:
     os.makedirs(out, exist_ok=True)
     LoadPlugin(plugin, remote=False, ns=globals())
 
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import ovimages
+
     def view():
-        v = CreateRenderView()
-        v.ViewSize = [320, 320]
-        v.OrientationAxesVisibility = 0
-        # FXAA (on by default in parallel runs) would smooth the multi-rank image only.
-        v.UseFXAA = 0
-        v.Background = [0.1, 0.1, 0.15]
-        try:
-            v.UseColorPaletteForBackground = 0
-        except AttributeError:
-            pass
-        return v
+        return ovimages.new_view(320)
 
     def camera(v, azimuth=35, elevation=25):
-        v.ResetCamera()
-        cam = GetActiveCamera()
-        cam.Azimuth(azimuth)
-        cam.Elevation(elevation)
-        cam.OrthogonalizeViewUp()
-        v.ResetCamera()
+        ovimages.frame(v, azimuth, elevation)
 
     wavelet = Wavelet()
     wavelet.WholeExtent = [-24, 24, -20, 20, -16, 16]

@@ -27,25 +27,8 @@ try:
     os.makedirs(out, exist_ok=True)
     LoadPlugin(plugin, remote=False, ns=globals())
 
-    def new_view(size=260):
-        v = CreateRenderView()
-        v.ViewSize = [size, size]
-        v.OrientationAxesVisibility = 0
-        v.UseFXAA = 0
-        v.Background = [0.1, 0.1, 0.15]
-        try:
-            v.UseColorPaletteForBackground = 0
-        except AttributeError:
-            pass
-        return v
-
-    def frame(v, azimuth=30, elevation=20):
-        v.ResetCamera()
-        cam = GetActiveCamera()
-        cam.Azimuth(azimuth)
-        cam.Elevation(elevation)
-        cam.OrthogonalizeViewUp()
-        v.ResetCamera()
+    new_view = ovimages.new_view
+    frame = ovimages.frame
 
     def shot(v, name, baseline=True):
         Render(v)

@@ -1,4 +1,4 @@
-"""Image helpers shared by the pvpython tests: read PNGs, measure and compare them."""
+"""Helpers shared by the pvpython tests: read, measure and compare PNGs; standard views."""
 import math
 import os
 import shutil
@@ -44,3 +44,30 @@ def compare_baseline(png, baseline, update=False, max_rmse=1.0, max_bad=0.002):
     if e > max_rmse or bad > max_bad:
         return "%s differs from its baseline (RMSE %.3f, bad %.4f)" % (png, e, bad)
     return None
+
+
+def new_view(size=260):
+    """A paraview.simple render view with a fixed background, no FXAA, no orientation axes."""
+    from paraview.simple import CreateRenderView
+    v = CreateRenderView()
+    v.ViewSize = [size, size]
+    v.OrientationAxesVisibility = 0
+    # FXAA (on by default in parallel runs) would smooth the multi-rank images only.
+    v.UseFXAA = 0
+    v.Background = [0.1, 0.1, 0.15]
+    try:
+        v.UseColorPaletteForBackground = 0
+    except AttributeError:
+        pass
+    return v
+
+
+def frame(v, azimuth=30, elevation=20):
+    """Resets the camera of view v onto its data and turns it."""
+    from paraview.simple import GetActiveCamera
+    v.ResetCamera()
+    cam = GetActiveCamera()
+    cam.Azimuth(azimuth)
+    cam.Elevation(elevation)
+    cam.OrthogonalizeViewUp()
+    v.ResetCamera()

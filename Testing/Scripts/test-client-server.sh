@@ -3,6 +3,11 @@
 # sides and renders remotely; the image must match the builtin one.
 # Usage: test-client-server.sh <plugin.so> <source dir> <output dir>
 set -euo pipefail
+# A private X server with room for many clients (server ranks and client share it).
+if [ -z "${OCTREEVOLUME_OWN_XVFB:-}" ]; then
+  export OCTREEVOLUME_OWN_XVFB=1
+  exec xvfb-run -a -s "-screen 0 1280x1024x24 -maxclients 2048" bash "$0" "$@"
+fi
 plugin="$1"
 src="$2"
 out="$3"
@@ -38,14 +43,11 @@ run_server() { # <ranks> <tag>
 
 run_server 1 server1
 run_server 2 server2
-pvpython - "$out" << 'PY'
+pvpython - "$out" "$src/Testing/Python" << 'PY'
 import sys
 import numpy as np
-from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkIOImage import vtkPNGReader
-def read(p):
-    r = vtkPNGReader(); r.SetFileName(p); r.Update(); o = r.GetOutput(); d = o.GetDimensions()
-    return vtk_to_numpy(o.GetPointData().GetScalars()).reshape(d[1], d[0], -1)[:, :, :3].astype(int)
+sys.path.insert(0, sys.argv[2])
+from ovimages import read_png as read
 out = sys.argv[1]
 ref = read(out + "/builtin.png")
 visible = float(np.mean(np.abs(ref - np.array([25, 25, 38])).max(axis=2) > 8))
