@@ -9,8 +9,8 @@
 #include "vtkObjectFactory.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
-#include "vtkScalarsToColors.h"
 #include "vtkSMPTools.h"
+#include "vtkScalarsToColors.h"
 #include "vtkUnsignedIntArray.h"
 
 #include <algorithm>
@@ -110,42 +110,44 @@ int vtkPackVoxelColors::RequestData(
     }
   }
   const bool exact = span == 0.0;
-  vtkSMPTools::For(0, n, [&](vtkIdType begin, vtkIdType end) {
-    for (vtkIdType i = begin; i < end; ++i)
+  vtkSMPTools::For(0, n,
+    [&](vtkIdType begin, vtkIdType end)
     {
-      const double s = scalars->GetComponent(i, 0);
-      unsigned int word = 0;
-      if (s == s)
+      for (vtkIdType i = begin; i < end; ++i)
       {
-        double c[3], a;
-        if (exact)
+        const double s = scalars->GetComponent(i, 0);
+        unsigned int word = 0;
+        if (s == s)
         {
-          // Constant field: one colour; evaluated once per voxel is fine (no table to index).
-          c[0] = rgb[0];
-          c[1] = rgb[1];
-          c[2] = rgb[2];
-          a = alpha[0];
-        }
-        else
-        {
-          const double x = std::min(std::max((s - range[0]) / span, 0.0), 1.0) * (size - 1);
-          const int k = std::min(int(x), size - 2);
-          const double w = x - k;
-          for (int q = 0; q < 3; ++q)
+          double c[3], a;
+          if (exact)
           {
-            c[q] = rgb[3 * k + q] + w * (rgb[3 * (k + 1) + q] - rgb[3 * k + q]);
+            // Constant field: one colour; evaluated once per voxel is fine (no table to index).
+            c[0] = rgb[0];
+            c[1] = rgb[1];
+            c[2] = rgb[2];
+            a = alpha[0];
           }
-          a = alpha[k] + w * (alpha[k + 1] - alpha[k]);
+          else
+          {
+            const double x = std::min(std::max((s - range[0]) / span, 0.0), 1.0) * (size - 1);
+            const int k = std::min(int(x), size - 2);
+            const double w = x - k;
+            for (int q = 0; q < 3; ++q)
+            {
+              c[q] = rgb[3 * k + q] + w * (rgb[3 * (k + 1) + q] - rgb[3 * k + q]);
+            }
+            a = alpha[k] + w * (alpha[k + 1] - alpha[k]);
+          }
+          const unsigned int A = Channel(a);
+          if (A > 0)
+          {
+            word = Channel(c[0]) | Channel(c[1]) << 8 | Channel(c[2]) << 16 | A << 24;
+          }
         }
-        const unsigned int A = Channel(a);
-        if (A > 0)
-        {
-          word = Channel(c[0]) | Channel(c[1]) << 8 | Channel(c[2]) << 16 | A << 24;
-        }
+        packed->SetValue(i, word);
       }
-      packed->SetValue(i, word);
-    }
-  });
+    });
   vtkDataSetAttributes* attributes = association == vtkDataObject::FIELD_ASSOCIATION_CELLS
     ? static_cast<vtkDataSetAttributes*>(output->GetCellData())
     : static_cast<vtkDataSetAttributes*>(output->GetPointData());

@@ -49,11 +49,12 @@ namespace
 const char* QuadFragmentDecl = "uniform sampler2D colorTexture;\n"
                                "uniform sampler2D depthTexture;\n"
                                "uniform int writeDepth;\n";
-const char* QuadFragmentImpl = "  vec4 color = texture(colorTexture, texCoord);\n"
-                               "  if (color.a <= 0.0) { discard; }\n"
-                               "  gl_FragData[0] = color;\n"
-                               "  gl_FragDepth = writeDepth != 0 ? texture(depthTexture, texCoord).r"
-                               " : gl_FragCoord.z;\n";
+const char* QuadFragmentImpl =
+  "  vec4 color = texture(colorTexture, texCoord);\n"
+  "  if (color.a <= 0.0) { discard; }\n"
+  "  gl_FragData[0] = color;\n"
+  "  gl_FragDepth = writeDepth != 0 ? texture(depthTexture, texCoord).r"
+  " : gl_FragCoord.z;\n";
 
 // What the input is, as far as the kernel is concerned.
 enum class InputKind
@@ -293,7 +294,8 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   this->LastSamples = 0;
   this->LastFrameWasCached = false;
   this->TimeToDraw = 0.0;
-  auto fail = [&](const std::string& message) {
+  auto fail = [&](const std::string& message)
+  {
     // One message per distinct problem, not one per frame.
     if (message != in.LastError)
     {
@@ -317,8 +319,8 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     ren ? vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow()) : nullptr;
   if (!input || !prop || !win)
   {
-    fail(!input ? "input is not vtkImageData" : (!prop ? "volume has no property"
-                                                       : "needs an OpenGL render window"));
+    fail(!input ? "input is not vtkImageData"
+                : (!prop ? "volume has no property" : "needs an OpenGL render window"));
     return;
   }
   int dims[3];
@@ -330,8 +332,8 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 
   // ---- Scalars and the kernel's view of them.
   int cellFlag = 0;
-  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(input, this->ScalarMode,
-    this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(
+    input, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
   const bool independent = prop->GetIndependentComponents() != 0;
   const InputKind kind = ClassifyArray(scalars, independent);
   if (kind == InputKind::Invalid)
@@ -554,8 +556,8 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 
   // ---- Settings for the kernel.
   ov::RenderSettings rs;
-  const double minSpacing = std::min(
-    { in.Volume.spacing[0], in.Volume.spacing[1], in.Volume.spacing[2] });
+  const double minSpacing =
+    std::min({ in.Volume.spacing[0], in.Volume.spacing[1], in.Volume.spacing[2] });
   // vtkSetClampMacro lets NaN through; the kernel replaces non-finite values by its defaults.
   rs.sampleDistance = this->SampleDistance * minSpacing;
   rs.mode = static_cast<ov::CompositingMode>(this->CompositingMode);
@@ -646,8 +648,8 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       l.color = { float(c[0]), float(c[1]), float(c[2]) };
       l.intensity = float(light->GetIntensity());
       rs.shading.lights.push_back(l);
-      lightSignature += w[0] * 1.1 + w[1] * 2.3 + w[2] * 3.7 + c[0] + 5 * c[1] + 7 * c[2] +
-        11 * l.intensity;
+      lightSignature +=
+        w[0] * 1.1 + w[1] * 2.3 + w[2] * 3.7 + c[0] + 5 * c[1] + 7 * c[2] + 11 * l.intensity;
     }
   }
   if (!packed && prop->HasGradientOpacity(0) && !prop->GetDisableGradientOpacity(0))
@@ -667,8 +669,7 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   // ---- Image size: coarser while the user interacts.
   // Interactive frames: the window asks for more than one frame a second (VTK's interactors and
   // ParaView's interactive renders do; still renders ask for far less).
-  const bool interactive =
-    this->AutoAdjustImageSampleDistance && win->GetDesiredUpdateRate() > 1.0;
+  const bool interactive = this->AutoAdjustImageSampleDistance && win->GetDesiredUpdateRate() > 1.0;
   double isd = interactive ? this->InteractiveImageSampleDistance : this->ImageSampleDistance;
   isd = std::isfinite(isd) ? std::min(std::max(isd, 1.0), 16.0) : 1.0; // NaN passes the clamp macro
   const int castW = std::max(1, int(std::lround(width / isd)));
@@ -826,14 +827,16 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   if (!cached || int(in.ColorTexture->GetWidth()) != castW ||
     int(in.ColorTexture->GetHeight()) != castH)
   {
-    in.ColorTexture->Create2DFromRaw(unsigned(castW), unsigned(castH), 4, VTK_FLOAT,
-      static_cast<void*>(in.Image.rgba.data()));
-    in.DepthTexture->Create2DFromRaw(unsigned(castW), unsigned(castH), 1, VTK_FLOAT,
-      static_cast<void*>(in.Image.depth.data()));
+    in.ColorTexture->Create2DFromRaw(
+      unsigned(castW), unsigned(castH), 4, VTK_FLOAT, static_cast<void*>(in.Image.rgba.data()));
+    in.DepthTexture->Create2DFromRaw(
+      unsigned(castW), unsigned(castH), 1, VTK_FLOAT, static_cast<void*>(in.Image.depth.data()));
   }
   const bool magnify = castW != width || castH != height;
-  in.ColorTexture->SetMinificationFilter(magnify ? vtkTextureObject::Linear : vtkTextureObject::Nearest);
-  in.ColorTexture->SetMagnificationFilter(magnify ? vtkTextureObject::Linear : vtkTextureObject::Nearest);
+  in.ColorTexture->SetMinificationFilter(
+    magnify ? vtkTextureObject::Linear : vtkTextureObject::Nearest);
+  in.ColorTexture->SetMagnificationFilter(
+    magnify ? vtkTextureObject::Linear : vtkTextureObject::Nearest);
   in.DepthTexture->SetMinificationFilter(vtkTextureObject::Nearest);
   in.DepthTexture->SetMagnificationFilter(vtkTextureObject::Nearest);
   in.ColorTexture->Activate();

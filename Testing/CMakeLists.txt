@@ -112,3 +112,15 @@ if (OCTREEVOLUME_WITH_PARAVIEW)
             --dr "--script=${CMAKE_CURRENT_SOURCE_DIR}/Python/TestPluginLoaded.py")
   set_tests_properties(TestGUIPluginsOption PROPERTIES LABELS paraview TIMEOUT 120)
 endif ()
+
+# Sources follow .clang-format (ParaView's style).
+find_program(OCTREEVOLUME_CLANG_FORMAT NAMES clang-format clang-format-14)
+if (OCTREEVOLUME_CLANG_FORMAT)
+  file(GLOB_RECURSE _ov_sources
+    "${PROJECT_SOURCE_DIR}/Rendering/*.h" "${PROJECT_SOURCE_DIR}/Rendering/*.cxx"
+    "${PROJECT_SOURCE_DIR}/Filters/*.h" "${PROJECT_SOURCE_DIR}/Filters/*.cxx"
+    "${PROJECT_SOURCE_DIR}/Testing/*.h" "${PROJECT_SOURCE_DIR}/Testing/*.cxx")
+  add_test(NAME TestClangFormat
+    COMMAND "${OCTREEVOLUME_CLANG_FORMAT}" --dry-run --Werror ${_ov_sources})
+  set_tests_properties(TestClangFormat PROPERTIES LABELS style)
+endif ()

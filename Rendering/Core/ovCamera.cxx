@@ -68,8 +68,8 @@ Mat4 Perspective(double fovyDegrees, double aspect, double zNear, double zFar)
 Mat4 Orthographic(double parallelScale, double aspect, double zNear, double zFar)
 {
   const double h = parallelScale, w = parallelScale * aspect;
-  return { 1 / w, 0, 0, 0, 0, 1 / h, 0, 0, 0, 0, -2 / (zFar - zNear), -(zFar + zNear) / (zFar - zNear),
-    0, 0, 0, 1 };
+  return { 1 / w, 0, 0, 0, 0, 1 / h, 0, 0, 0, 0, -2 / (zFar - zNear),
+    -(zFar + zNear) / (zFar - zNear), 0, 0, 0, 1 };
 }
 
 } // namespace ov

@@ -16,7 +16,6 @@ namespace
 {
 constexpr double Inf = std::numeric_limits<double>::infinity();
 
-
 // Value of a voxel as a double; packed types give their RGBA word.
 template <typename T>
 double AsDouble(T v)
@@ -94,9 +93,8 @@ void Octree::Allocate(const std::array<std::int64_t, 3>& cellDims, bool withRang
     this->LevelDims.push_back(d);
   } while (d[0] > 1 || d[1] > 1 || d[2] > 1);
 
-  auto cells = [](const std::array<std::int64_t, 3>& v) {
-    return static_cast<std::size_t>(v[0] * v[1] * v[2]);
-  };
+  auto cells = [](const std::array<std::int64_t, 3>& v)
+  { return static_cast<std::size_t>(v[0] * v[1] * v[2]); };
   this->Mask.assign(cells(this->LevelDims[1]), 0);
   this->Counts.resize(this->LevelDims.size() > 2 ? this->LevelDims.size() - 2 : 0);
   for (std::size_t L = 2; L < this->LevelDims.size(); ++L)
@@ -163,27 +161,29 @@ void Octree::CellRange(const Volume& volume, std::int64_t x, std::int64_t y, std
 {
   lo = Inf;
   hi = -Inf;
-  DispatchVoxelType(volume, [&](auto* data) {
-    if (volume.centering == Centering::Cell)
+  DispatchVoxelType(volume,
+    [&](auto* data)
     {
-      Widen(AsDouble(data[volume.Index(x, y, z)]), lo, hi);
-      return;
-    }
-    const auto& n = volume.dims;
-    for (int dz = 0; dz < 2; ++dz)
-    {
-      for (int dy = 0; dy < 2; ++dy)
+      if (volume.centering == Centering::Cell)
       {
-        for (int dx = 0; dx < 2; ++dx)
+        Widen(AsDouble(data[volume.Index(x, y, z)]), lo, hi);
+        return;
+      }
+      const auto& n = volume.dims;
+      for (int dz = 0; dz < 2; ++dz)
+      {
+        for (int dy = 0; dy < 2; ++dy)
         {
-          const std::int64_t i = std::min(x + dx, n[0] - 1);
-          const std::int64_t j = std::min(y + dy, n[1] - 1);
-          const std::int64_t k = std::min(z + dz, n[2] - 1);
-          Widen(AsDouble(data[volume.Index(i, j, k)]), lo, hi);
+          for (int dx = 0; dx < 2; ++dx)
+          {
+            const std::int64_t i = std::min(x + dx, n[0] - 1);
+            const std::int64_t j = std::min(y + dy, n[1] - 1);
+            const std::int64_t k = std::min(z + dz, n[2] - 1);
+            Widen(AsDouble(data[volume.Index(i, j, k)]), lo, hi);
+          }
         }
       }
-    }
-  });
+    });
 }
 
 //------------------------------------------------------------------------------
@@ -207,65 +207,67 @@ std::uint8_t Octree::ClassifyBlock(const Volume& volume, const TransferFunction*
   const auto& n = volume.dims;
   std::uint8_t mask = 0;
   double blockLo = Inf, blockHi = -Inf;
-  DispatchVoxelType(volume, [&](auto* data) {
-    // Load the values the block's cells read once: 3^3 points, or 2^3 cell values.
-    const bool point = volume.centering == Centering::Point;
-    const int span = point ? 3 : 2;
-    double v[3][3][3];
-    for (int dz = 0; dz < span; ++dz)
+  DispatchVoxelType(volume,
+    [&](auto* data)
     {
-      const std::int64_t k = std::min(2 * bz + dz, n[2] - 1);
-      for (int dy = 0; dy < span; ++dy)
+      // Load the values the block's cells read once: 3^3 points, or 2^3 cell values.
+      const bool point = volume.centering == Centering::Point;
+      const int span = point ? 3 : 2;
+      double v[3][3][3];
+      for (int dz = 0; dz < span; ++dz)
       {
-        const std::int64_t j = std::min(2 * by + dy, n[1] - 1);
-        for (int dx = 0; dx < span; ++dx)
+        const std::int64_t k = std::min(2 * bz + dz, n[2] - 1);
+        for (int dy = 0; dy < span; ++dy)
         {
-          const std::int64_t i = std::min(2 * bx + dx, n[0] - 1);
-          v[dz][dy][dx] = AsDouble(data[volume.Index(i, j, k)]);
+          const std::int64_t j = std::min(2 * by + dy, n[1] - 1);
+          for (int dx = 0; dx < span; ++dx)
+          {
+            const std::int64_t i = std::min(2 * bx + dx, n[0] - 1);
+            v[dz][dy][dx] = AsDouble(data[volume.Index(i, j, k)]);
+          }
         }
       }
-    }
-    for (int cz = 0; cz < 2; ++cz)
-    {
-      for (int cy = 0; cy < 2; ++cy)
+      for (int cz = 0; cz < 2; ++cz)
       {
-        for (int cx = 0; cx < 2; ++cx)
+        for (int cy = 0; cy < 2; ++cy)
         {
-          if (2 * bx + cx >= cd[0] || 2 * by + cy >= cd[1] || 2 * bz + cz >= cd[2])
+          for (int cx = 0; cx < 2; ++cx)
           {
-            continue;
-          }
-          bool nonEmpty;
-          if (this->Packed)
-          {
-            nonEmpty = AlphaOf(std::uint32_t(v[cz][cy][cx])) > 0;
-          }
-          else
-          {
-            double lo = Inf, hi = -Inf;
-            if (point)
+            if (2 * bx + cx >= cd[0] || 2 * by + cy >= cd[1] || 2 * bz + cz >= cd[2])
             {
-              for (int c = 0; c < 8; ++c)
-              {
-                Widen(v[cz + (c >> 2)][cy + ((c >> 1) & 1)][cx + (c & 1)], lo, hi);
-              }
+              continue;
+            }
+            bool nonEmpty;
+            if (this->Packed)
+            {
+              nonEmpty = AlphaOf(std::uint32_t(v[cz][cy][cx])) > 0;
             }
             else
             {
-              Widen(v[cz][cy][cx], lo, hi);
+              double lo = Inf, hi = -Inf;
+              if (point)
+              {
+                for (int c = 0; c < 8; ++c)
+                {
+                  Widen(v[cz + (c >> 2)][cy + ((c >> 1) & 1)][cx + (c & 1)], lo, hi);
+                }
+              }
+              else
+              {
+                Widen(v[cz][cy][cx], lo, hi);
+              }
+              Widen(lo, blockLo, blockHi);
+              Widen(hi, blockLo, blockHi);
+              nonEmpty = tf && tf->MayBeVisible(lo, hi);
             }
-            Widen(lo, blockLo, blockHi);
-            Widen(hi, blockLo, blockHi);
-            nonEmpty = tf && tf->MayBeVisible(lo, hi);
-          }
-          if (nonEmpty)
-          {
-            mask |= std::uint8_t(1u << (cx | cy << 1 | cz << 2));
+            if (nonEmpty)
+            {
+              mask |= std::uint8_t(1u << (cx | cy << 1 | cz << 2));
+            }
           }
         }
       }
-    }
-  });
+    });
   if (storeRange && !this->Packed)
   {
     const std::size_t b = this->MaskIndex(bx, by, bz);
@@ -282,26 +284,28 @@ void Octree::BuildCounts(int threads)
     const auto d = this->LevelDims[L];
     const auto c = this->LevelDims[L - 1];
     CountLevel& out = this->Counts[L - 2];
-    ParallelFor(d[1] * d[2], threads, [&](std::int64_t row) {
-      const std::int64_t y = row % d[1];
-      const std::int64_t z = row / d[1];
-      for (std::int64_t x = 0; x < d[0]; ++x)
+    ParallelFor(d[1] * d[2], threads,
+      [&](std::int64_t row)
       {
-        std::uint64_t sum = 0;
-        for (int k = 0; k < 8; ++k)
+        const std::int64_t y = row % d[1];
+        const std::int64_t z = row / d[1];
+        for (std::int64_t x = 0; x < d[0]; ++x)
         {
-          const std::int64_t cx = 2 * x + (k & 1), cy = 2 * y + ((k >> 1) & 1),
-                             cz = 2 * z + (k >> 2);
-          if (cx >= c[0] || cy >= c[1] || cz >= c[2])
+          std::uint64_t sum = 0;
+          for (int k = 0; k < 8; ++k)
           {
-            continue;
+            const std::int64_t cx = 2 * x + (k & 1), cy = 2 * y + ((k >> 1) & 1),
+                               cz = 2 * z + (k >> 2);
+            if (cx >= c[0] || cy >= c[1] || cz >= c[2])
+            {
+              continue;
+            }
+            const std::size_t ci = LinearIndex(c, cx, cy, cz);
+            sum += L == 2 ? std::uint64_t(PopCount8(this->Mask[ci])) : this->Counts[L - 3].Get(ci);
           }
-          const std::size_t ci = LinearIndex(c, cx, cy, cz);
-          sum += L == 2 ? std::uint64_t(PopCount8(this->Mask[ci])) : this->Counts[L - 3].Get(ci);
+          out.Set(LinearIndex(d, x, y, z), sum);
         }
-        out.Set(LinearIndex(d, x, y, z), sum);
-      }
-    });
+      });
   }
 }
 
@@ -345,22 +349,26 @@ bool Octree::Build(const Volume& volume, const TransferFunction* tf, int threads
     const auto& n = volume.dims;
     const std::int64_t rows = n[1] * n[2];
     std::vector<double> rowMin(rows, Inf), rowMax(rows, -Inf);
-    DispatchVoxelType(volume, [&](auto* data) {
-      ChunkedParallelFor(rows, threads, progress, 0.0, 0.3, [&](std::int64_t r) {
-        const auto* p = data + r * n[0];
-        double lo = Inf, hi = -Inf;
-        for (std::int64_t i = 0; i < n[0]; ++i)
-        {
-          const double v = AsDouble(p[i]);
-          if (std::isfinite(v))
+    DispatchVoxelType(volume,
+      [&](auto* data)
+      {
+        ChunkedParallelFor(rows, threads, progress, 0.0, 0.3,
+          [&](std::int64_t r)
           {
-            Widen(v, lo, hi);
-          }
-        }
-        rowMin[r] = lo;
-        rowMax[r] = hi;
+            const auto* p = data + r * n[0];
+            double lo = Inf, hi = -Inf;
+            for (std::int64_t i = 0; i < n[0]; ++i)
+            {
+              const double v = AsDouble(p[i]);
+              if (std::isfinite(v))
+              {
+                Widen(v, lo, hi);
+              }
+            }
+            rowMin[r] = lo;
+            rowMax[r] = hi;
+          });
       });
-    });
     this->ValueMin = *std::min_element(rowMin.begin(), rowMin.end());
     this->ValueMax = *std::max_element(rowMax.begin(), rowMax.end());
     if (!(this->ValueMin <= this->ValueMax))
@@ -370,15 +378,17 @@ bool Octree::Build(const Volume& volume, const TransferFunction* tf, int threads
   }
 
   const auto d1 = this->LevelDims[1];
-  ChunkedParallelFor(d1[1] * d1[2], threads, progress, 0.3, 0.95, [&](std::int64_t row) {
-    const std::int64_t by = row % d1[1];
-    const std::int64_t bz = row / d1[1];
-    for (std::int64_t bx = 0; bx < d1[0]; ++bx)
+  ChunkedParallelFor(d1[1] * d1[2], threads, progress, 0.3, 0.95,
+    [&](std::int64_t row)
     {
-      this->Mask[this->MaskIndex(bx, by, bz)] =
-        this->ClassifyBlock(volume, tf, bx, by, bz, /*storeRange=*/true);
-    }
-  });
+      const std::int64_t by = row % d1[1];
+      const std::int64_t bz = row / d1[1];
+      for (std::int64_t bx = 0; bx < d1[0]; ++bx)
+      {
+        this->Mask[this->MaskIndex(bx, by, bz)] =
+          this->ClassifyBlock(volume, tf, bx, by, bz, /*storeRange=*/true);
+      }
+    });
   this->BuildCounts(threads);
   if (progress)
   {
@@ -395,25 +405,27 @@ void Octree::Reclassify(const Volume& volume, const TransferFunction& tf, int th
     return;
   }
   const auto d1 = this->LevelDims[1];
-  ParallelFor(d1[1] * d1[2], threads, [&](std::int64_t row) {
-    const std::int64_t by = row % d1[1];
-    const std::int64_t bz = row / d1[1];
-    for (std::int64_t bx = 0; bx < d1[0]; ++bx)
+  ParallelFor(d1[1] * d1[2], threads,
+    [&](std::int64_t row)
     {
-      const std::size_t b = this->MaskIndex(bx, by, bz);
-      double lo, hi;
-      this->DequantizeRange(this->RangeLo[b], this->RangeHi[b], lo, hi);
-      this->Mask[b] = tf.MayBeVisible(lo, hi)
-        ? this->ClassifyBlock(volume, &tf, bx, by, bz, /*storeRange=*/false)
-        : std::uint8_t(0);
-    }
-  });
+      const std::int64_t by = row % d1[1];
+      const std::int64_t bz = row / d1[1];
+      for (std::int64_t bx = 0; bx < d1[0]; ++bx)
+      {
+        const std::size_t b = this->MaskIndex(bx, by, bz);
+        double lo, hi;
+        this->DequantizeRange(this->RangeLo[b], this->RangeHi[b], lo, hi);
+        this->Mask[b] = tf.MayBeVisible(lo, hi)
+          ? this->ClassifyBlock(volume, &tf, bx, by, bz, /*storeRange=*/false)
+          : std::uint8_t(0);
+      }
+    });
   this->BuildCounts(threads);
 }
 
 //------------------------------------------------------------------------------
-void Octree::UpdateVoxel(const Volume& volume, const TransferFunction* tf, std::int64_t i,
-  std::int64_t j, std::int64_t k)
+void Octree::UpdateVoxel(
+  const Volume& volume, const TransferFunction* tf, std::int64_t i, std::int64_t j, std::int64_t k)
 {
   if (!this->IsBuilt())
   {

@@ -85,8 +85,8 @@ bool TransformPoint(const Mat4& m, const Vec3& p, double w, Vec3& out)
 }
 
 //------------------------------------------------------------------------------
-bool ClipRay(const Vec3& o, const Vec3& d, const Vec3& lo, const Vec3& hi, double& tMin,
-  double& tMax)
+bool ClipRay(
+  const Vec3& o, const Vec3& d, const Vec3& lo, const Vec3& hi, double& tMin, double& tMax)
 {
   constexpr double eps = std::numeric_limits<double>::epsilon() * 0.5;
   constexpr double gamma3 = 3 * eps / (1 - 3 * eps);

@@ -26,7 +26,7 @@ bool TransformPoint(const Mat4& m, const Vec3& p, double w, Vec3& out);
  * distance is widened by 1 + 2*gamma(3) (Ize, "Robust BVH Ray Traversal") so that no ray slips
  * through an edge or corner by rounding. Returns false if the ray misses.
  */
-bool ClipRay(const Vec3& o, const Vec3& d, const Vec3& lo, const Vec3& hi, double& tMin,
-  double& tMax);
+bool ClipRay(
+  const Vec3& o, const Vec3& d, const Vec3& lo, const Vec3& hi, double& tMin, double& tMax);
 
 } // namespace ov

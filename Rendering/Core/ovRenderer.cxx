@@ -31,11 +31,11 @@ struct Frame
   std::array<std::int64_t, 3> CellDims;
   // Scalar lookups.
   double TFMin = 0, TFScale = 0, TFLast = 0;
-  std::size_t LastPair = 0;    // last index i with an entry i + 1
-  std::vector<float> Table;    // r, g, b, opacity of one full step; per entry (at least two)
-  std::vector<float> Opacity;  // opacity per unit distance; per entry (at least two)
+  std::size_t LastPair = 0;   // last index i with an entry i + 1
+  std::vector<float> Table;   // r, g, b, opacity of one full step; per entry (at least two)
+  std::vector<float> Opacity; // opacity per unit distance; per entry (at least two)
   double UnitDistance = 1;
-  int LeafLevel = 0;           // octree level of the segments for point data
+  int LeafLevel = 0; // octree level of the segments for point data
   // Packed RGBA: ln(1 - alpha/255) / voxelUnitDistance per alpha byte.
   std::array<double, 256> LogTransmit{};
   // Clip planes and cropping planes in grid coordinates.
@@ -85,8 +85,8 @@ class PointSampler
 public:
   using Real = RealFor<T>;
 
-  PointSampler(const Volume& vol, const T* data, const std::array<std::int64_t, 3>& cellDims,
-    bool nearest)
+  PointSampler(
+    const Volume& vol, const T* data, const std::array<std::int64_t, 3>& cellDims, bool nearest)
     : Vol(vol)
     , Data(data)
     , Cells(cellDims)
@@ -117,8 +117,8 @@ public:
     }
     if (this->Nearest)
     {
-      const int q = (f[0] >= Real(0.5) ? 1 : 0) | (f[1] >= Real(0.5) ? 2 : 0) |
-        (f[2] >= Real(0.5) ? 4 : 0);
+      const int q =
+        (f[0] >= Real(0.5) ? 1 : 0) | (f[1] >= Real(0.5) ? 2 : 0) | (f[2] >= Real(0.5) ? 4 : 0);
       return this->V[q];
     }
     const Real* v = this->V;
@@ -327,8 +327,7 @@ inline bool StepColor(const Frame& f, const SampleGrid& g, std::int64_t k, doubl
   if (!g.IsFull(k))
   {
     const double op = f.Opacity[i] + w * (f.Opacity[i + 1] - f.Opacity[i]);
-    rgba[3] =
-      float(-std::expm1(g.StepLength(k) / f.UnitDistance * std::log1p(-std::min(op, 1.0))));
+    rgba[3] = float(-std::expm1(g.StepLength(k) / f.UnitDistance * std::log1p(-std::min(op, 1.0))));
   }
   return true;
 }
@@ -354,8 +353,8 @@ struct GridRay
 struct Accum
 {
   float c[3] = { 0, 0, 0 };
-  float trans = 1;  // front-to-back transmittance
-  float alpha = 0;  // back-to-front opacity
+  float trans = 1;                                     // front-to-back transmittance
+  float alpha = 0;                                     // back-to-front opacity
   double t = std::numeric_limits<double>::quiet_NaN(); // depth point (rebased distance)
   bool done = false;
   std::uint64_t samples = 0, segments = 0, steps = 0;
@@ -363,14 +362,17 @@ struct Accum
 
 // Applies gradient opacity and Phong shading to a sample with gradient g (scalar units per
 // world unit). Scales `opacity`; rewrites rgb.
-inline void ApplyLighting(const Frame& f, const GridRay& r, const Vec3& g, float rgb[3], float& opacity)
+inline void ApplyLighting(
+  const Frame& f, const GridRay& r, const Vec3& g, float rgb[3], float& opacity)
 {
   const double mag2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
   const double mag = std::sqrt(mag2);
   const RenderSettings& s = f.Settings;
   if (s.gradientOpacity.enabled)
   {
-    opacity *= f.GradientTable.empty() ? 1.f : [&] {
+    opacity *= f.GradientTable.empty() ? 1.f
+                                       : [&]
+    {
       const double x = std::clamp((mag - s.gradientOpacity.rangeMin) * f.GradientScale, 0.0,
         double(f.GradientTable.size() - 1));
       const std::size_t i = std::min(std::size_t(x), f.GradientTable.size() - 2);
@@ -435,9 +437,8 @@ double ValueAtGrid(const Frame& f, const T* data, std::array<double, 3> p)
   const std::int64_t i1 = std::min(c[0] + 1, vol.dims[0] - 1);
   const std::int64_t j1 = std::min(c[1] + 1, vol.dims[1] - 1);
   const std::int64_t k1 = std::min(c[2] + 1, vol.dims[2] - 1);
-  auto v = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
-    return double(data[vol.Index(i, j, k)]);
-  };
+  auto v = [&](std::int64_t i, std::int64_t j, std::int64_t k)
+  { return double(data[vol.Index(i, j, k)]); };
   const double x00 = v(c[0], c[1], c[2]) + w[0] * (v(i1, c[1], c[2]) - v(c[0], c[1], c[2]));
   const double x10 = v(c[0], j1, c[2]) + w[0] * (v(i1, j1, c[2]) - v(c[0], j1, c[2]));
   const double x01 = v(c[0], c[1], k1) + w[0] * (v(i1, c[1], k1) - v(c[0], c[1], k1));
@@ -471,14 +472,14 @@ void IntegratePoint(const Frame& f, const T* data, const GridRay& r, double t0, 
   PointSampler<T>& sampler, Accum& acc)
 {
   const RenderSettings& s = f.Settings;
-  const SampleGrid grid(
-    t0, t1, s.sampleDistance, r.anchor, s.mode == CompositingMode::FirstHit);
+  const SampleGrid grid(t0, t1, s.sampleDistance, r.anchor, s.mode == CompositingMode::FirstHit);
   const bool lit = f.NeedGradient;
   auto position = [&](double t) {
     return std::array<double, 3>{ r.o[0] + t * r.d[0], r.o[1] + t * r.d[1], r.o[2] + t * r.d[2] };
   };
   // Colour and step opacity of sample k at distance t; false if it adds nothing.
-  auto sampleColor = [&](std::int64_t k, double t, float rgba[4]) {
+  auto sampleColor = [&](std::int64_t k, double t, float rgba[4])
+  {
     const auto p = position(t);
     const double v = double(sampler.At(p));
     if (!lit)
@@ -618,8 +619,8 @@ void IntegratePoint(const Frame& f, const T* data, const GridRay& r, double t0, 
 
 // Value a cell-centred voxel is shaded by: the scalar, or the alpha of a packed voxel.
 template <typename T>
-inline double ShadingValue(const Volume& vol, const T* data, std::int64_t i, std::int64_t j,
-  std::int64_t k)
+inline double ShadingValue(
+  const Volume& vol, const T* data, std::int64_t i, std::int64_t j, std::int64_t k)
 {
   const T v = data[vol.Index(i, j, k)];
   if constexpr (std::is_same_v<T, std::uint32_t> || std::is_same_v<T, std::uint64_t>)
@@ -694,7 +695,8 @@ inline bool CellMaterial(const Frame& f, const T* data, const GridRay& r,
 }
 
 template <typename T>
-void IntegrateCells(const Frame& f, const T* data, const GridRay& r, double t0, double t1, Accum& acc)
+void IntegrateCells(
+  const Frame& f, const T* data, const GridRay& r, double t0, double t1, Accum& acc)
 {
   const RenderSettings& s = f.Settings;
   float rgb[3];
@@ -876,8 +878,8 @@ int RayIntervals(const Frame& f, const GridRay& r, std::array<std::array<double,
 }
 
 template <typename T>
-void CastPixel(const Frame& f, const T* data, int px, int py, float* rgba, float* depth,
-  FrameStats& stats)
+void CastPixel(
+  const Frame& f, const T* data, int px, int py, float* rgba, float* depth, FrameStats& stats)
 {
   const double x = 2.0 * (px + 0.5) / f.Width - 1.0;
   const double y = 2.0 * (py + 0.5) / f.Height - 1.0;
@@ -904,8 +906,8 @@ void CastPixel(const Frame& f, const T* data, int px, int py, float* rgba, float
     Vec3 hit;
     if (z < 1.0 && TransformPoint(f.InvViewProj, { x, y, 2.0 * z - 1.0 }, 1.0, hit))
     {
-      const double th = (hit[0] - nearP[0]) * dir[0] + (hit[1] - nearP[1]) * dir[1] +
-        (hit[2] - nearP[2]) * dir[2];
+      const double th =
+        (hit[0] - nearP[0]) * dir[0] + (hit[1] - nearP[1]) * dir[1] + (hit[2] - nearP[2]) * dir[2];
       tEnd = std::min(tEnd, std::max(th, 0.0));
     }
   }
@@ -1026,10 +1028,12 @@ RenderSettings Sanitized(RenderSettings s, const Volume& vol)
   }
   // Steps far below a voxel only burn time; keep at least 1/1024 of the smallest spacing.
   s.sampleDistance = std::max(s.sampleDistance, minSpacing / 1024);
-  s.earlyTerminationOpacity =
-    std::isfinite(s.earlyTerminationOpacity) ? std::clamp(s.earlyTerminationOpacity, 1e-6, 1.0) : 0.99;
-  s.firstHitOpacityThreshold =
-    std::isfinite(s.firstHitOpacityThreshold) ? std::clamp(s.firstHitOpacityThreshold, 0.0, 1.0) : 0.0;
+  s.earlyTerminationOpacity = std::isfinite(s.earlyTerminationOpacity)
+    ? std::clamp(s.earlyTerminationOpacity, 1e-6, 1.0)
+    : 0.99;
+  s.firstHitOpacityThreshold = std::isfinite(s.firstHitOpacityThreshold)
+    ? std::clamp(s.firstHitOpacityThreshold, 0.0, 1.0)
+    : 0.0;
   if (!(s.voxelUnitDistance > 0) || !std::isfinite(s.voxelUnitDistance))
   {
     s.voxelUnitDistance = 1.0;
@@ -1177,8 +1181,8 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
   f.NeedGradient = sh.enabled || go.enabled;
   for (const Light& l : sh.lights)
   {
-    const double n = std::sqrt(l.direction[0] * l.direction[0] +
-      l.direction[1] * l.direction[1] + l.direction[2] * l.direction[2]);
+    const double n = std::sqrt(l.direction[0] * l.direction[0] + l.direction[1] * l.direction[1] +
+      l.direction[2] * l.direction[2]);
     if (n > 0 && std::isfinite(n))
     {
       Frame::PreparedLight pl{ { l.direction[0] / n, l.direction[1] / n, l.direction[2] / n },
@@ -1208,22 +1212,26 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
   const int tilesY = (y1 - y0 + ts - 1) / ts;
   const std::int64_t tiles = std::int64_t(std::max(tilesX, 0)) * std::max(tilesY, 0);
   std::vector<FrameStats> tileStats(static_cast<std::size_t>(tiles));
-  DispatchVoxelType(volume, [&](auto* data) {
-    ParallelFor(tiles, f.Settings.numberOfThreads, [&](std::int64_t tile) {
-      const int tx = int(tile % tilesX), ty = int(tile / tilesX);
-      const int px0 = x0 + tx * ts, py0 = y0 + ty * ts;
-      const int px1 = std::min(px0 + ts, x1), py1 = std::min(py0 + ts, y1);
-      FrameStats& st = tileStats[static_cast<std::size_t>(tile)];
-      for (int py = py0; py < py1; ++py)
-      {
-        for (int px = px0; px < px1; ++px)
+  DispatchVoxelType(volume,
+    [&](auto* data)
+    {
+      ParallelFor(tiles, f.Settings.numberOfThreads,
+        [&](std::int64_t tile)
         {
-          const std::size_t p = std::size_t(py) * f.Width + px;
-          CastPixel(f, data, px, py, &image.rgba[4 * p], &image.depth[p], st);
-        }
-      }
+          const int tx = int(tile % tilesX), ty = int(tile / tilesX);
+          const int px0 = x0 + tx * ts, py0 = y0 + ty * ts;
+          const int px1 = std::min(px0 + ts, x1), py1 = std::min(py0 + ts, y1);
+          FrameStats& st = tileStats[static_cast<std::size_t>(tile)];
+          for (int py = py0; py < py1; ++py)
+          {
+            for (int px = px0; px < px1; ++px)
+            {
+              const std::size_t p = std::size_t(py) * f.Width + px;
+              CastPixel(f, data, px, py, &image.rgba[4 * p], &image.depth[p], st);
+            }
+          }
+        });
     });
-  });
   for (const auto& st : tileStats)
   {
     stats.raysCast += st.raysCast;

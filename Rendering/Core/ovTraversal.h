@@ -58,8 +58,8 @@ public:
    * @param leafLevel the octree level whose cells the segments cover (0 = single cells).
    */
   CellIterator(const Octree* octree, const std::array<std::int64_t, 3>& cellDims,
-    const std::array<double, 3>& origin, const std::array<double, 3>& dir, double tMin,
-    double tMax, int leafLevel = 0);
+    const std::array<double, 3>& origin, const std::array<double, 3>& dir, double tMin, double tMax,
+    int leafLevel = 0);
 
   /// The next non-empty cell (or leaf block) along the ray, or nothing once the ray has left.
   std::optional<Segment> Next()

@@ -131,17 +131,19 @@ std::string Volume::Validate() const
 double ValueAt(const Volume& v, std::int64_t i, std::int64_t j, std::int64_t k)
 {
   const std::size_t idx = v.Index(i, j, k);
-  return DispatchVoxelType(v, [&](auto* p) {
-    using T = std::remove_cv_t<std::remove_pointer_t<decltype(p)>>;
-    if constexpr (std::is_same_v<T, std::uint64_t>)
+  return DispatchVoxelType(v,
+    [&](auto* p)
     {
-      return double(std::uint32_t(p[idx] & 0xffffffffu));
-    }
-    else
-    {
-      return double(p[idx]);
-    }
-  });
+      using T = std::remove_cv_t<std::remove_pointer_t<decltype(p)>>;
+      if constexpr (std::is_same_v<T, std::uint64_t>)
+      {
+        return double(std::uint32_t(p[idx] & 0xffffffffu));
+      }
+      else
+      {
+        return double(p[idx]);
+      }
+    });
 }
 
 } // namespace ov

@@ -105,13 +105,15 @@ int main(int argc, char** argv)
     ov::Image img;
     for (int f = 0; f < frames; ++f)
     {
-      const ov::Camera cam = ovtest::OrbitCamera(s.vol.view, 30.0 + 7 * f, 20.0, image, image, true, 1.6);
+      const ov::Camera cam =
+        ovtest::OrbitCamera(s.vol.view, 30.0 + 7 * f, 20.0, image, image, true, 1.6);
       const auto t0 = Clock::now();
       stats = ov::Render(s.vol.view, tree, tf, cam, rs, img);
       times.push_back(Ms(t0, Clock::now()));
     }
     const double ms = Median(times);
-    std::printf("| %s | %.2f %% | %.1f | %.2f | %.1f | %.1f | %.2f | %s | %.0f | %.2f %% of 4-byte voxels |\n",
+    std::printf("| %s | %.2f %% | %.1f | %.2f | %.1f | %.1f | %.2f | %s | %.0f | %.2f %% of 4-byte "
+                "voxels |\n",
       s.name.c_str(), 100.0 * double(tree.NumberOfNonEmptyCells()) / voxels, ms,
       double(stats.raysCast) / (ms * 1e3), double(stats.samples) / (ms * 1e3), Median(build),
       Median(build) * 1e6 / voxels,

@@ -93,9 +93,9 @@ int main(int argc, char** argv)
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   ovbench::BenchScene s = scene == "shell" ? ovbench::Shell(n)
-    : scene == "dense"                      ? ovbench::Dense(n)
-    : scene == "voxels"                     ? ovbench::Voxels(n)
-                                            : ovbench::SparseBlobs(n);
+    : scene == "dense"                     ? ovbench::Dense(n)
+    : scene == "voxels"                    ? ovbench::Voxels(n)
+                                           : ovbench::SparseBlobs(n);
   const auto t1 = Clock::now();
   const ov::TransferFunction* tf = s.packed ? nullptr : &s.tf;
   ov::Octree tree;
@@ -125,9 +125,8 @@ int main(int argc, char** argv)
     std::fprintf(stderr, "cannot write %s\n", out.c_str());
     return 1;
   }
-  auto ms = [](Clock::time_point a, Clock::time_point b) {
-    return std::chrono::duration<double, std::milli>(b - a).count();
-  };
+  auto ms = [](Clock::time_point a, Clock::time_point b)
+  { return std::chrono::duration<double, std::milli>(b - a).count(); };
   std::printf("scene '%s' %lld^3, %dx%d, mode %s, %d threads\n", s.name.c_str(),
     static_cast<long long>(n), image, image, mode.c_str(), ov::ResolveThreadCount(threads));
   std::printf("  scene generation %.0f ms, octree build %.1f ms, render %.1f ms "

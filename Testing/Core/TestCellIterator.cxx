@@ -34,7 +34,8 @@ OwnedVolume RandomOccupancy(std::array<std::int64_t, 3> dims, double fill, unsig
     b = { u(rng) * dims[0], u(rng) * dims[1], u(rng) * dims[2], 1 + u(rng) * 4 };
   }
   return ovtest::MakeVolume(dims, ov::VoxelType::RGBA32, ov::Centering::Cell,
-    [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+    [&](std::int64_t i, std::int64_t j, std::int64_t k)
+    {
       bool in = u(rng) < fill * 0.05;
       for (const auto& b : balls)
       {
@@ -133,8 +134,8 @@ std::vector<RayCase> MakeRays(const std::array<std::int64_t, 3>& dims, unsigned 
   return rays;
 }
 
-std::vector<ov::Segment> Walk(const ov::Octree* tree, const std::array<std::int64_t, 3>& dims,
-  const RayCase& r, int level = 0)
+std::vector<ov::Segment> Walk(
+  const ov::Octree* tree, const std::array<std::int64_t, 3>& dims, const RayCase& r, int level = 0)
 {
   std::vector<ov::Segment> out;
   ov::CellIterator it(tree, dims, r.o, r.d, r.t0, r.t1, level);
@@ -255,10 +256,11 @@ TEST_P(CellIteratorTest, MatchesBruteForceInBothDirections)
         {
           continue; // a rounding-level touch of an edge the slab test rounds the other way
         }
-        ASSERT_NE(b, brute.end()) << "walk entered a cell the ray does not touch " << seg.cell[0] << "," << seg.cell[1]
-          << "," << seg.cell[2] << " seg " << seg.t0 << ".." << seg.t1 << " ray o " << r.o[0]
-          << "," << r.o[1] << "," << r.o[2] << " d " << r.d[0] << "," << r.d[1] << ","
-          << r.d[2] << " t " << r.t0 << ".." << r.t1;
+        ASSERT_NE(b, brute.end()) << "walk entered a cell the ray does not touch " << seg.cell[0]
+                                  << "," << seg.cell[1] << "," << seg.cell[2] << " seg " << seg.t0
+                                  << ".." << seg.t1 << " ray o " << r.o[0] << "," << r.o[1] << ","
+                                  << r.o[2] << " d " << r.d[0] << "," << r.d[1] << "," << r.d[2]
+                                  << " t " << r.t0 << ".." << r.t1;
         EXPECT_NEAR(seg.t0, b->second.first, tol);
         EXPECT_NEAR(seg.t1, b->second.second, tol);
       }
@@ -276,9 +278,9 @@ TEST_P(CellIteratorTest, MatchesBruteForceInBothDirections)
         {
           EXPECT_EQ(seen.count(cell), 1u)
             << "walk missed a crossed cell " << cell[0] << "," << cell[1] << "," << cell[2]
-            << " span " << span.first << ".." << span.second << " ray o " << r.o[0] << ","
-            << r.o[1] << "," << r.o[2] << " d " << r.d[0] << "," << r.d[1] << "," << r.d[2]
-            << " t " << r.t0 << ".." << r.t1 << " walk " << all.size();
+            << " span " << span.first << ".." << span.second << " ray o " << r.o[0] << "," << r.o[1]
+            << "," << r.o[2] << " d " << r.d[0] << "," << r.d[1] << "," << r.d[2] << " t " << r.t0
+            << ".." << r.t1 << " walk " << all.size();
         }
       }
       // And the leaping walk hands out exactly the non-empty crossed cells.
@@ -360,7 +362,8 @@ INSTANTIATE_TEST_SUITE_P(Shapes, CellIteratorTest,
   ::testing::Values(std::array<std::int64_t, 3>{ 16, 16, 16 },
     std::array<std::int64_t, 3>{ 13, 7, 22 }, std::array<std::int64_t, 3>{ 1, 9, 5 },
     std::array<std::int64_t, 3>{ 33, 1, 1 }, std::array<std::int64_t, 3>{ 1, 1, 1 }),
-  [](const ::testing::TestParamInfo<std::array<std::int64_t, 3>>& info) {
+  [](const ::testing::TestParamInfo<std::array<std::int64_t, 3>>& info)
+  {
     const auto& d = info.param;
     return std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" + std::to_string(d[2]);
   });

@@ -125,10 +125,12 @@ TEST_P(OctreeTest, BuildCountsMatchBruteForce)
 {
   const Shape s = GetParam();
   const bool packed = ov::IsPackedRGBA(s.type);
-  const double scale = (s.type == ov::VoxelType::UInt8 || s.type == ov::VoxelType::Int8) ? 100 : 1000;
+  const double scale =
+    (s.type == ov::VoxelType::UInt8 || s.type == ov::VoxelType::Int8) ? 100 : 1000;
   auto field = ovtest::Blobs(s.dims, 5, 3.0, 11);
   const OwnedVolume vol = ovtest::MakeVolume(s.dims, s.type, s.centering,
-    [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+    [&](std::int64_t i, std::int64_t j, std::int64_t k)
+    {
       const double v = field(i, j, k);
       return packed ? (v > 0.3 ? double(ov::PackRGBA(10, 20, 30, std::uint8_t(255 * v))) : 0.0)
                     : v * scale;
@@ -146,8 +148,8 @@ TEST_P(OctreeTest, IncrementalEditsEqualRebuild)
 {
   const Shape s = GetParam();
   const bool packed = ov::IsPackedRGBA(s.type);
-  OwnedVolume vol = ovtest::MakeVolume(s.dims, s.type, s.centering,
-    [](std::int64_t, std::int64_t, std::int64_t) { return 0.0; });
+  OwnedVolume vol = ovtest::MakeVolume(
+    s.dims, s.type, s.centering, [](std::int64_t, std::int64_t, std::int64_t) { return 0.0; });
   const ov::TransferFunction tf = ovtest::RampTF(0, 100, 0.3, 0.5);
   ov::Octree tree;
   ASSERT_TRUE(tree.Build(vol.view, packed ? nullptr : &tf));
@@ -156,9 +158,9 @@ TEST_P(OctreeTest, IncrementalEditsEqualRebuild)
   {
     const std::int64_t i = rng() % s.dims[0], j = rng() % s.dims[1], k = rng() % s.dims[2];
     const bool on = rng() % 3 != 0;
-    const double value =
-      packed ? (on ? double(ov::PackRGBA(1, 2, 3, std::uint8_t(1 + rng() % 255))) : 0.0)
-             : (on ? double(31 + rng() % 69) : double(rng() % 30));
+    const double value = packed
+      ? (on ? double(ov::PackRGBA(1, 2, 3, std::uint8_t(1 + rng() % 255))) : 0.0)
+      : (on ? double(31 + rng() % 69) : double(rng() % 30));
     vol.Set(i, j, k, value);
     tree.UpdateVoxel(vol.view, &tf, i, j, k);
     if (edit % 50 == 49)
@@ -190,10 +192,9 @@ TEST_P(OctreeTest, ReclassifyEqualsRebuild)
   {
     GTEST_SKIP() << "packed colours do not depend on a transfer function";
   }
-  const OwnedVolume vol =
-    ovtest::MakeVolume(s.dims, s.type, s.centering, [&](std::int64_t i, std::int64_t j, std::int64_t k) {
-      return 100 * ovtest::SmoothField(s.dims)(i, j, k);
-    });
+  const OwnedVolume vol = ovtest::MakeVolume(s.dims, s.type, s.centering,
+    [&](std::int64_t i, std::int64_t j, std::int64_t k)
+    { return 100 * ovtest::SmoothField(s.dims)(i, j, k); });
   ov::TransferFunction tf = ovtest::RampTF(0, 100, 0.2, 0.5);
   ov::Octree tree;
   ASSERT_TRUE(tree.Build(vol.view, &tf));
@@ -209,8 +210,8 @@ TEST_P(OctreeTest, ReclassifyEqualsRebuild)
     EXPECT_EQ(tree.MemoryBytes(), bytes) << "re-derivation must not reallocate";
   }
   // A band in the middle of the range: cells on both sides become empty.
-  tf = ov::TransferFunction::FromNodes(
-    { { 0, 1, 1, 1, 0 }, { 40, 1, 1, 1, 0 }, { 45, 1, 1, 1, 1 }, { 50, 1, 1, 1, 0 }, { 100, 1, 1, 1, 0 } },
+  tf = ov::TransferFunction::FromNodes({ { 0, 1, 1, 1, 0 }, { 40, 1, 1, 1, 0 }, { 45, 1, 1, 1, 1 },
+                                         { 50, 1, 1, 1, 0 }, { 100, 1, 1, 1, 0 } },
     256);
   tree.Reclassify(vol.view, tf);
   ov::Octree fresh;
@@ -230,7 +231,8 @@ INSTANTIATE_TEST_SUITE_P(Shapes, OctreeTest,
     Shape{ { 10, 10, 3 }, ov::VoxelType::RGBA64, ov::Centering::Cell },
     Shape{ { 1, 1, 1 }, ov::VoxelType::RGBA32, ov::Centering::Cell },
     Shape{ { 1, 7, 1 }, ov::VoxelType::Float32, ov::Centering::Point }),
-  [](const ::testing::TestParamInfo<Shape>& info) {
+  [](const ::testing::TestParamInfo<Shape>& info)
+  {
     const Shape& s = info.param;
     return std::string(ov::VoxelTypeName(s.type)) +
       (s.centering == ov::Centering::Point ? "_point_" : "_cell_") + std::to_string(s.dims[0]) +

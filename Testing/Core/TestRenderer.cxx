@@ -27,8 +27,9 @@ std::vector<Scene> Scenes()
   std::vector<Scene> s;
   {
     const std::array<std::int64_t, 3> d{ 23, 17, 29 };
-    s.push_back({ "blobs-point-float", ovtest::MakeVolume(d, ov::VoxelType::Float32,
-                    ov::Centering::Point, ovtest::Blobs(d, 4, 4.0, 3), { 1.0, 1.5, 0.7 }, { -3, 2, 10 }),
+    s.push_back({ "blobs-point-float",
+      ovtest::MakeVolume(d, ov::VoxelType::Float32, ov::Centering::Point,
+        ovtest::Blobs(d, 4, 4.0, 3), { 1.0, 1.5, 0.7 }, { -3, 2, 10 }),
       ovtest::RampTF(0, 1, 0.3, 0.8) });
   }
   {
@@ -36,13 +37,15 @@ std::vector<Scene> Scenes()
     auto f = ovtest::SmoothField(d);
     s.push_back({ "smooth-cell-uint8",
       ovtest::MakeVolume(d, ov::VoxelType::UInt8, ov::Centering::Cell,
-        [&](std::int64_t i, std::int64_t j, std::int64_t k) { return std::round(255 * f(i, j, k)); }),
+        [&](std::int64_t i, std::int64_t j, std::int64_t k)
+        { return std::round(255 * f(i, j, k)); }),
       ovtest::RampTF(0, 255, 0.5, 0.6) });
   }
   {
     const std::array<std::int64_t, 3> d{ 19, 24, 15 };
     auto f = ovtest::Blobs(d, 6, 3.0, 9);
-    auto voxel = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+    auto voxel = [&](std::int64_t i, std::int64_t j, std::int64_t k)
+    {
       const double v = f(i, j, k);
       if (v < 0.35)
       {
@@ -72,11 +75,8 @@ ov::Image RenderScene(const Scene& sc, const ov::Camera& cam, ov::RenderSettings
   return img;
 }
 
-
-
 const ov::CompositingMode AllModes[] = { ov::CompositingMode::FrontToBack,
   ov::CompositingMode::BackToFront, ov::CompositingMode::FirstHit };
-
 
 } // namespace
 
@@ -92,8 +92,8 @@ TEST(Renderer, OctreeOnAndOffGiveBitIdenticalImages)
     {
       for (int view = 0; view < 4; ++view)
       {
-        const ov::Camera cam =
-          ovtest::OrbitCamera(sc.vol.view, 35.0 + 80 * view, 25.0 - 17 * view, 48, 40, view % 2 == 0);
+        const ov::Camera cam = ovtest::OrbitCamera(
+          sc.vol.view, 35.0 + 80 * view, 25.0 - 17 * view, 48, 40, view % 2 == 0);
         ov::RenderSettings rs;
         rs.mode = mode;
         rs.sampleDistance = 0.6;
@@ -105,8 +105,8 @@ TEST(Renderer, OctreeOnAndOffGiveBitIdenticalImages)
         {
           rs.leafLevel = leaf;
           const ov::Image on = RenderScene(sc, cam, rs);
-          EXPECT_EQ(on.rgba, off.rgba) << sc.name << " mode " << int(mode) << " view " << view
-                                       << " leaf level " << leaf;
+          EXPECT_EQ(on.rgba, off.rgba)
+            << sc.name << " mode " << int(mode) << " view " << view << " leaf level " << leaf;
           EXPECT_EQ(on.depth, off.depth) << sc.name << " mode " << int(mode) << " view " << view;
         }
       }
@@ -186,9 +186,10 @@ TEST(Renderer, ConstantSlabMatchesBeerLambert)
   for (auto centering : { ov::Centering::Cell, ov::Centering::Point })
   {
     const OwnedVolume vol = ovtest::MakeVolume({ 6, 5, 9 }, ov::VoxelType::Float32, centering,
-      [](std::int64_t, std::int64_t, std::int64_t) { return 0.5; }, { 1.0, 1.0, 0.75 }, { 4, -2, 1e3 });
-    const ov::TransferFunction tf =
-      ov::TransferFunction::FromNodes({ { 0, 0.2, 0.4, 0.8, a }, { 1, 0.2, 0.4, 0.8, a } }, 64, unit);
+      [](std::int64_t, std::int64_t, std::int64_t) { return 0.5; }, { 1.0, 1.0, 0.75 },
+      { 4, -2, 1e3 });
+    const ov::TransferFunction tf = ov::TransferFunction::FromNodes(
+      { { 0, 0.2, 0.4, 0.8, a }, { 1, 0.2, 0.4, 0.8, a } }, 64, unit);
     ov::Octree tree;
     ASSERT_TRUE(tree.Build(vol.view, &tf));
     const double L = vol.view.GridExtent()[2] * vol.view.spacing[2];
@@ -211,10 +212,10 @@ TEST(Renderer, ConstantSlabMatchesBeerLambert)
 TEST(Renderer, SingleVoxel)
 {
   const std::uint32_t word = ov::PackRGBA(255, 128, 0, 100);
-  const OwnedVolume vol = ovtest::MakeVolume({ 5, 5, 5 }, ov::VoxelType::RGBA32, ov::Centering::Cell,
-    [&](std::int64_t i, std::int64_t j, std::int64_t k) {
-      return (i == 2 && j == 2 && k == 2) ? double(word) : 0.0;
-    });
+  const OwnedVolume vol =
+    ovtest::MakeVolume({ 5, 5, 5 }, ov::VoxelType::RGBA32, ov::Centering::Cell,
+      [&](std::int64_t i, std::int64_t j, std::int64_t k)
+      { return (i == 2 && j == 2 && k == 2) ? double(word) : 0.0; });
   ov::Octree tree;
   ASSERT_TRUE(tree.Build(vol.view, nullptr));
   EXPECT_EQ(tree.NumberOfNonEmptyCells(), 1u);
@@ -228,7 +229,8 @@ TEST(Renderer, SingleVoxel)
     ov::Image img;
     ASSERT_EQ(ov::Render(vol.view, tree, nullptr, cam, rs, img).error, "");
     const double a = 100 / 255.0;
-    const double expected = mode == ov::CompositingMode::FirstHit ? 1.0 : 1 - std::pow(1 - a, 1.0 / 0.5);
+    const double expected =
+      mode == ov::CompositingMode::FirstHit ? 1.0 : 1 - std::pow(1 - a, 1.0 / 0.5);
     for (int y = 0; y < 10; ++y)
     {
       for (int x = 0; x < 10; ++x)
@@ -248,9 +250,10 @@ TEST(Renderer, SingleVoxel)
 // block, computed here by intersecting each pixel's ray with the plane z = zmax.
 TEST(Renderer, FirstHitDepthIsTheBoxEntry)
 {
-  const OwnedVolume vol = ovtest::MakeVolume({ 8, 8, 4 }, ov::VoxelType::RGBA32, ov::Centering::Cell,
-    [](std::int64_t, std::int64_t, std::int64_t) { return double(ov::PackRGBA(9, 9, 9, 255)); },
-    { 0.5, 0.5, 0.5 }, { 100, 200, -50 });
+  const OwnedVolume vol =
+    ovtest::MakeVolume({ 8, 8, 4 }, ov::VoxelType::RGBA32, ov::Centering::Cell,
+      [](std::int64_t, std::int64_t, std::int64_t) { return double(ov::PackRGBA(9, 9, 9, 255)); },
+      { 0.5, 0.5, 0.5 }, { 100, 200, -50 });
   ov::Octree tree;
   ASSERT_TRUE(tree.Build(vol.view, nullptr));
   const auto lo = vol.view.BoundsMin(), hi = vol.view.BoundsMax();
@@ -277,8 +280,8 @@ TEST(Renderer, FirstHitDepthIsTheBoxEntry)
       ov::TransformPoint(inv, { nx, ny, 1 }, 1, f);
       const double s = (hi[2] - n[2]) / (f[2] - n[2]);
       const ov::Vec3 p{ n[0] + s * (f[0] - n[0]), n[1] + s * (f[1] - n[1]), hi[2] };
-      const bool inside = p[0] > lo[0] + 1e-9 && p[0] < hi[0] - 1e-9 && p[1] > lo[1] + 1e-9 &&
-        p[1] < hi[1] - 1e-9;
+      const bool inside =
+        p[0] > lo[0] + 1e-9 && p[0] < hi[0] - 1e-9 && p[1] > lo[1] + 1e-9 && p[1] < hi[1] - 1e-9;
       const std::size_t idx = std::size_t(y * cam.width + x);
       if (!inside)
       {
@@ -298,7 +301,8 @@ TEST(Renderer, AllScalarTypesGiveTheSameImage)
 {
   const std::array<std::int64_t, 3> d{ 14, 11, 9 };
   auto f = ovtest::Blobs(d, 3, 3.0, 21);
-  auto values = [&](std::int64_t i, std::int64_t j, std::int64_t k) { return std::round(100 * f(i, j, k)); };
+  auto values = [&](std::int64_t i, std::int64_t j, std::int64_t k)
+  { return std::round(100 * f(i, j, k)); };
   const ov::TransferFunction tf = ovtest::RampTF(0, 100, 0.2, 0.7);
   for (auto centering : { ov::Centering::Point, ov::Centering::Cell })
   {
@@ -360,8 +364,8 @@ TEST(Renderer, SamplingErrorIsSecondOrderInTheStep)
 // Opaque geometry at half the slab's depth: the ray integrates only the part in front of it.
 TEST(Renderer, RaysStopAtTheDepthOfOpaqueGeometry)
 {
-  const OwnedVolume vol = ovtest::MakeVolume({ 4, 4, 10 }, ov::VoxelType::UInt8, ov::Centering::Cell,
-    [](std::int64_t, std::int64_t, std::int64_t) { return 1.0; });
+  const OwnedVolume vol = ovtest::MakeVolume({ 4, 4, 10 }, ov::VoxelType::UInt8,
+    ov::Centering::Cell, [](std::int64_t, std::int64_t, std::int64_t) { return 1.0; });
   const double a = 0.2;
   const ov::TransferFunction tf =
     ov::TransferFunction::FromNodes({ { 0, 1, 1, 1, a }, { 1, 1, 1, 1, a } }, 8);
@@ -387,8 +391,8 @@ TEST(Renderer, RaysStopAtTheDepthOfOpaqueGeometry)
 // A camera inside a constant volume sees from its near plane to the box's far face.
 TEST(Renderer, CameraInsideTheVolume)
 {
-  const OwnedVolume vol = ovtest::MakeVolume({ 10, 10, 10 }, ov::VoxelType::Float32, ov::Centering::Cell,
-    [](std::int64_t, std::int64_t, std::int64_t) { return 1.0; });
+  const OwnedVolume vol = ovtest::MakeVolume({ 10, 10, 10 }, ov::VoxelType::Float32,
+    ov::Centering::Cell, [](std::int64_t, std::int64_t, std::int64_t) { return 1.0; });
   const double a = 0.1;
   const ov::TransferFunction tf =
     ov::TransferFunction::FromNodes({ { 0, 1, 1, 1, a }, { 1, 1, 1, 1, a } }, 8);

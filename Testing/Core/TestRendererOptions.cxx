@@ -15,7 +15,6 @@ namespace
 
 using ovtest::OwnedVolume;
 
-
 ov::Image Draw(const OwnedVolume& v, const ov::TransferFunction* tf, const ov::Camera& cam,
   const ov::RenderSettings& rs)
 {
@@ -25,8 +24,6 @@ ov::Image Draw(const OwnedVolume& v, const ov::TransferFunction* tf, const ov::C
   EXPECT_EQ(ov::Render(v.view, tree, tf, cam, rs, img).error, "");
   return img;
 }
-
-
 
 } // namespace
 
@@ -65,18 +62,23 @@ TEST(RendererOptions, CroppingRegionsEqualMaskedData)
   const std::array<double, 3> spacing{ 0.5, 0.7, 1.1 };
   const std::array<double, 3> origin{ 3, -2, 5 };
   auto f = ovtest::Blobs(d, 5, 3.5, 4);
-  auto value = [&](std::int64_t i, std::int64_t j, std::int64_t k) { return std::round(200 * f(i, j, k)); };
+  auto value = [&](std::int64_t i, std::int64_t j, std::int64_t k)
+  { return std::round(200 * f(i, j, k)); };
   const std::array<std::int64_t, 6> box{ 4, 11, 3, 9, 2, 8 }; // cells [4,11) x [3,9) x [2,8)
-  auto inside = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
-    return i >= box[0] && i < box[1] && j >= box[2] && j < box[3] && k >= box[4] && k < box[5];
-  };
+  auto inside = [&](std::int64_t i, std::int64_t j, std::int64_t k)
+  { return i >= box[0] && i < box[1] && j >= box[2] && j < box[3] && k >= box[4] && k < box[5]; };
   const ov::TransferFunction tf = ovtest::RampTF(0, 200, 0.15, 0.6);
-  const OwnedVolume vol = ovtest::MakeVolume(d, ov::VoxelType::UInt8, ov::Centering::Cell, value, spacing, origin);
-  const OwnedVolume in = ovtest::MakeVolume(d, ov::VoxelType::UInt8, ov::Centering::Cell,
-    [&](std::int64_t i, std::int64_t j, std::int64_t k) { return inside(i, j, k) ? value(i, j, k) : 0.0; },
+  const OwnedVolume vol =
+    ovtest::MakeVolume(d, ov::VoxelType::UInt8, ov::Centering::Cell, value, spacing, origin);
+  const OwnedVolume in = ovtest::MakeVolume(
+    d, ov::VoxelType::UInt8, ov::Centering::Cell,
+    [&](std::int64_t i, std::int64_t j, std::int64_t k)
+    { return inside(i, j, k) ? value(i, j, k) : 0.0; },
     spacing, origin);
-  const OwnedVolume out = ovtest::MakeVolume(d, ov::VoxelType::UInt8, ov::Centering::Cell,
-    [&](std::int64_t i, std::int64_t j, std::int64_t k) { return inside(i, j, k) ? 0.0 : value(i, j, k); },
+  const OwnedVolume out = ovtest::MakeVolume(
+    d, ov::VoxelType::UInt8, ov::Centering::Cell,
+    [&](std::int64_t i, std::int64_t j, std::int64_t k)
+    { return inside(i, j, k) ? 0.0 : value(i, j, k); },
     spacing, origin);
   ov::RenderSettings rs;
   rs.cropping.enabled = true;
@@ -110,8 +112,10 @@ TEST(RendererOptions, ShadingTerms)
 {
   const std::array<std::int64_t, 3> d{ 24, 24, 24 };
   const OwnedVolume vol = ovtest::MakeVolume(d, ov::VoxelType::Float32, ov::Centering::Point,
-    [](std::int64_t i, std::int64_t j, std::int64_t k) {
-      const double r = std::sqrt((i - 11.5) * (i - 11.5) + (j - 11.5) * (j - 11.5) + (k - 11.5) * (k - 11.5));
+    [](std::int64_t i, std::int64_t j, std::int64_t k)
+    {
+      const double r =
+        std::sqrt((i - 11.5) * (i - 11.5) + (j - 11.5) * (j - 11.5) + (k - 11.5) * (k - 11.5));
       return std::exp(-r * r / 40.0);
     });
   const ov::TransferFunction tf = ovtest::RampTF(0, 1, 0.4, 0.9);
@@ -153,7 +157,8 @@ TEST(RendererOptions, ShadingTerms)
 TEST(RendererOptions, GradientOpacity)
 {
   const std::array<std::int64_t, 3> d{ 20, 20, 20 };
-  const OwnedVolume vol = ovtest::MakeVolume(d, ov::VoxelType::Float32, ov::Centering::Point, ovtest::SmoothField(d));
+  const OwnedVolume vol =
+    ovtest::MakeVolume(d, ov::VoxelType::Float32, ov::Centering::Point, ovtest::SmoothField(d));
   const ov::TransferFunction tf = ovtest::RampTF(0, 1, 0.2, 0.3);
   const ov::Camera cam = ovtest::OrbitCamera(vol.view, 20, 20, 32, 32, true);
   ov::RenderSettings rs;
@@ -161,7 +166,8 @@ TEST(RendererOptions, GradientOpacity)
   ASSERT_GT(MaxAlpha(plain), 0.3);
   rs.gradientOpacity.enabled = true;
   rs.gradientOpacity.table = { 1.f, 1.f };
-  EXPECT_LT(MaxDifference(Draw(vol, &tf, cam, rs), plain), 1e-5) << "a table of ones changes nothing";
+  EXPECT_LT(MaxDifference(Draw(vol, &tf, cam, rs), plain), 1e-5)
+    << "a table of ones changes nothing";
   rs.gradientOpacity.table = { 0.f, 0.f };
   EXPECT_EQ(MaxAlpha(Draw(vol, &tf, cam, rs)), 0.0) << "a table of zeros hides everything";
   // Opacity rising with the gradient magnitude: less opacity than plain, but not none.
@@ -182,7 +188,8 @@ TEST(RendererOptions, OctreeOnAndOffIdenticalWithAllOptions)
   const std::array<std::int64_t, 3> d{ 21, 18, 15 };
   for (auto centering : { ov::Centering::Point, ov::Centering::Cell })
   {
-    const OwnedVolume vol = ovtest::MakeVolume(d, ov::VoxelType::Float32, centering, ovtest::Blobs(d, 4, 3.0, 8));
+    const OwnedVolume vol =
+      ovtest::MakeVolume(d, ov::VoxelType::Float32, centering, ovtest::Blobs(d, 4, 3.0, 8));
     const ov::TransferFunction tf = ovtest::RampTF(0, 1, 0.3, 0.8);
     ov::RenderSettings rs;
     rs.shading.enabled = true;
@@ -219,13 +226,15 @@ TEST(RendererOptions, AnchoredPiecesCompositeToTheWhole)
   const std::array<double, 3> spacing{ 0.7, 1.0, 1.3 };
   const std::array<double, 3> origin{ -5, 2, 7 };
   auto f = ovtest::SmoothField(d);
-  const OwnedVolume whole = ovtest::MakeVolume(d, ov::VoxelType::Float32, ov::Centering::Point, f, spacing, origin);
+  const OwnedVolume whole =
+    ovtest::MakeVolume(d, ov::VoxelType::Float32, ov::Centering::Point, f, spacing, origin);
   const std::int64_t split = 16;
-  const OwnedVolume lo = ovtest::MakeVolume({ split + 1, d[1], d[2] }, ov::VoxelType::Float32,
-    ov::Centering::Point, f, spacing, origin);
-  const OwnedVolume hi = ovtest::MakeVolume({ d[0] - split, d[1], d[2] }, ov::VoxelType::Float32,
-    ov::Centering::Point, [&](std::int64_t i, std::int64_t j, std::int64_t k) { return f(i + split, j, k); },
-    spacing, { origin[0] + split * spacing[0], origin[1], origin[2] });
+  const OwnedVolume lo = ovtest::MakeVolume(
+    { split + 1, d[1], d[2] }, ov::VoxelType::Float32, ov::Centering::Point, f, spacing, origin);
+  const OwnedVolume hi =
+    ovtest::MakeVolume({ d[0] - split, d[1], d[2] }, ov::VoxelType::Float32, ov::Centering::Point,
+      [&](std::int64_t i, std::int64_t j, std::int64_t k) { return f(i + split, j, k); }, spacing,
+      { origin[0] + split * spacing[0], origin[1], origin[2] });
   const ov::TransferFunction tf = ovtest::RampTF(0, 1, 0.2, 0.25);
   ov::RenderSettings rs;
   rs.earlyTerminationOpacity = 1.0;

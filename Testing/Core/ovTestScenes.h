@@ -111,7 +111,8 @@ inline OwnedVolume MakeVolume(std::array<std::int64_t, 3> dims, ov::VoxelType ty
 /// A smooth field in [0, 1] over the unit cube (sum of a few sines), as a function of indices.
 inline ValueFn SmoothField(std::array<std::int64_t, 3> dims)
 {
-  return [dims](std::int64_t i, std::int64_t j, std::int64_t k) {
+  return [dims](std::int64_t i, std::int64_t j, std::int64_t k)
+  {
     const double x = double(i) / std::max<std::int64_t>(dims[0] - 1, 1);
     const double y = double(j) / std::max<std::int64_t>(dims[1] - 1, 1);
     const double z = double(k) / std::max<std::int64_t>(dims[2] - 1, 1);
@@ -132,7 +133,8 @@ inline ValueFn Blobs(std::array<std::int64_t, 3> dims, int count, double radius,
       c[a] = std::uniform_real_distribution<double>(radius, double(dims[a]) - radius)(rng);
     }
   }
-  return [centres, radius](std::int64_t i, std::int64_t j, std::int64_t k) {
+  return [centres, radius](std::int64_t i, std::int64_t j, std::int64_t k)
+  {
     double v = 0;
     for (const auto& c : centres)
     {

@@ -5,7 +5,7 @@
 set -euo pipefail
 
 packages=(
-  cmake ninja-build g++ pkg-config
+  cmake ninja-build g++ pkg-config clang-format
   libgtest-dev libpng-dev
   paraview paraview-dev python3-paraview python3-numpy
   libopenmpi-dev openmpi-bin python3-mpi4py
