@@ -9,6 +9,13 @@
 #include <limits>
 #include <type_traits>
 
+// The per-sample helpers must inline into the ray loop; GCC's heuristics stop short of that.
+#if defined(__GNUC__) || defined(__clang__)
+#define OV_HOT inline __attribute__((always_inline))
+#else
+#define OV_HOT inline
+#endif
+
 namespace ov
 {
 
@@ -242,16 +249,25 @@ struct SampleGrid
   {
     return b <= 0 ? this->T0 : (b >= this->Count ? this->T1 : this->Grid(this->J0 + b - 1));
   }
-  double At(std::int64_t k) const
+  // Sample k: for whole steps the grid midpoint A + (j + 1/2) H with j the global step index
+  // (the same number in every stretch that shares the anchor), else the midpoint of the piece.
+  OV_HOT double At(std::int64_t k) const
   {
-    return this->Midpoints ? this->A + (double(this->J0 + k) + 0.5) * this->H
-                           : 0.5 * (this->Boundary(k) + this->Boundary(k + 1));
+    if (this->Midpoints)
+    {
+      return this->A + (double(this->J0 + k) + 0.5) * this->H;
+    }
+    if (k > 0 && k + 1 < this->Count)
+    {
+      return this->A + (double(this->J0 + k - 1) + 0.5) * this->H;
+    }
+    return 0.5 * (this->Boundary(k) + this->Boundary(k + 1));
   }
   double StepLength(std::int64_t k) const { return this->Boundary(k + 1) - this->Boundary(k); }
-  bool IsFull(std::int64_t k) const { return k > 0 && k + 1 < this->Count; }
+  OV_HOT bool IsFull(std::int64_t k) const { return k > 0 && k + 1 < this->Count; }
 
   // First sample index >= k with At() >= t (Count if none); k is a lower bound to search from.
-  std::int64_t FirstAtOrAfter(double t, std::int64_t k = 0) const
+  OV_HOT std::int64_t FirstAtOrAfter(double t, std::int64_t k = 0) const
   {
     if (k < this->Count && this->At(k) < t - 2 * this->H)
     {
@@ -311,7 +327,7 @@ inline bool RawColor(const Frame& f, double s, float rgb[3], float& opacity)
 
 // Colour and opacity of one step of sample k: the per-frame corrected table for full steps,
 // exact correction for the partial last one. False for NaN (transparent).
-inline bool StepColor(const Frame& f, const SampleGrid& g, std::int64_t k, double s, float rgba[4])
+OV_HOT bool StepColor(const Frame& f, const SampleGrid& g, std::int64_t k, double s, float rgba[4])
 {
   std::size_t i;
   float w;
