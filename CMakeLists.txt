@@ -41,8 +41,25 @@ if (_octreevolume_plugin_pass OR NOT CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOU
     add_subdirectory(Rendering/Core)
   endif ()
 
+  # GUI only: colour on switching to "Octree Volume", as ParaView does for "Volume".
+  set(_octreevolume_ui_interfaces)
+  set(_octreevolume_ui_sources)
+  if (PARAVIEW_USE_QT)
+    find_package(Qt5 REQUIRED COMPONENTS Core Widgets)
+    set(CMAKE_AUTOMOC ON)
+    paraview_plugin_add_auto_start(
+      CLASS_NAME pqOctreeVolumeAutoColor
+      INTERFACES _octreevolume_ui_interfaces
+      SOURCES _octreevolume_ui_sources)
+    list(APPEND _octreevolume_ui_sources
+      Plugin/pqOctreeVolumeAutoColor.h
+      Plugin/pqOctreeVolumeAutoColor.cxx)
+  endif ()
+
   paraview_add_plugin(OctreeVolume
     VERSION "${OCTREEVOLUME_VERSION}"
+    UI_INTERFACES ${_octreevolume_ui_interfaces}
+    SOURCES ${_octreevolume_ui_sources}
     MODULES
       OctreeVolume::Rendering
       OctreeVolume::Filters
@@ -54,6 +71,10 @@ if (_octreevolume_plugin_pass OR NOT CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOU
     # The help generator fails on an XML without documented proxies ("No matching files given
     # without a table of contents"). Switch this on with the first proxy that has <Documentation>.
     XML_DOCUMENTATION OFF)
+  if (PARAVIEW_USE_QT)
+    target_link_libraries(OctreeVolume PRIVATE ParaView::pqCore ParaView::RemotingViews Qt5::Core)
+    target_include_directories(OctreeVolume PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/Plugin")
+  endif ()
   return ()
 endif ()
 

@@ -119,6 +119,7 @@ if (OCTREEVOLUME_CLANG_FORMAT)
   file(GLOB_RECURSE _ov_sources
     "${PROJECT_SOURCE_DIR}/Rendering/*.h" "${PROJECT_SOURCE_DIR}/Rendering/*.cxx"
     "${PROJECT_SOURCE_DIR}/Filters/*.h" "${PROJECT_SOURCE_DIR}/Filters/*.cxx"
+    "${PROJECT_SOURCE_DIR}/Plugin/*.h" "${PROJECT_SOURCE_DIR}/Plugin/*.cxx"
     "${PROJECT_SOURCE_DIR}/Testing/*.h" "${PROJECT_SOURCE_DIR}/Testing/*.cxx")
   add_test(NAME TestClangFormat
     COMMAND "${OCTREEVOLUME_CLANG_FORMAT}" --dry-run --Werror ${_ov_sources})

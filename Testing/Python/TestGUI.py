@@ -1,8 +1,9 @@
 """Run inside the ParaView GUI: paraview --dr --script=TestGUI.py --exit (under Xvfb).
 
-Loads the plugin (path in OCTREEVOLUME_PLUGIN), opens a Wavelet, switches it to "Octree Volume"
-through the representation type (what the Representation combo box does), saves a screenshot
-(OCTREEVOLUME_GUI_OUT) and checks it. Exit status 0 on success; print() output is lost with
+Loads the plugin (path in OCTREEVOLUME_PLUGIN), opens a Wavelet, switches it from Outline to
+"Octree Volume" through the representation type (what the Representation combo box does),
+checks that it got coloured by its point scalars (the plugin's GUI behaviour), saves a
+screenshot (OCTREEVOLUME_GUI_OUT) and checks it. Exit status 0 on success; print() output is lost with
 os._exit, so the result goes to stderr.
 """
 import os
@@ -19,10 +20,13 @@ try:
     v.OrientationAxesVisibility = 0
     v.UseFXAA = 0
     d = Show(src, v)
+    d.SetRepresentationType("Outline")
+    Render(v)
+    # As the Representation combo box does; the plugin's GUI behaviour then colours by the
+    # point scalars with ParaView's colour map, as for "Volume".
     d.SetRepresentationType("Octree Volume")
     available = d.GetProperty("Representation").Available
-    ColorBy(d, ("POINTS", "RTData"))
-    d.RescaleTransferFunctionToDataRange(True)
+    colored = list(d.ColorArrayName) == ["POINTS", "RTData"] and d.LookupTable is not None
     v.ResetCamera()
     GetActiveCamera().Azimuth(30)
     Render(v)
@@ -30,9 +34,9 @@ try:
     SaveScreenshot(out, v, ImageResolution=[400, 400])
     arr = ovimages.read_png(out)
     share = ovimages.visible(arr, background=tuple(int(255 * c) for c in v.Background), level=12)
-    ok = "Octree Volume" in available and share > 0.15
-    os.write(2, ("GUI: representation types %s; %.1f %% of the screenshot shows the volume\n"
-                 % (available, 100 * share)).encode())
+    ok = "Octree Volume" in available and share > 0.15 and colored
+    os.write(2, ("GUI: representation types %s; coloured by %s; %.1f %% of the screenshot shows "
+                 "the volume\n" % (available, list(d.ColorArrayName), 100 * share)).encode())
     os._exit(0 if ok else 1)
 except Exception:
     os.write(2, traceback.format_exc().encode())
