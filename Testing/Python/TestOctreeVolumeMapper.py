@@ -269,10 +269,17 @@ def case_sphere_inside():
         ren.AddActor(a)
     arr, w2i, *_ = render_case(data, prop, extra=extra)
     compare_baseline("sphere_inside", arr, w2i)
-    # The sphere is seen through the volume: its centre is bright but tinted, not pure white.
-    c = arr[SIZE // 2, SIZE // 2].astype(float)
-    check(c.mean() > 60, "sphere not visible through the volume")
-    check(c.max() - c.min() > 5 or c.mean() < 250, "volume in front of the sphere has no effect")
+    # The sphere shows through the volume (it differs from the volume alone), and the volume in
+    # front of it tints it (it differs from the sphere alone).
+    volume_only, *_ = render_case(data, prop)
+    no_volume = scalar_property(37, 277, opacity=0.0, threshold=0.2)
+    sphere_only, *_ = render_case(data, no_volume, extra=extra)
+    centre = (slice(SIZE // 2 - 4, SIZE // 2 + 4), slice(SIZE // 2 - 4, SIZE // 2 + 4))
+    d_volume = float(np.abs(arr[centre].astype(float) - volume_only[centre]).mean())
+    d_sphere = float(np.abs(arr[centre].astype(float) - sphere_only[centre]).mean())
+    print("sphere inside: %.1f from the volume alone, %.1f from the sphere alone" % (d_volume, d_sphere))
+    check(d_volume > 20, "the sphere does not show through the volume")
+    check(d_sphere > 2, "the volume in front of the sphere has no effect")
 
 
 def case_cropping_and_clipping():
