@@ -190,7 +190,17 @@ TEST_P(OctreeTest, ReclassifyEqualsRebuild)
   const Shape s = GetParam();
   if (ov::IsPackedRGBA(s.type))
   {
-    GTEST_SKIP() << "packed colours do not depend on a transfer function";
+    // Packed colours do not depend on a transfer function: re-derivation must change nothing.
+    const OwnedVolume vol = ovtest::MakeVolume(s.dims, s.type, s.centering,
+      [](std::int64_t i, std::int64_t j, std::int64_t k)
+      { return (i + 2 * j + 3 * k) % 3 == 0 ? double(ov::PackRGBA(9, 9, 9, 77)) : 0.0; });
+    ov::Octree tree, fresh;
+    ASSERT_TRUE(tree.Build(vol.view, nullptr));
+    ASSERT_TRUE(fresh.Build(vol.view, nullptr));
+    tree.Reclassify(vol.view, ovtest::RampTF(0, 1, 0.99, 1));
+    ExpectSameTree(tree, fresh);
+    ExpectConsistent(tree, vol.view, nullptr);
+    return;
   }
   const OwnedVolume vol = ovtest::MakeVolume(s.dims, s.type, s.centering,
     [&](std::int64_t i, std::int64_t j, std::int64_t k)

@@ -7,6 +7,10 @@ root="$(cd "$here/../.." && pwd)"
 build="${BUILD_DIR:-$root/build}"
 bash "$here/install-dependencies.sh"
 bash "$here/build.sh"
-# Rendering tests need a display; one Xvfb for the whole run (see Testing/README.md).
+# Rendering tests need a display: one Xvfb for the whole run (the MPI tests start their own).
 cd "$build"
 xvfb-run -a -s "-screen 0 1280x1024x24" ctest --output-on-failure --timeout 900 "$@"
+# Without a label filter (the full suite, as CI runs it): the kernel again under sanitizers.
+if [ "$#" -eq 0 ]; then
+  bash "$here/test-sanitizers.sh" "$root/build-sanitizers"
+fi
