@@ -41,8 +41,10 @@ run_server() { # <ranks> <tag>
   return "$rc"
 }
 
-run_server 1 server1
-run_server 2 server2
+# A run that fails is retried once (X connections were seen to drop when X servers start at
+# the same moment); a real failure fails twice.
+run_server 1 server1 || { echo "RETRY: 1-rank server run failed; once more"; run_server 1 server1; }
+run_server 2 server2 || { echo "RETRY: 2-rank server run failed; once more"; run_server 2 server2; }
 pvpython - "$out" "$src/Testing/Python" << 'PY'
 import sys
 import numpy as np

@@ -9,9 +9,10 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_
 # One thread per rank: the ranks already outnumber the cores.
 export OMP_NUM_THREADS=1
 mkdir -p "$out"
-# Each run gets its own X server with room for many clients: several ranks sharing one Xvfb
-# with other tests' leftovers were seen to lose their X connection, and one rank's abort then
-# leaves the others waiting in MPI. A run that times out is retried once, and says so.
+# Each run gets its own X server with room for many clients: ranks sharing one Xvfb were seen
+# to lose their X connection ("bad X server connection", also when two xvfb-run -a start at the
+# same moment), and one rank's abort then leaves the others waiting in MPI. A run that fails or
+# times out is retried once, and says so; a real failure fails twice.
 render() { # <ranks>
   xvfb-run -a -s "-screen 0 1280x1024x24 -maxclients 2048" \
     timeout 240 mpirun -np "$1" --oversubscribe pvbatch "$src/Testing/Python/TestParallelRender.py" \
@@ -20,11 +21,9 @@ render() { # <ranks>
 for n in 1 2 3 4; do
   rc=0
   render "$n" || rc=$?
-  if [ "$rc" -eq 124 ]; then
-    echo "RETRY: pvbatch on $n ranks timed out; running it once more"
+  if [ "$rc" -ne 0 ]; then
+    echo "RETRY: pvbatch on $n ranks ended with status $rc; running it once more"
     render "$n"
-  elif [ "$rc" -ne 0 ]; then
-    exit "$rc"
   fi
 done
 pvpython "$src/Testing/Python/TestParallelCompare.py" "$out" np1 np2 np3 np4
