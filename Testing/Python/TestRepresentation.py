@@ -118,6 +118,25 @@ try:
         e = ovimages.rmse(arr, scalar)
         print("RMSE packed vs scalar: %.2f" % e)
         check(ovimages.visible(arr) > 0.2 and e < 1.5, "packed voxels render differently (RMSE %.2f)" % e)
+        # The same colours as four unsigned char components (VTK's direct RGBA convention).
+        Hide(packed, v)
+        split = ProgrammableFilter(Input=packed)
+        split.Script = (
+            "import numpy as np\n"
+            "from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy\n"
+            "words = vtk_to_numpy(inputs[0].VTKObject.GetCellData().GetArray('PackedRGBA'))\n"
+            "rgba = np.ascontiguousarray(words.astype(np.uint32)).view(np.uint8).reshape(-1, 4)\n"
+            "a = numpy_to_vtk(rgba.copy(), deep=1)\n"
+            "a.SetName('RGBA')\n"
+            "output.VTKObject.GetCellData().AddArray(a)\n")
+        sd = Show(split, v)
+        sd.SetRepresentationType("Octree Volume")
+        ColorBy(sd, ("CELLS", "RGBA"))
+        sd.MapScalars = 0
+        sd.ScalarOpacityUnitDistance = d.ScalarOpacityUnitDistance
+        uchar = shot(v, "uchar_rgba", baseline=False)
+        check(ovimages.rmse(uchar, arr) == 0.0,
+              "4 x uchar RGBA renders differently from packed RGBA (RMSE %.3f)" % ovimages.rmse(uchar, arr))
 
     elif case == "bad_state":
         # Nonsense values from a script or a state file are clamped; nothing hangs or crashes.
