@@ -14,6 +14,14 @@ gtest_discover_tests(ovCoreTests
   PROPERTIES LABELS core
   DISCOVERY_TIMEOUT 60)
 
+# The kernel against an independent float64 reference of the emission-absorption integral.
+add_executable(ovAccuracyTests Reference/TestAccuracy.cxx)
+target_include_directories(ovAccuracyTests PRIVATE Core Reference)
+target_link_libraries(ovAccuracyTests PRIVATE OctreeVolumeCore GTest::gtest GTest::gtest_main)
+gtest_discover_tests(ovAccuracyTests
+  PROPERTIES LABELS accuracy
+  DISCOVERY_TIMEOUT 60)
+
 add_test(NAME TestCoreHasNoVTK
   COMMAND "${CMAKE_COMMAND}" "-DCORE_DIR=${PROJECT_SOURCE_DIR}/Rendering/Core"
           -P "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/check-core-has-no-vtk.cmake")

@@ -11,4 +11,4 @@ cmake -S "$root" -B "$build" -G Ninja -DOCTREEVOLUME_CORE_ONLY=ON -DCMAKE_BUILD_
 cmake --build "$build" --parallel "$(nproc)"
 cd "$build"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --output-on-failure -L core
+  ctest --output-on-failure -L "core|accuracy"

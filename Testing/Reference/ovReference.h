@@ -1,0 +1,236 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file ovReference.h
+ * @brief An independent float64 ground truth of the emission-absorption integral.
+ *
+ * Written apart from the kernel so that it cannot share the kernel's bugs: its own box clip,
+ * its own trilinear interpolation and cell lookup, the transfer function evaluated exactly from
+ * its nodes (no tables), and a fine, fixed substep with exact exponentials. Only the camera
+ * matrix inversion (ov::Invert) is shared.
+ *
+ * For a ray, with extinction sigma(s) = -ln(1 - a(s)) / u for opacity a per unit distance u:
+ *   T(t) = exp(-int_0^t sigma),  C = int sigma(s(t)) c(s(t)) T(t) dt,  alpha = 1 - T(end).
+ * Each substep of length d treats sigma and c as constant at its midpoint and integrates
+ * exactly: alpha_step = 1 - exp(-sigma d). The error is second order in d for point data; for
+ * cell data the substeps are also cut at every cell face, which makes it exact.
+ */
+#pragma once
+
+#include "ovRay.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+namespace ovref
+{
+
+/// Scalar, r, g, b, opacity per unit distance; sorted by scalar; clamped outside.
+using Node = std::array<double, 5>;
+
+struct Scene
+{
+  std::array<long long, 3> dims; ///< point (or cell) counts
+  std::array<double, 3> spacing, origin;
+  bool cells = false;         ///< cell-centred constant voxels
+  std::vector<double> values; ///< x fastest
+  std::vector<Node> tf;
+  double unitDistance = 1.0;
+};
+
+inline std::array<double, 4> EvaluateTF(const Scene& s, double v)
+{
+  const auto& n = s.tf;
+  if (v != v || n.empty())
+  {
+    return { 0, 0, 0, 0 };
+  }
+  if (v <= n.front()[0])
+  {
+    return { n.front()[1], n.front()[2], n.front()[3], n.front()[4] };
+  }
+  if (v >= n.back()[0])
+  {
+    return { n.back()[1], n.back()[2], n.back()[3], n.back()[4] };
+  }
+  std::size_t i = 0;
+  while (i + 1 < n.size() && n[i + 1][0] < v)
+  {
+    ++i;
+  }
+  const double w = n[i + 1][0] > n[i][0] ? (v - n[i][0]) / (n[i + 1][0] - n[i][0]) : 0.0;
+  std::array<double, 4> r;
+  for (int c = 0; c < 4; ++c)
+  {
+    r[c] = n[i][1 + c] + w * (n[i + 1][1 + c] - n[i][1 + c]);
+  }
+  return r;
+}
+
+/// Scalar at world position p (trilinear between points, or the containing cell's value).
+inline double Sample(const Scene& s, const ov::Vec3& p)
+{
+  double u[3];
+  long long i0[3], i1[3];
+  double w[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    u[a] = (p[a] - s.origin[a]) / s.spacing[a];
+    const long long n = s.dims[a];
+    if (s.cells)
+    {
+      long long c = (long long)std::floor(u[a]);
+      c = c < 0 ? 0 : (c >= n ? n - 1 : c);
+      i0[a] = i1[a] = c;
+      w[a] = 0;
+    }
+    else
+    {
+      double x = u[a] < 0 ? 0 : (u[a] > double(n - 1) ? double(n - 1) : u[a]);
+      long long c = (long long)std::floor(x);
+      if (c >= n - 1)
+      {
+        c = n > 1 ? n - 2 : 0;
+      }
+      i0[a] = c;
+      i1[a] = n > 1 ? c + 1 : c;
+      w[a] = n > 1 ? x - double(c) : 0.0;
+    }
+  }
+  auto at = [&](long long i, long long j, long long k)
+  { return s.values[std::size_t((k * s.dims[1] + j) * s.dims[0] + i)]; };
+  double r = 0;
+  for (int q = 0; q < 8; ++q)
+  {
+    const long long i = (q & 1) ? i1[0] : i0[0], j = (q & 2) ? i1[1] : i0[1],
+                    k = (q & 4) ? i1[2] : i0[2];
+    const double wt =
+      ((q & 1) ? w[0] : 1 - w[0]) * ((q & 2) ? w[1] : 1 - w[1]) * ((q & 4) ? w[2] : 1 - w[2]);
+    if (wt != 0)
+    {
+      r += wt * at(i, j, k);
+    }
+  }
+  return r;
+}
+
+/// Premultiplied RGBA per pixel (row 0 at the bottom), substep `d` world units.
+inline std::vector<double> Render(
+  const Scene& s, const ov::Mat4& viewProj, int width, int height, double d)
+{
+  std::vector<double> img(4 * std::size_t(width) * height, 0.0);
+  ov::Mat4 inv;
+  if (!ov::Invert(viewProj, inv))
+  {
+    return img;
+  }
+  double lo[3], hi[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    const double extent = s.cells ? double(s.dims[a]) : double(s.dims[a] - 1);
+    lo[a] = s.origin[a];
+    hi[a] = s.origin[a] + extent * s.spacing[a];
+  }
+  for (int y = 0; y < height; ++y)
+  {
+    for (int x = 0; x < width; ++x)
+    {
+      const double nx = 2.0 * (x + 0.5) / width - 1, ny = 2.0 * (y + 0.5) / height - 1;
+      ov::Vec3 n, f;
+      if (!ov::TransformPoint(inv, { nx, ny, -1 }, 1, n) ||
+        !ov::TransformPoint(inv, { nx, ny, 1 }, 1, f))
+      {
+        continue;
+      }
+      ov::Vec3 dir{ f[0] - n[0], f[1] - n[1], f[2] - n[2] };
+      const double len = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+      for (auto& c : dir)
+      {
+        c /= len;
+      }
+      // Slab clip in plain double; a ray parallel to a slab is inside if its origin is.
+      double t0 = 0, t1 = len;
+      bool hit = true;
+      for (int a = 0; a < 3 && hit; ++a)
+      {
+        if (dir[a] == 0)
+        {
+          hit = n[a] >= lo[a] && n[a] <= hi[a];
+          continue;
+        }
+        double ta = (lo[a] - n[a]) / dir[a], tb = (hi[a] - n[a]) / dir[a];
+        if (ta > tb)
+        {
+          std::swap(ta, tb);
+        }
+        t0 = std::max(t0, ta);
+        t1 = std::min(t1, tb);
+        hit = t0 < t1;
+      }
+      if (!hit)
+      {
+        continue;
+      }
+      double T = 1, C[3] = { 0, 0, 0 };
+      // Substep boundaries: a uniform grid of about d; for cell data also every crossing of a
+      // cell face (found by solving for each face plane, not by walking), so that no substep
+      // straddles two voxels and each is integrated exactly.
+      std::vector<double> cuts;
+      const long long steps = (long long)std::ceil((t1 - t0) / d);
+      for (long long k = 0; k <= steps; ++k)
+      {
+        cuts.push_back(t0 + (t1 - t0) * double(k) / double(steps));
+      }
+      if (s.cells)
+      {
+        for (int a = 0; a < 3; ++a)
+        {
+          if (dir[a] == 0)
+          {
+            continue;
+          }
+          for (long long i = 1; i < s.dims[a]; ++i)
+          {
+            const double t = (s.origin[a] + double(i) * s.spacing[a] - n[a]) / dir[a];
+            if (t > t0 && t < t1)
+            {
+              cuts.push_back(t);
+            }
+          }
+        }
+        std::sort(cuts.begin(), cuts.end());
+      }
+      for (std::size_t k = 0; k + 1 < cuts.size() && T > 1e-9; ++k)
+      {
+        const double h = cuts[k + 1] - cuts[k];
+        if (!(h > 0))
+        {
+          continue;
+        }
+        const double t = 0.5 * (cuts[k] + cuts[k + 1]);
+        const double v = Sample(s, { n[0] + t * dir[0], n[1] + t * dir[1], n[2] + t * dir[2] });
+        const auto m = EvaluateTF(s, v);
+        const double a = m[3] >= 1 ? 1 : (m[3] <= 0 ? 0 : m[3]);
+        if (a <= 0)
+        {
+          continue;
+        }
+        const double stepAlpha = a >= 1 ? 1.0 : -std::expm1(std::log1p(-a) * h / s.unitDistance);
+        for (int c = 0; c < 3; ++c)
+        {
+          C[c] += T * stepAlpha * m[c];
+        }
+        T *= 1 - stepAlpha;
+      }
+      double* px = &img[4 * (std::size_t(y) * width + x)];
+      px[0] = C[0];
+      px[1] = C[1];
+      px[2] = C[2];
+      px[3] = 1 - T;
+    }
+  }
+  return img;
+}
+
+} // namespace ovref
