@@ -613,7 +613,7 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       rs.clipPlanes.push_back(p);
     }
   }
-  double lightSignature = 0;
+  std::vector<double> lightSignature; // every light parameter that reaches the kernel
   if (prop->GetShade(0))
   {
     rs.shading.enabled = true;
@@ -648,8 +648,8 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       l.color = { float(c[0]), float(c[1]), float(c[2]) };
       l.intensity = float(light->GetIntensity());
       rs.shading.lights.push_back(l);
-      lightSignature +=
-        w[0] * 1.1 + w[1] * 2.3 + w[2] * 3.7 + c[0] + 5 * c[1] + 7 * c[2] + 11 * l.intensity;
+      lightSignature.insert(
+        lightSignature.end(), { w[0], w[1], w[2], c[0], c[1], c[2], double(l.intensity) });
     }
   }
   if (!packed && prop->HasGradientOpacity(0) && !prop->GetDisableGradientOpacity(0))
@@ -759,9 +759,15 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   for (double v : { double(castW), double(castH), double(width), double(height), double(x0),
          double(y0), double(in.ScalarsTime), double(in.InputTime), double(tfTime),
-         double(this->GetMTime()), double(vol->GetMTime()), lightSignature })
+         double(this->GetMTime()), double(vol->GetMTime()) })
   {
     signature.push_back(v);
+  }
+  signature.insert(signature.end(), lightSignature.begin(), lightSignature.end());
+  // A vtkPlane moved inside the collection changes neither the collection nor the mapper.
+  for (const ov::ClipPlane& p : rs.clipPlanes)
+  {
+    signature.insert(signature.end(), { p.normal[0], p.normal[1], p.normal[2], p.offset });
   }
   // Other geometry may have moved without any of these changing: compare its depth too.
   const bool cached = in.ImageValid && signature == in.Signature && in.Image.width == castW &&
