@@ -12,18 +12,21 @@ mkdir -p "$out"
 # Each run gets its own X server with room for many clients: ranks sharing one Xvfb were seen
 # to lose their X connection ("bad X server connection", also when two xvfb-run -a start at the
 # same moment), and one rank's abort then leaves the others waiting in MPI. A run that fails or
-# times out is retried once, and says so; a real failure fails twice.
+# times out is retried up to twice, and says so; a real failure fails three times.
 render() { # <ranks>
   xvfb-run -a -s "-screen 0 1280x1024x24 -maxclients 2048" \
-    timeout 240 mpirun -np "$1" --oversubscribe pvbatch "$src/Testing/Python/TestParallelRender.py" \
+    timeout 90 mpirun -np "$1" --oversubscribe pvbatch "$src/Testing/Python/TestParallelRender.py" \
     "$plugin" "$out" "np$1"
 }
 for n in 1 2 3 4; do
-  rc=0
-  render "$n" || rc=$?
-  if [ "$rc" -ne 0 ]; then
-    echo "RETRY: pvbatch on $n ranks ended with status $rc; running it once more"
-    render "$n"
-  fi
+  # Seen about once in ten runs: every rank reports "remote rendering ... is not available"
+  # (no usable OpenGL on the fresh X server) and the job hangs; a normal run takes seconds.
+  for attempt in 1 2 3; do
+    rc=0
+    render "$n" || rc=$?
+    [ "$rc" -eq 0 ] && break
+    [ "$attempt" -eq 3 ] && exit "$rc"
+    echo "RETRY: pvbatch on $n ranks ended with status $rc (attempt $attempt); running it again"
+  done
 done
 pvpython "$src/Testing/Python/TestParallelCompare.py" "$out" np1 np2 np3 np4
