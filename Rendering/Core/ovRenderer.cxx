@@ -1055,6 +1055,8 @@ RenderSettings Sanitized(RenderSettings s, const Volume& vol)
     s.voxelUnitDistance = 1.0;
   }
   s.tileSize = std::clamp(s.tileSize, 1, 1024);
+  s.imageParts = std::max(s.imageParts, 1);
+  s.imagePart = std::clamp(s.imagePart, 0, s.imageParts - 1);
   // Planes that are not finite would make every ray NaN: drop them.
   std::vector<ClipPlane> planes;
   for (const ClipPlane& p : s.clipPlanes)
@@ -1224,6 +1226,13 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
   int x0, y0, x1, y1;
   ProjectedRect(f, x0, y0, x1, y1);
   const int ts = f.Settings.tileSize;
+  const int parts = f.Settings.imageParts;
+  if (parts > 1)
+  {
+    // Tiles on the image's own grid, so every part agrees on which tile a pixel is in.
+    x0 -= x0 % ts;
+    y0 -= y0 % ts;
+  }
   const int tilesX = (x1 - x0 + ts - 1) / ts;
   const int tilesY = (y1 - y0 + ts - 1) / ts;
   const std::int64_t tiles = std::int64_t(std::max(tilesX, 0)) * std::max(tilesY, 0);
@@ -1236,6 +1245,10 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
         {
           const int tx = int(tile % tilesX), ty = int(tile / tilesX);
           const int px0 = x0 + tx * ts, py0 = y0 + ty * ts;
+          if (parts > 1 && ImagePartOfTile(px0 / ts, py0 / ts, parts) != f.Settings.imagePart)
+          {
+            return; // another renderer's part: left empty
+          }
           const int px1 = std::min(px0 + ts, x1), py1 = std::min(py0 + ts, y1);
           FrameStats& st = tileStats[static_cast<std::size_t>(tile)];
           for (int py = py0; py < py1; ++py)
@@ -1255,7 +1268,12 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
     stats.segments += st.segments;
     stats.steps += st.steps;
   }
-  stats.tilesCast = tiles;
+  stats.tilesCast = 0;
+  for (std::int64_t tile = 0; tile < tiles; ++tile)
+  {
+    const int tx = x0 / ts + int(tile % tilesX), ty = y0 / ts + int(tile / tilesX);
+    stats.tilesCast += ImagePartOfTile(tx, ty, parts) == f.Settings.imagePart ? 1 : 0;
+  }
   return stats;
 }
 

@@ -135,6 +135,11 @@ struct RenderSettings
   int numberOfThreads = 0;
   /// Square image tile edge in pixels; the unit of parallel work.
   int tileSize = 16;
+  /// The image split between this many renderers (replication groups), >= 1; this one casts
+  /// part imagePart in [0, imageParts) only: the tiles that TileInImagePart() assigns to it.
+  /// Pixels of other parts stay empty, so the parts' images add up to the whole image.
+  int imageParts = 1;
+  int imagePart = 0;
   /// False walks every cell (the reference for the octree's correctness).
   bool useOctree = true;
   /// Octree level whose cells bound the sampled stretches of point data (0 = single cells;
@@ -183,6 +188,14 @@ struct FrameStats
  * Renders `volume` into `image` (resized to the camera's size). `octree` must have been built for
  * this volume (and, for scalars, this transfer function); `tf` may be null for packed RGBA.
  */
+/// Which part of the image the tile at (tx, ty) = (px / tileSize, py / tileSize) belongs to
+/// when the image is split into `parts` interleaved parts (diagonal stripes of tiles, so that a
+/// compact object is shared out evenly).
+inline int ImagePartOfTile(int tx, int ty, int parts)
+{
+  return parts > 1 ? int((std::int64_t(tx) + ty) % parts) : 0;
+}
+
 FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunction* tf,
   const Camera& camera, const RenderSettings& settings, Image& image);
 

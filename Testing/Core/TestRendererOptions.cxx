@@ -265,3 +265,70 @@ TEST(RendererOptions, AnchoredPiecesCompositeToTheWhole)
     EXPECT_LT(worst, 0.5 / 255) << "azimuth " << azimuth;
   }
 }
+
+// An image split into K interleaved parts (replication groups): every pixel is cast by exactly
+// one part, the others leave it empty, so the parts add up to the whole image bit for bit, and
+// the parts' work adds up to the whole frame's.
+TEST(RendererOptions, ImagePartsAddUpToTheImage)
+{
+  const std::array<std::int64_t, 3> d{ 21, 18, 15 };
+  const OwnedVolume vol = ovtest::MakeVolume(d, ov::VoxelType::Float32, ov::Centering::Point,
+    ovtest::Blobs(d, 4, 3.0, 11), { 1.0, 1.2, 0.9 }, { -4, 2, 1 });
+  const ov::TransferFunction tf = ovtest::RampTF(0, 1, 0.1, 0.8);
+  ov::Octree tree;
+  ASSERT_TRUE(tree.Build(vol.view, &tf));
+  const ov::Camera cam = ovtest::OrbitCamera(vol.view, 30, 20, 75, 61, true);
+  for (auto mode : { ov::CompositingMode::FrontToBack, ov::CompositingMode::FirstHit })
+  {
+    ov::RenderSettings rs;
+    rs.mode = mode;
+    rs.tileSize = 8;
+    ov::Image whole;
+    const ov::FrameStats all = ov::Render(vol.view, tree, &tf, cam, rs, whole);
+    ASSERT_EQ(all.error, "");
+    ASSERT_GT(MaxAlpha(whole), 0.1);
+    for (int parts : { 2, 3, 4, 7 })
+    {
+      std::vector<float> sum(whole.rgba.size(), 0.0f);
+      std::vector<float> depth(whole.depth.size(), 1.0f);
+      std::uint64_t samples = 0, rays = 0;
+      std::int64_t tiles = 0;
+      std::vector<std::uint64_t> partSamples;
+      for (int part = 0; part < parts; ++part)
+      {
+        rs.imageParts = parts;
+        rs.imagePart = part;
+        ov::Image img;
+        const ov::FrameStats st = ov::Render(vol.view, tree, &tf, cam, rs, img);
+        ASSERT_EQ(st.error, "");
+        for (std::size_t p = 0; p < img.depth.size(); ++p)
+        {
+          if (img.rgba[4 * p + 3] > 0)
+          {
+            ASSERT_EQ(sum[4 * p + 3], 0.0f) << "pixel " << p << " cast by two parts";
+            depth[p] = img.depth[p];
+          }
+          for (int c = 0; c < 4; ++c)
+          {
+            sum[4 * p + c] += img.rgba[4 * p + c];
+          }
+        }
+        samples += st.samples;
+        rays += st.raysCast;
+        tiles += st.tilesCast;
+        partSamples.push_back(st.samples);
+      }
+      EXPECT_EQ(sum, whole.rgba) << parts << " parts";
+      EXPECT_EQ(depth, whole.depth) << parts << " parts";
+      EXPECT_EQ(samples, all.samples);
+      EXPECT_EQ(rays, all.raysCast);
+      EXPECT_GE(tiles, all.tilesCast);
+      // Interleaved tiles share a compact object out evenly (here ~80 tiles of 8 pixels, few for 7 parts).
+      const double mean = double(samples) / parts;
+      for (std::uint64_t s : partSamples)
+      {
+        EXPECT_LT(double(s), (parts <= 4 ? 1.25 : 2.0) * mean) << parts << " parts";
+      }
+    }
+  }
+}
