@@ -68,6 +68,20 @@
           Threads casting rays on each process; 0 uses all that OpenMP offers.
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="ReplicationGroupSize"
+                         command="SetReplicationGroupSize"
+                         number_of_elements="1"
+                         default_values="1"
+                         panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0" max="65536" />
+        <Documentation>
+          MPI ranks per replication group. 1: one piece of the data per rank (ParaView's usual
+          data parallelism). K above 1: groups of K ranks each hold one sub-volume and split its
+          image, which evens out the work when the visible data sits in a few pieces, at the cost
+          of K times the memory. 0: automatic, the ranks given to each sub-volume follow its
+          visible content. No effect on one process.
+        </Documentation>
+      </IntVectorProperty>
       <!-- End of OctreeVolumeRepresentation -->
     </RepresentationProxy>
 
@@ -92,6 +106,7 @@
             <Property name="EarlyTerminationOpacity" />
             <Property name="FirstHitOpacityThreshold" />
             <Property name="NumberOfThreads" />
+            <Property name="ReplicationGroupSize" />
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator"
                                        mode="visibility"

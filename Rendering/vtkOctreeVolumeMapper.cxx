@@ -45,16 +45,39 @@ vtkStandardNewMacro(vtkOctreeVolumeMapper);
 
 namespace
 {
-// Draws the premultiplied image; in first-hit mode also its depth.
+// Draws the premultiplied image; in first-hit mode also its depth. With image parts, only this
+// mapper's tiles; the clearing pass instead writes transparent black over the other parts' tiles.
 const char* QuadFragmentDecl = "uniform sampler2D colorTexture;\n"
                                "uniform sampler2D depthTexture;\n"
-                               "uniform int writeDepth;\n";
+                               "uniform int writeDepth;\n"
+                               "uniform int imageParts;\n"
+                               "uniform int imagePart;\n"
+                               "uniform int clearPass;\n"
+                               "uniform vec2 tileCount;\n";
 const char* QuadFragmentImpl =
-  "  vec4 color = texture(colorTexture, texCoord);\n"
-  "  if (color.a <= 0.0) { discard; }\n"
-  "  gl_FragData[0] = color;\n"
-  "  gl_FragDepth = writeDepth != 0 ? texture(depthTexture, texCoord).r"
-  " : gl_FragCoord.z;\n";
+  "  int part = 0;\n"
+  "  if (imageParts > 1)\n"
+  "  {\n"
+  "    ivec2 tile = ivec2(floor(texCoord * tileCount));\n"
+  "    part = (tile.x + tile.y) % imageParts;\n"
+  "  }\n"
+  "  if (clearPass != 0)\n"
+  "  {\n"
+  "    if (part == imagePart) { discard; }\n"
+  "    gl_FragData[0] = vec4(0.0);\n"
+  "    gl_FragDepth = gl_FragCoord.z;\n"
+  "  }\n"
+  "  else\n"
+  "  {\n"
+  "    vec4 color = texture(colorTexture, texCoord);\n"
+  "    if (part != imagePart || color.a <= 0.0) { discard; }\n"
+  "    gl_FragData[0] = color;\n"
+  "    gl_FragDepth = writeDepth != 0 ? texture(depthTexture, texCoord).r"
+  " : gl_FragCoord.z;\n"
+  "  }\n";
+
+// Edge of the kernel's image tiles, in cast pixels (the unit of image parts).
+constexpr int CastTileSize = 16;
 
 // What the input is, as far as the kernel is concerned.
 enum class InputKind
@@ -564,6 +587,9 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   rs.earlyTerminationOpacity = this->EarlyTerminationOpacity;
   rs.firstHitOpacityThreshold = this->FirstHitOpacityThreshold;
   rs.numberOfThreads = this->NumberOfThreads;
+  rs.tileSize = CastTileSize;
+  rs.imageParts = this->NumberOfImageParts;
+  rs.imagePart = std::min(this->ImagePart, this->NumberOfImageParts - 1);
   rs.useOctree = this->UseOctree;
   rs.interpolation = prop->GetInterpolationType() == VTK_NEAREST_INTERPOLATION
     ? ov::Interpolation::Nearest
@@ -852,6 +878,25 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   program->SetUniformi("depthTexture", in.DepthTexture->GetTextureUnit());
   const bool firstHit = this->CompositingMode == FirstHit;
   program->SetUniformi("writeDepth", firstHit ? 1 : 0);
+  program->SetUniformi("imageParts", rs.imageParts);
+  program->SetUniformi("imagePart", rs.imagePart);
+  const float tileCount[2] = { float(castW) / CastTileSize, float(castH) / CastTileSize };
+  program->SetUniform2f("tileCount", tileCount);
+  if (rs.imageParts > 1 && this->ClearOtherImageParts)
+  {
+    // Other geometry this rank drew in the other parts' pixels: the rank casting them has it too.
+    vtkOpenGLState::ScopedglViewport viewport(state);
+    vtkOpenGLState::ScopedglEnableDisable blend(state, GL_BLEND);
+    vtkOpenGLState::ScopedglEnableDisable depthTest(state, GL_DEPTH_TEST);
+    vtkOpenGLState::ScopedglDepthMask depthMask(state);
+    state->vtkglViewport(x0, y0, width, height);
+    state->vtkglDisable(GL_BLEND);
+    state->vtkglDisable(GL_DEPTH_TEST);
+    state->vtkglDepthMask(GL_FALSE);
+    program->SetUniformi("clearPass", 1);
+    in.Quad->Render();
+  }
+  program->SetUniformi("clearPass", 0);
   {
     vtkOpenGLState::ScopedglViewport viewport(state);
     vtkOpenGLState::ScopedglEnableDisable blend(state, GL_BLEND);
@@ -907,6 +952,9 @@ void vtkOctreeVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
      << this->SampleGridBounds[1] << " " << this->SampleGridBounds[2] << " "
      << this->SampleGridBounds[3] << " " << this->SampleGridBounds[4] << " "
      << this->SampleGridBounds[5] << "\n";
+  os << indent << "NumberOfImageParts: " << this->NumberOfImageParts << "\n";
+  os << indent << "ImagePart: " << this->ImagePart << "\n";
+  os << indent << "ClearOtherImageParts: " << this->ClearOtherImageParts << "\n";
   os << indent << "NumberOfOctreeBuilds: " << this->NumberOfOctreeBuilds << "\n";
   os << indent << "NumberOfOctreeReclassifications: " << this->NumberOfOctreeReclassifications
      << "\n";

@@ -170,6 +170,32 @@ public:
   vtkGetVector6Macro(SampleGridBounds, double);
   ///@}
 
+  ///@{
+  /**
+   * The image split between the ranks of a replication group. The mapper casts only part
+   * ImagePart of NumberOfImageParts interleaved parts (diagonal stripes of 16-pixel tiles of the
+   * cast image) and leaves the other pixels empty, so that the ranks' images blend to the whole
+   * image. NumberOfImageParts: range [1, 65536], default 1 (the whole image). ImagePart: range
+   * [0, 65535], default 0; values from NumberOfImageParts up are clamped to the last part.
+   */
+  vtkSetClampMacro(NumberOfImageParts, int, 1, 65536);
+  vtkGetMacro(NumberOfImageParts, int);
+  vtkSetClampMacro(ImagePart, int, 0, 65535);
+  vtkGetMacro(ImagePart, int);
+  ///@}
+
+  ///@{
+  /**
+   * With more than one image part: also clear the viewport's colour to transparent black outside
+   * this mapper's part, erasing whatever other geometry was drawn there, so that geometry every
+   * rank of a group holds is counted once when their images are blended (ordered compositing).
+   * Default off. Leave it off in FirstHit mode: depth compositing needs no clearing.
+   */
+  vtkSetMacro(ClearOtherImageParts, bool);
+  vtkGetMacro(ClearOtherImageParts, bool);
+  vtkBooleanMacro(ClearOtherImageParts, bool);
+  ///@}
+
   void Render(vtkRenderer* ren, vtkVolume* vol) override;
   void ReleaseGraphicsResources(vtkWindow* window) override;
 
@@ -210,6 +236,9 @@ protected:
   bool UseOctree = true;
   int TransferFunctionResolution = 4096;
   double SampleGridBounds[6] = { 0, -1, 0, -1, 0, -1 };
+  int NumberOfImageParts = 1;
+  int ImagePart = 0;
+  bool ClearOtherImageParts = false;
 
   vtkIdType LastRaysCast = 0;
   vtkIdType LastSamples = 0;

@@ -4,17 +4,49 @@
 #include "vtkCellData.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkDataArray.h"
+#include "vtkExtentTranslator.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
+#include "vtkInformationVector.h"
+#include "vtkMath.h"
+#include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkOctreeVolumeMapper.h"
 #include "vtkPVLODVolume.h"
 #include "vtkPVRenderView.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkVolumeProperty.h"
 
+#include <algorithm>
+#include <cmath>
+
 vtkStandardNewMacro(vtkOctreeVolumeRepresentation);
+
+namespace
+{
+using SDDP = vtkStreamingDemandDrivenPipeline;
+
+// Cells of point extent a inside point extent b (axes that are one point thick count as one).
+double OverlapCells(const int* a, const int* b)
+{
+  double n = 1;
+  for (int i = 0; i < 3; ++i)
+  {
+    const int lo = std::max(a[2 * i], b[2 * i]), hi = std::min(a[2 * i + 1], b[2 * i + 1]);
+    if (hi < lo)
+    {
+      return 0;
+    }
+    n *= a[2 * i] == a[2 * i + 1] ? 1 : hi - lo;
+  }
+  return n;
+}
+
+// The largest number of sub-volumes whose predicted imbalance stays within this.
+constexpr double AcceptedImbalance = 1.15;
+}
 
 //------------------------------------------------------------------------------
 vtkOctreeVolumeRepresentation::vtkOctreeVolumeRepresentation()
@@ -70,6 +102,292 @@ void vtkOctreeVolumeRepresentation::SetInteractiveImageSampleDistance(double v)
 }
 
 //------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::SetReplicationGroupSize(int v)
+{
+  v = std::min(std::max(v, 0), 65536);
+  if (v != this->ReplicationGroupSize)
+  {
+    this->ReplicationGroupSize = v;
+    this->AutoPhase = 0;
+    this->Modified();
+    this->MarkModified(); // the input must deliver another piece
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::SnapBoundsToDyadicGrid(
+  double bounds[6], const double reference[6])
+{
+  double m = 0;
+  for (int q = 0; q < 6; ++q)
+  {
+    m = std::max(m, std::fabs(reference[q]));
+  }
+  if (!(m > 0) || !std::isfinite(m))
+  {
+    return;
+  }
+  int e;
+  std::frexp(m, &e);
+  const double step = std::ldexp(1.0, e - 20);
+  for (int q = 0; q < 6; ++q)
+  {
+    if (std::isfinite(bounds[q]))
+    {
+      bounds[q] = std::round(bounds[q] / step) * step;
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+double vtkOctreeVolumeRepresentation::AssignRanksToGroups(
+  int ranks, const std::vector<double>& costs, std::vector<int>& members)
+{
+  const int groups = static_cast<int>(costs.size());
+  members.assign(costs.size(), 1);
+  if (groups == 0 || ranks < groups)
+  {
+    members.assign(costs.size(), 0);
+    return 0;
+  }
+  double total = 0;
+  for (double c : costs)
+  {
+    total += std::max(c, 0.0);
+  }
+  const bool uniform = !(total > 0);
+  auto cost = [&](int g) { return uniform ? 1.0 : std::max(costs[g], 0.0); };
+  for (int extra = ranks - groups; extra > 0; --extra)
+  {
+    int best = 0;
+    for (int g = 1; g < groups; ++g)
+    {
+      if (cost(g) * members[best] > cost(best) * members[g])
+      {
+        best = g;
+      }
+    }
+    ++members[best];
+  }
+  double worst = 0;
+  for (int g = 0; g < groups; ++g)
+  {
+    worst = std::max(worst, cost(g) / members[g]);
+  }
+  return worst / ((uniform ? groups : total) / ranks);
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::ComputeFixedLayout(int ranks, int rank)
+{
+  const int size = std::max(this->ReplicationGroupSize, 1);
+  const int groups = std::max(1, ranks / size);
+  std::vector<int> members(groups, ranks / groups);
+  for (int g = 0; g < ranks % groups; ++g)
+  {
+    ++members[g];
+  }
+  this->NumberOfGroups = groups;
+  for (int g = 0, first = 0; g < groups; first += members[g++])
+  {
+    if (rank < first + members[g])
+    {
+      this->Group = g;
+      this->GroupMembers = members[g];
+      this->GroupMember = rank - first;
+      return;
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+double vtkOctreeVolumeRepresentation::EstimateCost(vtkDataObject* input)
+{
+  vtkImageData* image = vtkImageData::SafeDownCast(input);
+  if (!image)
+  {
+    return 0;
+  }
+  vtkInformation* info = this->GetInputArrayInformation(0);
+  const char* name = (info && info->Has(vtkDataObject::FIELD_NAME()))
+    ? info->Get(vtkDataObject::FIELD_NAME())
+    : nullptr;
+  vtkDataArray* array = nullptr;
+  if (name && name[0])
+  {
+    array = image->GetPointData()->GetArray(name);
+    array = array ? array : image->GetCellData()->GetArray(name);
+  }
+  array = array ? array : image->GetPointData()->GetScalars();
+  if (!array)
+  {
+    return double(image->GetNumberOfPoints());
+  }
+  const vtkIdType n = array->GetNumberOfTuples();
+  vtkPiecewiseFunction* opacity = this->Property->GetScalarOpacity();
+  double count = 0;
+  if (!this->MapScalars || array->GetNumberOfComponents() != 1 || !opacity ||
+    opacity->GetSize() == 0)
+  {
+    // Colours carried by the voxels (or no usable function): non-empty voxels.
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      count += array->GetComponent(i, 0) != 0 ? 1 : 0;
+    }
+    return count;
+  }
+  double range[2];
+  opacity->GetRange(range);
+  constexpr int tableSize = 1024;
+  std::vector<double> table(tableSize);
+  opacity->GetTable(range[0], range[1], tableSize, table.data());
+  const double scale = range[1] > range[0] ? (tableSize - 1) / (range[1] - range[0]) : 0;
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    const double v = array->GetComponent(i, 0);
+    if (std::isfinite(v))
+    {
+      const double t = std::min(std::max((v - range[0]) * scale, 0.0), double(tableSize - 1));
+      count += table[static_cast<std::size_t>(t + 0.5)] > 0 ? 1 : 0;
+    }
+  }
+  return count;
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeRepresentation::ComputeContentLayout(
+  vtkInformation* inInfo, vtkDataObject* input)
+{
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  const int ranks = controller->GetNumberOfProcesses();
+  const int rank = controller->GetLocalProcessId();
+  // Every rank's cost and extent (an empty extent where it has no image).
+  double local[7] = { this->EstimateCost(input), 0, -1, 0, -1, 0, -1 };
+  if (vtkImageData* image = vtkImageData::SafeDownCast(input))
+  {
+    const int* e = image->GetExtent();
+    std::copy(e, e + 6, local + 1);
+  }
+  std::vector<double> all(7 * static_cast<std::size_t>(ranks));
+  if (!controller->AllGather(local, all.data(), 7))
+  {
+    return false;
+  }
+  int whole[6];
+  if (!inInfo->Has(SDDP::WHOLE_EXTENT()))
+  {
+    return false;
+  }
+  inInfo->Get(SDDP::WHOLE_EXTENT(), whole);
+  // The cost of a candidate sub-volume: each rank's cost spread evenly over its piece.
+  vtkNew<vtkExtentTranslator> translator;
+  int chosen = 1;
+  std::vector<int> chosenMembers{ ranks };
+  for (int groups = ranks; groups >= 1; --groups)
+  {
+    std::vector<double> costs(groups, 0.0);
+    for (int g = 0; g < groups; ++g)
+    {
+      int sub[6];
+      translator->PieceToExtentThreadSafe(
+        g, groups, 0, whole, sub, vtkExtentTranslator::BLOCK_MODE, 0);
+      for (int r = 0; r < ranks; ++r)
+      {
+        int e[6];
+        for (int q = 0; q < 6; ++q)
+        {
+          e[q] = static_cast<int>(all[7 * r + 1 + q]);
+        }
+        const double cells = OverlapCells(e, e);
+        if (cells > 0)
+        {
+          costs[g] += all[7 * r] * OverlapCells(e, sub) / cells;
+        }
+      }
+    }
+    std::vector<int> members;
+    if (AssignRanksToGroups(ranks, costs, members) <= AcceptedImbalance || groups == 1)
+    {
+      chosen = groups;
+      chosenMembers = members;
+      break;
+    }
+  }
+  this->NumberOfGroups = chosen;
+  for (int g = 0, first = 0; g < chosen; first += chosenMembers[g++])
+  {
+    if (rank < first + chosenMembers[g])
+    {
+      this->Group = g;
+      this->GroupMembers = chosenMembers[g];
+      this->GroupMember = rank - first;
+      break;
+    }
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+int vtkOctreeVolumeRepresentation::RequestUpdateExtent(
+  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  if (!this->Superclass::RequestUpdateExtent(request, inputVector, outputVector))
+  {
+    return 0;
+  }
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  const int ranks = controller ? controller->GetNumberOfProcesses() : 1;
+  const int rank = controller ? controller->GetLocalProcessId() : 0;
+  if (ranks <= 1 || this->ReplicationGroupSize == 1 ||
+    (this->ReplicationGroupSize == 0 && this->AutoPhase != 2))
+  {
+    // One piece per rank (also the measuring pass of the automatic mode).
+    this->NumberOfGroups = ranks;
+    this->Group = rank;
+    this->GroupMembers = 1;
+    this->GroupMember = 0;
+    this->AutoPhase = this->ReplicationGroupSize == 0 && ranks > 1 ? 1 : 0;
+    return 1;
+  }
+  if (this->ReplicationGroupSize > 0)
+  {
+    this->ComputeFixedLayout(ranks, rank);
+  }
+  for (int kk = 0; kk < inputVector[0]->GetNumberOfInformationObjects(); ++kk)
+  {
+    vtkInformation* info = inputVector[0]->GetInformationObject(kk);
+    info->Set(SDDP::UPDATE_PIECE_NUMBER(), this->Group);
+    info->Set(SDDP::UPDATE_NUMBER_OF_PIECES(), this->NumberOfGroups);
+  }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+int vtkOctreeVolumeRepresentation::RequestData(
+  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  if (this->AutoPhase == 1 && inputVector[0]->GetNumberOfInformationObjects() == 1)
+  {
+    // Measured: choose the layout on every rank alike, then run again for the sub-volume.
+    vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
+    if (this->ComputeContentLayout(inInfo, vtkDataObject::GetData(inInfo)))
+    {
+      this->AutoPhase = 2;
+      request->Set(SDDP::CONTINUE_EXECUTING(), 1);
+      return 1;
+    }
+    this->AutoPhase = 0;
+  }
+  else if (this->AutoPhase == 2)
+  {
+    // The executive sets the flag again for the continued pass: this one is the last.
+    request->Remove(SDDP::CONTINUE_EXECUTING());
+    this->AutoPhase = 0;
+  }
+  return this->Superclass::RequestData(request, inputVector, outputVector);
+}
+
+//------------------------------------------------------------------------------
 int vtkOctreeVolumeRepresentation::ProcessViewRequest(
   vtkInformationRequestKey* request_type, vtkInformation* inInfo, vtkInformation* outInfo)
 {
@@ -85,7 +403,39 @@ int vtkOctreeVolumeRepresentation::ProcessViewRequest(
     outInfo->Remove(vtkPVRenderView::NEED_ORDERED_COMPOSITING());
     vtkPVRenderView::SetOrderedCompositingConfiguration(inInfo, this, 0);
   }
+  else if (request_type == vtkPVView::REQUEST_UPDATE() && this->GroupMembers > 1 &&
+    vtkMath::AreBoundsInitialized(this->DataBounds))
+  {
+    // The members of a group report the same box: on a dyadic grid, so that the view's
+    // visibility sort handles identical boxes (see SnapBoundsToDyadicGrid).
+    double whole[6], bounds[6];
+    std::copy(this->DataBounds, this->DataBounds + 6, bounds);
+    if (this->GetWholeBounds(whole))
+    {
+      SnapBoundsToDyadicGrid(bounds, whole);
+      vtkPVRenderView::SetGeometryBounds(inInfo, this, bounds);
+    }
+  }
   return 1;
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeRepresentation::GetWholeBounds(double bounds[6])
+{
+  vtkImageData* piece = vtkImageData::SafeDownCast(this->Cache);
+  const int* e = this->WholeExtent;
+  if (!piece || !(e[0] <= e[1] && e[2] <= e[3] && e[4] <= e[5]))
+  {
+    return false;
+  }
+  double origin[3], spacing[3];
+  piece->GetOrigin(origin);
+  piece->GetSpacing(spacing);
+  for (int q = 0; q < 6; ++q)
+  {
+    bounds[q] = origin[q / 2] + spacing[q / 2] * e[q];
+  }
+  return true;
 }
 
 //------------------------------------------------------------------------------
@@ -95,21 +445,17 @@ void vtkOctreeVolumeRepresentation::UpdateMapperParameters()
 
   // Every rank samples on the whole dataset's grid, so the ordered composite of the pieces
   // equals the one-rank image.
-  if (vtkImageData* piece = vtkImageData::SafeDownCast(this->Cache))
+  double whole[6];
+  if (this->GetWholeBounds(whole))
   {
-    const int* e = this->WholeExtent;
-    if (e[0] <= e[1] && e[2] <= e[3] && e[4] <= e[5])
-    {
-      double origin[3], spacing[3], bounds[6];
-      piece->GetOrigin(origin);
-      piece->GetSpacing(spacing);
-      for (int q = 0; q < 6; ++q)
-      {
-        bounds[q] = origin[q / 2] + spacing[q / 2] * e[q];
-      }
-      this->OctreeMapper->SetSampleGridBounds(bounds);
-    }
+    this->OctreeMapper->SetSampleGridBounds(whole);
   }
+  // A replication group's members split the image; in the translucent modes each also clears
+  // the other members' pixels of any geometry the view copied to every member.
+  this->OctreeMapper->SetNumberOfImageParts(this->GroupMembers);
+  this->OctreeMapper->SetImagePart(this->GroupMember);
+  this->OctreeMapper->SetClearOtherImageParts(this->GroupMembers > 1 &&
+    this->OctreeMapper->GetCompositingMode() != vtkOctreeVolumeMapper::FirstHit);
 
   vtkInformation* info = this->GetInputArrayInformation(0);
   const char* name = (info && info->Has(vtkDataObject::FIELD_NAME()))
@@ -174,4 +520,7 @@ void vtkOctreeVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "OctreeMapper: " << this->OctreeMapper << "\n";
+  os << indent << "ReplicationGroupSize: " << this->ReplicationGroupSize << "\n";
+  os << indent << "NumberOfGroups: " << this->NumberOfGroups << " Group: " << this->Group
+     << " GroupMembers: " << this->GroupMembers << " GroupMember: " << this->GroupMember << "\n";
 }

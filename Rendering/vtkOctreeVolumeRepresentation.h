@@ -12,6 +12,15 @@
  * - in FirstHit mode it asks the view for depth compositing instead of ordered compositing, so
  *   pieces on different ranks, and any other opaque geometry, merge by per-pixel depth.
  * Ranks without data and the client render nothing (ParaView draws the outline there).
+ *
+ * Replication groups (ReplicationGroupSize, MPI only): the ranks form groups; each group holds
+ * one sub-volume (piece g of G, requested from the input), every rank of a group holds a copy of
+ * it and casts an interleaved share of the image, leaving the other pixels empty, so ParaView's
+ * ordered blend of the group's images adds up to the group's image. Group members report the
+ * same bounds, snapped to a dyadic grid so that ParaView's visibility sort handles the identical
+ * boxes. With ReplicationGroupSize 0 the groups follow the content: the ranks first load the
+ * usual one piece each, measure its cost (voxels the opacity function makes visible), and then
+ * choose the number of sub-volumes and the ranks given to each from those costs.
  */
 
 #ifndef vtkOctreeVolumeRepresentation_h
@@ -20,6 +29,8 @@
 #include "OctreeVolumeRenderingModule.h" // for export macro
 #include "vtkImageVolumeRepresentation.h"
 #include "vtkNew.h" // for vtkNew
+
+#include <vector> // for std::vector
 
 class vtkColorTransferFunction;
 class vtkOctreeVolumeMapper;
@@ -45,17 +56,83 @@ public:
   void SetInteractiveImageSampleDistance(double);
   ///@}
 
+  ///@{
+  /**
+   * Ranks per replication group. 1 (default): one piece per rank, ParaView's usual data
+   * parallelism. K > 1: groups of K ranks (N / K groups of N ranks; the remainder is spread
+   * over the groups), each holding one sub-volume and splitting its image. 0: automatic, group
+   * sizes proportional to each sub-volume's cost. Range [0, 65536]. No effect on one rank.
+   */
+  void SetReplicationGroupSize(int);
+  vtkGetMacro(ReplicationGroupSize, int);
+  ///@}
+
+  ///@{
+  /**
+   * This rank's place in the replication layout chosen by the last update: the number of groups
+   * (sub-volumes), this rank's group, the group's number of ranks, and this rank's index in it.
+   */
+  vtkGetMacro(NumberOfGroups, int);
+  vtkGetMacro(Group, int);
+  vtkGetMacro(GroupMembers, int);
+  vtkGetMacro(GroupMember, int);
+  ///@}
+
+  /**
+   * Rounds bounds (xmin, xmax, ...) to the nearest multiple of a power of two about 2^-20 of
+   * the largest magnitude among `reference` (a box enclosing all pieces), so the values are
+   * exactly representable with few significant bits and sums of them are exact. Identical
+   * inputs give identical outputs, so pieces that touched still touch.
+   */
+  static void SnapBoundsToDyadicGrid(double bounds[6], const double reference[6]);
+
+  /**
+   * Replication layout for `ranks` ranks and sub-volume costs `costs` (one per sub-volume):
+   * every sub-volume gets at least one rank, the remaining ranks go one by one to the group with
+   * the largest cost per rank. Writes each group's number of ranks to `members` and returns the
+   * largest cost per rank divided by the mean cost per rank (1 = perfect balance).
+   */
+#ifndef __VTK_WRAP__
+  static double AssignRanksToGroups(
+    int ranks, const std::vector<double>& costs, std::vector<int>& members);
+#endif
+
   int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,
     vtkInformation* outInfo) override;
 
   /// The mapper, for tests.
-  vtkOctreeVolumeMapper* GetOctreeMapper() { return this->OctreeMapper; }
+  vtkOctreeVolumeMapper* GetOctreeMapper()
+  {
+    return this->OctreeMapper;
+  }
 
 protected:
   vtkOctreeVolumeRepresentation();
   ~vtkOctreeVolumeRepresentation() override;
 
   void UpdateMapperParameters() override;
+  int RequestUpdateExtent(vtkInformation* request, vtkInformationVector** inputVector,
+    vtkInformationVector* outputVector) override;
+  int RequestData(vtkInformation* request, vtkInformationVector** inputVector,
+    vtkInformationVector* outputVector) override;
+
+  /// The whole dataset's box (from the whole extent), false if unknown.
+  bool GetWholeBounds(double bounds[6]);
+  /// The fixed-size layout for ReplicationGroupSize > 0.
+  void ComputeFixedLayout(int ranks, int rank);
+  /// Automatic mode, after the probe pass: gathers every rank's cost and extent, picks a layout.
+  bool ComputeContentLayout(vtkInformation* inInfo, vtkDataObject* input);
+  /// This rank's cost: the voxels that the current opacity function makes visible.
+  double EstimateCost(vtkDataObject* input);
+
+  int ReplicationGroupSize = 1;
+  int NumberOfGroups = 1;
+  int Group = 0;
+  int GroupMembers = 1;
+  int GroupMember = 0;
+  // Automatic mode: 0 = the next update measures, 1 = this pass loads the usual piece to
+  // measure its cost, 2 = the layout is chosen and this pass loads the group's sub-volume.
+  int AutoPhase = 0;
 
   vtkOctreeVolumeMapper* OctreeMapper; // the same object as VolumeMapper
   vtkNew<vtkColorTransferFunction> FallbackColor;

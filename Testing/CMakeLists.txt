@@ -133,3 +133,17 @@ if (OCTREEVOLUME_CLANG_FORMAT)
     COMMAND "${OCTREEVOLUME_CLANG_FORMAT}" --dry-run --Werror ${_ov_sources})
   set_tests_properties(TestClangFormat PROPERTIES LABELS style)
 endif ()
+
+if (OCTREEVOLUME_WITH_PARAVIEW)
+  # Replication groups: ParaView's rank visibility sort with identical (snapped) boxes, and
+  # pvbatch --symmetric on 1, 3 and 4 ranks in every G x K layout (images and work counters).
+  add_executable(TestVisibilitySort Rendering/TestVisibilitySort.cxx)
+  target_link_libraries(TestVisibilitySort PRIVATE OctreeVolume::Rendering ParaView::RemotingViews)
+  add_test(NAME TestVisibilitySort COMMAND TestVisibilitySort)
+  set_tests_properties(TestVisibilitySort PROPERTIES LABELS paraview TIMEOUT 60)
+  add_test(NAME TestReplicationGroups
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/test-replication.sh"
+            "$<TARGET_FILE:OctreeVolume>" "${PROJECT_SOURCE_DIR}"
+            "${CMAKE_CURRENT_BINARY_DIR}/Output/replication")
+  set_tests_properties(TestReplicationGroups PROPERTIES LABELS "paraview;mpi" TIMEOUT 1500)
+endif ()

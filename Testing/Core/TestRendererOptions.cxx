@@ -323,7 +323,8 @@ TEST(RendererOptions, ImagePartsAddUpToTheImage)
       EXPECT_EQ(samples, all.samples);
       EXPECT_EQ(rays, all.raysCast);
       EXPECT_GE(tiles, all.tilesCast);
-      // Interleaved tiles share a compact object out evenly (here ~80 tiles of 8 pixels, few for 7 parts).
+      // Interleaved tiles share a compact object out evenly (here ~80 tiles of 8 pixels, few for 7
+      // parts).
       const double mean = double(samples) / parts;
       for (std::uint64_t s : partSamples)
       {

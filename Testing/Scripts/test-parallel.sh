@@ -9,12 +9,13 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_
 # One thread per rank: the ranks already outnumber the cores.
 export OMP_NUM_THREADS=1
 mkdir -p "$out"
-# Each run gets its own X server with room for many clients: ranks sharing one Xvfb were seen
+# Each run gets its own X server (from a random display number up, so that runs started at the
+# same moment by other jobs do not pick the same one) with room for many clients: ranks sharing one Xvfb were seen
 # to lose their X connection ("bad X server connection", also when two xvfb-run -a start at the
 # same moment), and one rank's abort then leaves the others waiting in MPI. A run that fails or
 # times out is retried up to twice, and says so; a real failure fails three times.
 render() { # <ranks>
-  xvfb-run -a -s "-screen 0 1280x1024x24 -maxclients 2048" \
+  xvfb-run -a -n "$((100 + RANDOM % 800))" -s "-screen 0 1280x1024x24 -maxclients 2048" \
     timeout 90 mpirun -np "$1" --oversubscribe pvbatch "$src/Testing/Python/TestParallelRender.py" \
     "$plugin" "$out" "np$1"
 }
