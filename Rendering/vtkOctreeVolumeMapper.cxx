@@ -2,6 +2,7 @@
 #include "vtkOctreeVolumeMapper.h"
 
 #include "vtkCamera.h"
+#include "vtkCellData.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkCommand.h"
 #include "vtkDataArray.h"
@@ -22,6 +23,7 @@
 #include "vtkPiecewiseFunction.h"
 #include "vtkPlane.h"
 #include "vtkPlaneCollection.h"
+#include "vtkPointData.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkShaderProgram.h"
@@ -37,7 +39,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <functional>
+#include <new>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -120,6 +127,7 @@ public:
   unsigned long DrawnFrame = ~0ul;
   bool WarnedAboutPeeling = false;
   std::string LastError;
+  vtkMTimeType LastErrorInputTime = 0; // the input as it was when LastError was reported
 
   // OpenGL resources.
   vtkOpenGLQuadHelper* Quad = nullptr;
@@ -284,6 +292,202 @@ ov::Mat4 RowMajor(const vtkMatrix4x4* m)
   return r;
 }
 
+// ---- Bad input. Each check returns the one message that says what is wrong, or "" when the
+// thing checked is usable. Render() reports a message once (again only after a good frame or a
+// change of the input) and then draws nothing for the volume.
+
+std::string Triple(const double v[3])
+{
+  std::ostringstream s;
+  s << "(" << v[0] << ", " << v[1] << ", " << v[2] << ")";
+  return s.str();
+}
+
+// True when the extent is empty along every axis: VTK's "no data here" (a fresh vtkImageData,
+// ParaView's client, a rank without a piece), drawn as nothing without a message.
+bool HasNoExtentAtAll(vtkImageData* image)
+{
+  const int* e = image->GetExtent();
+  return e[0] > e[1] && e[2] > e[3] && e[4] > e[5];
+}
+
+// The image's own geometry: extent, spacing, origin, direction matrix.
+std::string CheckImageGeometry(vtkImageData* image)
+{
+  const int* e = image->GetExtent();
+  for (int a = 0; a < 3; ++a)
+  {
+    if (e[2 * a] > e[2 * a + 1])
+    {
+      std::ostringstream s;
+      s << "the input image has no points: its extent (" << e[0] << ", " << e[1] << ", " << e[2]
+        << ", " << e[3] << ", " << e[4] << ", " << e[5] << ") is empty along "
+        << "xyz"[a];
+      return s.str();
+    }
+  }
+  const double* spacing = image->GetSpacing();
+  for (int a = 0; a < 3; ++a)
+  {
+    if (!(spacing[a] > 0) || !std::isfinite(spacing[a]))
+    {
+      return "the input image's spacing " + Triple(spacing) +
+        " is invalid: every spacing must be finite and > 0";
+    }
+  }
+  const double* origin = image->GetOrigin();
+  if (!std::isfinite(origin[0]) || !std::isfinite(origin[1]) || !std::isfinite(origin[2]))
+  {
+    return "the input image's origin " + Triple(origin) + " is not finite";
+  }
+  vtkMatrix3x3* d = image->GetDirectionMatrix();
+  const double det = d->Determinant();
+  if (!std::isfinite(det) || det == 0)
+  {
+    return "the input image's direction matrix is singular or not finite";
+  }
+  return std::string();
+}
+
+// Why vtkAbstractMapper::GetScalars found nothing to render: no array, or one that is not
+// numeric (a vtkStringArray, ...).
+std::string DescribeMissingScalars(
+  vtkImageData* image, int scalarMode, int accessMode, int arrayId, const char* arrayName)
+{
+  vtkDataSetAttributes* data = nullptr;
+  const char* where = "";
+  if (scalarMode == VTK_SCALAR_MODE_USE_POINT_FIELD_DATA)
+  {
+    data = image->GetPointData();
+    where = "point";
+  }
+  else if (scalarMode == VTK_SCALAR_MODE_USE_CELL_FIELD_DATA)
+  {
+    data = image->GetCellData();
+    where = "cell";
+  }
+  else if (scalarMode == VTK_SCALAR_MODE_USE_FIELD_DATA)
+  {
+    return "field data (neither point nor cell data) cannot be rendered as a volume";
+  }
+  if (!data)
+  {
+    return "the input has no scalars to render (no active point or cell scalars)";
+  }
+  const bool byName = accessMode == VTK_GET_ARRAY_BY_NAME;
+  vtkAbstractArray* a = byName ? (arrayName ? data->GetAbstractArray(arrayName) : nullptr)
+                               : data->GetAbstractArray(arrayId);
+  const std::string label = byName ? "'" + std::string(arrayName ? arrayName : "") + "'"
+                                   : "number " + std::to_string(arrayId);
+  if (!a)
+  {
+    return "the input has no " + std::string(where) + " array " + label + " to render";
+  }
+  return std::string(where) + " array " + label + " is a " + a->GetClassName() + " of " +
+    a->GetDataTypeAsString() + ", not numeric: it cannot be rendered";
+}
+
+// Arrays of a shape the kernel does not read.
+std::string DescribeUnsupportedArray(vtkDataArray* a, bool independent)
+{
+  std::ostringstream s;
+  s << "array '" << (a->GetName() ? a->GetName() : "") << "' has " << a->GetNumberOfComponents()
+    << " components of type " << a->GetDataTypeAsString()
+    << ": supported are 1 component of a numeric type, or 4 unsigned char components (RGBA) "
+       "with IndependentComponents off";
+  if (a->GetNumberOfComponents() == 4 && independent)
+  {
+    s << " (IndependentComponents is on)";
+  }
+  return s.str();
+}
+
+// The array must hold one tuple per value of the grid (64-bit count: dims beyond 2^32 values).
+std::string CheckTupleCount(vtkDataArray* a, const ov::Volume& v, bool cells)
+{
+  const std::int64_t need = v.dims[0] * v.dims[1] * v.dims[2];
+  const std::int64_t have = std::int64_t(a->GetNumberOfTuples());
+  if (need == have)
+  {
+    return std::string();
+  }
+  std::ostringstream s;
+  s << "array '" << (a->GetName() ? a->GetName() : "") << "' has " << have
+    << " tuples, but the image's " << v.dims[0] << " x " << v.dims[1] << " x " << v.dims[2]
+    << (cells ? " cells" : " points") << " need " << need;
+  return s.str();
+}
+
+// A transfer function without nodes maps everything to nothing (or black): say so.
+std::string CheckTransferFunctions(vtkVolumeProperty* prop)
+{
+  if (prop->GetScalarOpacity(0)->GetSize() == 0)
+  {
+    return "the scalar opacity function has no points";
+  }
+  if (prop->GetColorChannels(0) == 1)
+  {
+    if (prop->GetGrayTransferFunction(0)->GetSize() == 0)
+    {
+      return "the gray transfer function has no points";
+    }
+  }
+  else if (prop->GetRGBTransferFunction(0)->GetSize() == 0)
+  {
+    return "the colour transfer function has no points";
+  }
+  return std::string();
+}
+
+// The camera's data -> clip matrix: NaN or infinite entries come from a NaN or infinite camera
+// position, focal point, view up, view angle or clipping range.
+std::string CheckCamera(const vtkMatrix4x4* dataToClip, vtkCamera* cam)
+{
+  for (int i = 0; i < 4; ++i)
+  {
+    for (int j = 0; j < 4; ++j)
+    {
+      if (!std::isfinite(dataToClip->GetElement(i, j)))
+      {
+        return "the camera is not usable: its view-projection matrix is not finite (position " +
+          Triple(cam->GetPosition()) + ", focal point " + Triple(cam->GetFocalPoint()) +
+          ", view up " + Triple(cam->GetViewUp()) + ")";
+      }
+    }
+  }
+  return std::string();
+}
+
+// Builds the octree; an allocation failure (a volume too big for the memory left) becomes a
+// message instead of an exception through the render loop. The octree is left empty then.
+std::string BuildOctree(ov::Octree& octree, const ov::Volume& volume,
+  const ov::TransferFunction* tf, int threads, const std::function<void(double)>& progress)
+{
+  const char* what = nullptr;
+  try
+  {
+    if (octree.Build(volume, tf, threads, progress))
+    {
+      return std::string();
+    }
+    return "octree build failed";
+  }
+  catch (const std::bad_alloc&)
+  {
+    what = "std::bad_alloc";
+  }
+  catch (const std::length_error&)
+  {
+    what = "std::length_error";
+  }
+  octree = ov::Octree(); // release what was allocated before the failure
+  const auto c = volume.CellDims();
+  std::ostringstream s;
+  s << "out of memory: the octree for " << c[0] << " x " << c[1] << " x " << c[2]
+    << " cells could not be allocated (" << what << "); nothing is rendered";
+  return s.str();
+}
+
 } // namespace
 
 //------------------------------------------------------------------------------
@@ -296,11 +500,15 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   this->TimeToDraw = 0.0;
   auto fail = [&](const std::string& message)
   {
-    // One message per distinct problem, not one per frame.
-    if (message != in.LastError)
+    // One message per distinct problem, not one per frame: again only after a good frame (which
+    // clears LastError) or once the input has changed.
+    vtkDataObject* object = this->GetInputDataObject(0, 0);
+    const vtkMTimeType inputTime = object ? object->GetMTime() : 0;
+    if (message != in.LastError || inputTime != in.LastErrorInputTime)
     {
       vtkErrorMacro(<< message);
       in.LastError = message;
+      in.LastErrorInputTime = inputTime;
     }
   };
 
@@ -319,16 +527,25 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     ren ? vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow()) : nullptr;
   if (!input || !prop || !win)
   {
-    fail(!input ? "input is not vtkImageData"
+    fail(!input ? std::string("the input is a ") + this->GetInputDataObject(0, 0)->GetClassName() +
+          ": vtkOctreeVolumeMapper renders vtkImageData only"
                 : (!prop ? "volume has no property" : "needs an OpenGL render window"));
     return;
   }
-  int dims[3];
-  input->GetDimensions(dims);
-  if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1 || input->GetNumberOfPoints() < 1)
+  if (HasNoExtentAtAll(input))
   {
     return; // an empty input renders nothing, silently (ranks without data)
   }
+  {
+    const std::string bad = CheckImageGeometry(input);
+    if (!bad.empty())
+    {
+      fail(bad);
+      return;
+    }
+  }
+  int dims[3];
+  input->GetDimensions(dims);
 
   // ---- Scalars and the kernel's view of them.
   int cellFlag = 0;
@@ -338,11 +555,9 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   const InputKind kind = ClassifyArray(scalars, independent);
   if (kind == InputKind::Invalid)
   {
-    fail(!scalars ? "no scalars to render"
-                  : "scalars with " + std::to_string(scalars->GetNumberOfComponents()) +
-          " components of type " + scalars->GetDataTypeAsString() +
-          " are not supported (use 1 component, or 4 unsigned char with IndependentComponents "
-          "off)");
+    fail(!scalars ? DescribeMissingScalars(input, this->ScalarMode, this->ArrayAccessMode,
+                      this->ArrayId, this->ArrayName)
+                  : DescribeUnsupportedArray(scalars, independent));
     return;
   }
   const bool packed = kind != InputKind::Scalars;
@@ -376,9 +591,10 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
         v.origin[a] -= 0.5 * spacing[a];
       }
     }
-    if (v.NumberOfValues() != scalars->GetNumberOfTuples())
+    const std::string tuples = CheckTupleCount(scalars, v, cellFlag != 0);
+    if (!tuples.empty())
     {
-      fail("scalars do not match the image dimensions");
+      fail(tuples);
       return;
     }
     in.Converted.clear();
@@ -400,7 +616,17 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     {
       // unsigned int, 64-bit integers, ...: a double copy, refreshed only when the data changes.
       const vtkIdType n = scalars->GetNumberOfTuples();
-      in.Converted.resize(std::size_t(n));
+      try
+      {
+        in.Converted.resize(std::size_t(n));
+      }
+      catch (const std::bad_alloc&)
+      {
+        in.Converted = std::vector<double>();
+        fail("out of memory: no room for a double copy of the " + std::to_string(n) +
+          " values of " + scalars->GetDataTypeAsString() + " scalars");
+        return;
+      }
       for (vtkIdType i = 0; i < n; ++i)
       {
         in.Converted[std::size_t(i)] = scalars->GetComponent(i, 0);
@@ -411,7 +637,7 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     const std::string err = v.Validate();
     if (!err.empty())
     {
-      fail("invalid image: " + err);
+      fail("invalid image: " + err.substr(0, err.size() >= 2 ? err.size() - 2 : 0)); // no "; "
       return;
     }
     in.Volume = v;
@@ -429,6 +655,12 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   vtkMTimeType tfTime = prop->GetMTime();
   if (!packed)
   {
+    const std::string noNodes = CheckTransferFunctions(prop);
+    if (!noNodes.empty())
+    {
+      fail(noNodes);
+      return;
+    }
     vtkPiecewiseFunction* opacity = prop->GetScalarOpacity(0);
     tfTime = std::max(tfTime, opacity->GetMTime());
     if (prop->GetColorChannels(0) == 1)
@@ -501,10 +733,11 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   if (!in.OctreeValid)
   {
     this->UpdateProgress(0.0);
-    if (!in.Octree.Build(in.Volume, tf, this->NumberOfThreads,
-          [this](double fraction) { this->UpdateProgress(fraction); }))
+    const std::string built = BuildOctree(in.Octree, in.Volume, tf, this->NumberOfThreads,
+      [this](double fraction) { this->UpdateProgress(fraction); });
+    if (!built.empty())
     {
-      fail("octree build failed");
+      fail(built);
       return;
     }
     ++this->NumberOfOctreeBuilds;
@@ -524,6 +757,13 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   ren->GetTiledSizeAndOrigin(&width, &height, &x0, &y0);
   if (width < 1 || height < 1)
   {
+    // Outside this tile (tiled displays) is nothing to draw; an empty viewport is a mistake.
+    const int* size = ren->GetSize();
+    if (size[0] < 1 || size[1] < 1)
+    {
+      fail("the renderer's viewport is empty (" + std::to_string(size[0]) + " x " +
+        std::to_string(size[1]) + " pixels)");
+    }
     return;
   }
   vtkCamera* cam = ren->GetActiveCamera();
@@ -553,6 +793,14 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   vtkNew<vtkMatrix4x4> dataToClip;
   vtkMatrix4x4::Multiply4x4(viewProj, dataToWorld, dataToClip);
+  {
+    const std::string badCamera = CheckCamera(dataToClip, cam);
+    if (!badCamera.empty())
+    {
+      fail(badCamera);
+      return;
+    }
+  }
 
   // ---- Settings for the kernel.
   ov::RenderSettings rs;

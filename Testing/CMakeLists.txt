@@ -59,6 +59,21 @@ if (OCTREEVOLUME_WITH_PARAVIEW)
 endif ()
 
 if (OCTREEVOLUME_WITH_PARAVIEW)
+  # Bad input through the mapper (Testing/Python/TestBadInput.py): one clear error each, the
+  # volume draws nothing, the rest of the renderer keeps rendering, good input brings it back.
+  set(_bad_input_cases non_image no_scalars string_array components5 zero_extent spacing_negative
+    spacing_zero overflow32 alloc_failure opacity_no_points color_no_points nan_camera
+    zero_viewport)
+  foreach (_case IN LISTS _bad_input_cases)
+    add_test(NAME TestBadInput.${_case}
+      COMMAND "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestBadInput.py"
+              --case ${_case}
+              --python-dir "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/${PARAVIEW_PLUGIN_SUBDIR}/OctreeVolume/python")
+    set_tests_properties(TestBadInput.${_case} PROPERTIES LABELS "stress;mapper" TIMEOUT 120)
+  endforeach ()
+endif ()
+
+if (OCTREEVOLUME_WITH_PARAVIEW)
   add_test(NAME TestInstall
     COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/test-install.sh" "${CMAKE_BINARY_DIR}"
             "${PROJECT_SOURCE_DIR}")
