@@ -14,7 +14,53 @@
 #include "vtkPointData.h"
 #include "vtkVolumeProperty.h"
 
+#include <string>
+
 vtkStandardNewMacro(vtkOctreeVolumeRepresentation);
+
+namespace
+{
+// Bad input the mapper never sees, so would show nothing without a word: ParaView's
+// vtkPVLODVolume skips a volume whose mapper finds no vtkDataArray to render (a colour array
+// that is not numeric, such as a vtkStringArray), and the renderer culls a volume without
+// bounds (an extent empty along some axis). Returns the message for it, or "".
+std::string CheckInput(vtkImageData* image, const char* name, int association)
+{
+  const int* e = image->GetExtent();
+  const bool empty[3] = { e[0] > e[1], e[2] > e[3], e[4] > e[5] };
+  if ((empty[0] || empty[1] || empty[2]) && !(empty[0] && empty[1] && empty[2]))
+  {
+    // (Empty along every axis is "no data here": the client, a rank without a piece.)
+    const int a = empty[0] ? 0 : (empty[1] ? 1 : 2);
+    return "the input image has no points: its extent (" + std::to_string(e[0]) + ", " +
+      std::to_string(e[1]) + ", " + std::to_string(e[2]) + ", " + std::to_string(e[3]) + ", " +
+      std::to_string(e[4]) + ", " + std::to_string(e[5]) + ") is empty along " + "xyz"[a];
+  }
+  if (!name || !name[0])
+  {
+    return std::string();
+  }
+  vtkDataSetAttributes* data = nullptr;
+  const char* where = "";
+  if (association == vtkDataObject::FIELD_ASSOCIATION_POINTS)
+  {
+    data = image->GetPointData();
+    where = "point";
+  }
+  else if (association == vtkDataObject::FIELD_ASSOCIATION_CELLS)
+  {
+    data = image->GetCellData();
+    where = "cell";
+  }
+  vtkAbstractArray* array = data ? data->GetAbstractArray(name) : nullptr;
+  if (!array || vtkArrayDownCast<vtkDataArray>(array))
+  {
+    return std::string(); // absent (ParaView hides the volume then) or numeric: the mapper's job
+  }
+  return std::string(where) + " array '" + name + "' is a " + array->GetClassName() + " of " +
+    array->GetDataTypeAsString() + ", not numeric: it cannot be rendered";
+}
+} // namespace
 
 //------------------------------------------------------------------------------
 vtkOctreeVolumeRepresentation::vtkOctreeVolumeRepresentation()
@@ -115,6 +161,18 @@ void vtkOctreeVolumeRepresentation::UpdateMapperParameters()
   const char* name = (info && info->Has(vtkDataObject::FIELD_NAME()))
     ? info->Get(vtkDataObject::FIELD_NAME())
     : nullptr;
+  if (vtkImageData* image = vtkImageData::SafeDownCast(this->Cache))
+  {
+    const std::string bad = CheckInput(image, name,
+      (info && info->Has(vtkDataObject::FIELD_ASSOCIATION()))
+        ? info->Get(vtkDataObject::FIELD_ASSOCIATION())
+        : vtkDataObject::FIELD_ASSOCIATION_POINTS);
+    if (!bad.empty() && bad != this->LastInputError)
+    {
+      vtkErrorMacro(<< bad); // once, not every frame
+    }
+    this->LastInputError = bad;
+  }
   if (name && name[0])
   {
     return;

@@ -21,6 +21,8 @@
 #include "vtkImageVolumeRepresentation.h"
 #include "vtkNew.h" // for vtkNew
 
+#include <string> // for std::string
+
 class vtkColorTransferFunction;
 class vtkOctreeVolumeMapper;
 class vtkPiecewiseFunction;
@@ -60,6 +62,7 @@ protected:
   vtkOctreeVolumeMapper* OctreeMapper; // the same object as VolumeMapper
   vtkNew<vtkColorTransferFunction> FallbackColor;
   vtkNew<vtkPiecewiseFunction> FallbackOpacity;
+  std::string LastInputError; // bad input the mapper is not called for, reported once
 
 private:
   vtkOctreeVolumeRepresentation(const vtkOctreeVolumeRepresentation&) = delete;

@@ -112,6 +112,19 @@ if (OCTREEVOLUME_WITH_PARAVIEW)
 endif ()
 
 if (OCTREEVOLUME_WITH_PARAVIEW)
+  # Bad input through the "Octree Volume" representation: one ParaView error each, the sphere
+  # beside it keeps rendering, good input brings the volume back.
+  foreach (_case IN ITEMS string_array components5 zero_extent spacing_zero opacity_no_points
+      color_no_points)
+    add_test(NAME TestBadInputRepresentation.${_case}
+      COMMAND "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestBadInputRepresentation.py"
+              "$<TARGET_FILE:OctreeVolume>" ${_case} "${CMAKE_CURRENT_BINARY_DIR}/Output/bad-input")
+    set_tests_properties(TestBadInputRepresentation.${_case} PROPERTIES
+      LABELS "stress;paraview" TIMEOUT 120)
+  endforeach ()
+endif ()
+
+if (OCTREEVOLUME_WITH_PARAVIEW)
   # The paraview GUI itself (under Xvfb) runs a script that switches a dataset to "Octree
   # Volume" and checks the saved screenshot.
   find_program(OCTREEVOLUME_PARAVIEW paraview REQUIRED)
