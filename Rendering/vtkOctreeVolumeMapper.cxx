@@ -439,21 +439,35 @@ std::string CheckTransferFunctions(vtkVolumeProperty* prop)
   return std::string();
 }
 
-// The camera's data -> clip matrix: NaN or infinite entries come from a NaN or infinite camera
-// position, focal point, view up, view angle or clipping range.
-std::string CheckCamera(const vtkMatrix4x4* dataToClip, vtkCamera* cam)
+bool IsFinite(const vtkMatrix4x4* m)
 {
   for (int i = 0; i < 4; ++i)
   {
     for (int j = 0; j < 4; ++j)
     {
-      if (!std::isfinite(dataToClip->GetElement(i, j)))
+      if (!std::isfinite(m->GetElement(i, j)))
       {
-        return "the camera is not usable: its view-projection matrix is not finite (position " +
-          Triple(cam->GetPosition()) + ", focal point " + Triple(cam->GetFocalPoint()) +
-          ", view up " + Triple(cam->GetViewUp()) + ")";
+        return false;
       }
     }
+  }
+  return true;
+}
+
+// NaN or infinite matrices: from the camera (position, focal point, view up, view angle or
+// clipping range) or from the vtkVolume (position, orientation, scale, user matrix).
+std::string CheckCamera(
+  const vtkMatrix4x4* viewProj, const vtkMatrix4x4* dataToWorld, vtkCamera* cam)
+{
+  if (!IsFinite(viewProj))
+  {
+    return "the camera is not usable: its view-projection matrix is not finite (position " +
+      Triple(cam->GetPosition()) + ", focal point " + Triple(cam->GetFocalPoint()) + ", view up " +
+      Triple(cam->GetViewUp()) + ")";
+  }
+  if (!IsFinite(dataToWorld))
+  {
+    return "the volume's matrix (position, orientation, scale or user matrix) is not finite";
   }
   return std::string();
 }
@@ -794,7 +808,7 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   vtkNew<vtkMatrix4x4> dataToClip;
   vtkMatrix4x4::Multiply4x4(viewProj, dataToWorld, dataToClip);
   {
-    const std::string badCamera = CheckCamera(dataToClip, cam);
+    const std::string badCamera = CheckCamera(viewProj, dataToWorld, cam);
     if (!badCamera.empty())
     {
       fail(badCamera);

@@ -63,7 +63,7 @@ if (OCTREEVOLUME_WITH_PARAVIEW)
   # volume draws nothing, the rest of the renderer keeps rendering, good input brings it back.
   set(_bad_input_cases non_image no_scalars string_array components5 zero_extent spacing_negative
     spacing_zero overflow32 alloc_failure opacity_no_points color_no_points nan_camera
-    zero_viewport)
+    nan_volume_matrix zero_viewport)
   foreach (_case IN LISTS _bad_input_cases)
     add_test(NAME TestBadInput.${_case}
       COMMAND "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestBadInput.py"
@@ -122,6 +122,45 @@ if (OCTREEVOLUME_WITH_PARAVIEW)
     set_tests_properties(TestBadInputRepresentation.${_case} PROPERTIES
       LABELS "stress;paraview" TIMEOUT 120)
   endforeach ()
+endif ()
+
+if (OCTREEVOLUME_WITH_PARAVIEW)
+  # Leaks under LeakSanitizer (Testing/Scripts/check-leaks.py preloads liblsan into pvpython and
+  # fails on leaks allocated by our libraries): every bad-input case in one process (all but
+  # alloc_failure, whose RLIMIT_AS LSan's allocator does not survive), a normal mapper run and
+  # the representation, good and bad. Slow (softpipe, full unwinding): labels stress and leaks.
+  find_program(OCTREEVOLUME_PYTHON3 python3)
+  set(_lsan "/usr/lib/x86_64-linux-gnu/liblsan.so.0")
+  if (OCTREEVOLUME_PYTHON3 AND EXISTS "${_lsan}")
+    set(_check_leaks "${OCTREEVOLUME_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/check-leaks.py"
+      --lsan "${_lsan}" --timeout 500)
+    set(_py_dir "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/${PARAVIEW_PLUGIN_SUBDIR}/OctreeVolume/python")
+    add_test(NAME TestLeaks.bad_input
+      COMMAND ${_check_leaks} --log-dir "${CMAKE_CURRENT_BINARY_DIR}/Output/leaks/bad_input" --
+              "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestBadInput.py"
+              --case all --no-alloc --python-dir "${_py_dir}")
+    foreach (_case IN ITEMS modes caching)
+      add_test(NAME TestLeaks.mapper_${_case}
+        COMMAND ${_check_leaks} --log-dir "${CMAKE_CURRENT_BINARY_DIR}/Output/leaks/mapper_${_case}" --
+                "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestOctreeVolumeMapper.py"
+                --case ${_case} --python-dir "${_py_dir}"
+                --baselines "${CMAKE_CURRENT_SOURCE_DIR}/Data/Baselines"
+                --out "${CMAKE_CURRENT_BINARY_DIR}/Output/leaks/mapper_${_case}")
+      list(APPEND _leak_tests TestLeaks.mapper_${_case})
+    endforeach ()
+    add_test(NAME TestLeaks.representation_modes
+      COMMAND ${_check_leaks} --log-dir "${CMAKE_CURRENT_BINARY_DIR}/Output/leaks/representation_modes" --
+              "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestRepresentation.py"
+              "$<TARGET_FILE:OctreeVolume>" modes "${CMAKE_CURRENT_SOURCE_DIR}/Data/Baselines"
+              "${CMAKE_CURRENT_BINARY_DIR}/Output/leaks/representation_modes")
+    add_test(NAME TestLeaks.representation_bad_input
+      COMMAND ${_check_leaks} --log-dir "${CMAKE_CURRENT_BINARY_DIR}/Output/leaks/representation_bad_input" --
+              "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestBadInputRepresentation.py"
+              "$<TARGET_FILE:OctreeVolume>" components5
+              "${CMAKE_CURRENT_BINARY_DIR}/Output/leaks/representation_bad_input")
+    set_tests_properties(TestLeaks.bad_input ${_leak_tests} TestLeaks.representation_modes
+      TestLeaks.representation_bad_input PROPERTIES LABELS "stress;leaks" TIMEOUT 600)
+  endif ()
 endif ()
 
 if (OCTREEVOLUME_WITH_PARAVIEW)

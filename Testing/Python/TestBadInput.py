@@ -345,6 +345,16 @@ def bad_nan_camera(s):
     return "the camera is not usable: its view-projection matrix is not finite", apply
 
 
+def bad_nan_volume_matrix(s):
+    # VTK's frustum culler drops a volume with non-finite bounds before its mapper is called
+    # (nothing drawn, nothing said); without culling the mapper sees the matrix and says so.
+    s.ren.GetCullers().RemoveAllItems()
+
+    def apply():
+        s.volume.SetPosition(float("inf"), 0, 0)
+    return "the volume's matrix (position, orientation, scale or user matrix) is not finite", apply
+
+
 def bad_zero_viewport(s):
     def apply():
         s.ren.SetViewport(0.3, 0.3, 0.3, 0.3)
@@ -364,6 +374,7 @@ CASES = {
     "opacity_no_points": bad_opacity_no_points,
     "color_no_points": bad_color_no_points,
     "nan_camera": bad_nan_camera,
+    "nan_volume_matrix": bad_nan_volume_matrix,
     "zero_viewport": bad_zero_viewport,
 }
 # What else must render while the volume cannot: the sphere beside it in the same renderer, or,
@@ -415,6 +426,7 @@ def run_case(name):
     s.mapper.SetScalarModeToDefault()
     s.volume.SetProperty(good_property())
     s.ren.SetViewport(0, 0, 1, 1)
+    s.volume.SetPosition(0, 0, 0)
     set_camera(camera)
     messages.clear()
     again, _ = s.capture()
