@@ -30,6 +30,7 @@
 #include "vtkImageVolumeRepresentation.h"
 #include "vtkNew.h" // for vtkNew
 
+#include <string> // for std::string
 #include <vector> // for std::vector
 
 class vtkColorTransferFunction;
@@ -137,6 +138,7 @@ protected:
   vtkOctreeVolumeMapper* OctreeMapper; // the same object as VolumeMapper
   vtkNew<vtkColorTransferFunction> FallbackColor;
   vtkNew<vtkPiecewiseFunction> FallbackOpacity;
+  std::string LastInputError; // bad input the mapper is not called for, reported once
 
 private:
   vtkOctreeVolumeRepresentation(const vtkOctreeVolumeRepresentation&) = delete;
