@@ -65,7 +65,9 @@ for tag, ref_tag, label in configs:
     if tag in ("np4k1",) and balance < 2:
         print("%s: the skewed scene should load one rank far more (max/mean %.2f)" % (tag, balance))
         failed = True
-    if tag in ("np4k0", "np4k4", "np3k3", "np4k0even") and balance > 1.2:
+    # (With even content the automatic layout keeps one piece per rank, the least memory; its
+    # work then varies with the view as data parallelism does, so it is reported, not bounded.)
+    if tag in ("np4k0", "np4k4", "np3k3") and balance > 1.2:
         print("%s: max/mean work %.2f over 1.2" % (tag, balance))
         failed = True
 # Fixed sizes give fixed layouts; with even content the automatic layout keeps one piece per
