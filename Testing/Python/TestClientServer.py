@@ -1,6 +1,6 @@
 """pvpython client: renders "Octree Volume" on a pvserver (or builtin), saves a screenshot.
 
-Usage: pvpython TestClientServer.py <plugin.so> <out.png> [port]
+Usage: pvpython TestClientServer.py <plugin.so> <out.png> [port [ReplicationGroupSize]]
 With a port, connects to localhost:<port> and loads the plugin on both sides; without, renders
 in builtin mode (the reference).
 """
@@ -33,6 +33,8 @@ try:
     GetColorTransferFunction("RTData").RescaleTransferFunction(37.0, 277.0)
     GetOpacityTransferFunction("RTData").Points = [37, 0, 0.5, 0, 110, 0, 0.5, 0, 277, 0.4, 0.5, 0]
     d.EarlyTerminationOpacity = 0.999
+    if len(sys.argv) > 4:
+        d.ReplicationGroupSize = int(sys.argv[4])
     v.ResetCamera()
     cam = GetActiveCamera()
     cam.Azimuth(30)

@@ -16,8 +16,8 @@ mkdir -p "$out"
 client="$src/Testing/Python/TestClientServer.py"
 timeout 120 pvpython "$client" "$plugin" "$out/builtin.png"
 
-run_server() { # <ranks> <tag>
-  local n="$1" tag="$2" log="$out/server-$2.log" pid port=""
+run_server() { # <ranks> <tag> [ReplicationGroupSize]
+  local n="$1" tag="$2" group="${3:-}" log="$out/server-$2.log" pid port=""
   if [ "$n" -eq 1 ]; then
     pvserver --server-port=0 > "$log" 2>&1 &
   else
@@ -33,7 +33,7 @@ run_server() { # <ranks> <tag>
   done
   [ -n "$port" ] || { cat "$log"; kill "$pid"; echo "server never listened"; return 1; }
   local rc=0
-  timeout 180 pvpython "$client" "$plugin" "$out/$tag.png" "$port" || rc=$?
+  timeout 180 pvpython "$client" "$plugin" "$out/$tag.png" "$port" $group || rc=$?
   # The server exits when the client disconnects; make sure of it.
   for _ in $(seq 1 50); do kill -0 "$pid" 2> /dev/null || break; sleep 0.2; done
   kill "$pid" 2> /dev/null || true
@@ -45,6 +45,9 @@ run_server() { # <ranks> <tag>
 # the same moment); a real failure fails twice.
 run_server 1 server1 || { echo "RETRY: 1-rank server run failed; once more"; run_server 1 server1; }
 run_server 2 server2 || { echo "RETRY: 2-rank server run failed; once more"; run_server 2 server2; }
+# Replication groups on the server: one group of 2 (each pixel from one rank), and automatic.
+run_server 2 server2k2 2 || { echo "RETRY: 2-rank group run failed; once more"; run_server 2 server2k2 2; }
+run_server 2 server2k0 0 || { echo "RETRY: 2-rank automatic run failed; once more"; run_server 2 server2k0 0; }
 pvpython - "$out" "$src/Testing/Python" << 'PY'
 import sys
 import numpy as np
@@ -55,7 +58,7 @@ ref = read(out + "/builtin.png")
 visible = float(np.mean(np.abs(ref - np.array([25, 25, 38])).max(axis=2) > 8))
 ok = visible > 0.15
 print("builtin image: %.1f %% of the pixels show the volume" % (100 * visible))
-for tag, worst_allowed in (("server1", 1), ("server2", 3)):
+for tag, worst_allowed in (("server1", 1), ("server2", 3), ("server2k2", 1), ("server2k0", 3)):
     d = np.abs(read("%s/%s.png" % (out, tag)) - ref).max(axis=2)
     share = float(np.mean(d > 1))
     print("%s vs builtin: max %d/255, pixels over 1/255: %.3f %%" % (tag, d.max(), 100 * share))
