@@ -186,6 +186,11 @@ if (OCTREEVOLUME_WITH_PARAVIEW)
     COMMAND "${OCTREEVOLUME_PARAVIEW}" "--plugin-search-paths=${_plugin_dir}" --plugins=OctreeVolume
             --dr "--script=${CMAKE_CURRENT_SOURCE_DIR}/Python/TestPluginLoaded.py")
   set_tests_properties(TestGUIPluginsOption PROPERTIES LABELS paraview TIMEOUT 120)
+  # The Plugin Manager's Auto Load box, across two GUI sessions sharing fresh settings.
+  add_test(NAME TestPluginManagerAutoLoad
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/test-autoload.sh" "$<TARGET_FILE:OctreeVolume>"
+            "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/Output/autoload")
+  set_tests_properties(TestPluginManagerAutoLoad PROPERTIES LABELS paraview TIMEOUT 300)
 endif ()
 
 # Sources follow .clang-format (ParaView's style).
