@@ -229,8 +229,15 @@ void vtkOctreeVolumeRepresentation::ComputeFixedLayout(int ranks, int rank)
   {
     ++members[g];
   }
-  this->NumberOfGroups = groups;
-  for (int g = 0, first = 0; g < groups; first += members[g++])
+  this->SetLayout(rank, members);
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::SetLayout(int rank, const std::vector<int>& members)
+{
+  // Groups hold consecutive ranks: group g has members[g] of them.
+  this->NumberOfGroups = static_cast<int>(members.size());
+  for (int g = 0, first = 0; g < this->NumberOfGroups; first += members[g++])
   {
     if (rank < first + members[g])
     {
@@ -323,7 +330,6 @@ bool vtkOctreeVolumeRepresentation::ComputeContentLayout(
   inInfo->Get(SDDP::WHOLE_EXTENT(), whole);
   // The cost of a candidate sub-volume: each rank's cost spread evenly over its piece.
   vtkNew<vtkExtentTranslator> translator;
-  int chosen = 1;
   std::vector<int> chosenMembers{ ranks };
   for (int groups = ranks; groups >= 1; --groups)
   {
@@ -350,22 +356,11 @@ bool vtkOctreeVolumeRepresentation::ComputeContentLayout(
     std::vector<int> members;
     if (AssignRanksToGroups(ranks, costs, members) <= AcceptedImbalance || groups == 1)
     {
-      chosen = groups;
       chosenMembers = members;
       break;
     }
   }
-  this->NumberOfGroups = chosen;
-  for (int g = 0, first = 0; g < chosen; first += chosenMembers[g++])
-  {
-    if (rank < first + chosenMembers[g])
-    {
-      this->Group = g;
-      this->GroupMembers = chosenMembers[g];
-      this->GroupMember = rank - first;
-      break;
-    }
-  }
+  this->SetLayout(rank, chosenMembers);
   return true;
 }
 

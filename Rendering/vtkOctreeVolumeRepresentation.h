@@ -119,6 +119,8 @@ protected:
 
   /// The whole dataset's box (from the whole extent), false if unknown.
   bool GetWholeBounds(double bounds[6]);
+  /// This rank's group from each group's number of (consecutive) ranks.
+  void SetLayout(int rank, const std::vector<int>& members);
   /// The fixed-size layout for ReplicationGroupSize > 0.
   void ComputeFixedLayout(int ranks, int rank);
   /// Automatic mode, after the probe pass: gathers every rank's cost and extent, picks a layout.
