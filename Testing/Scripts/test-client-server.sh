@@ -3,10 +3,11 @@
 # sides and renders remotely; the image must match the builtin one.
 # Usage: test-client-server.sh <plugin.so> <source dir> <output dir>
 set -euo pipefail
-# A private X server with room for many clients (server ranks and client share it).
+# A private X server with room for many clients (server ranks and client share it), not
+# resetting when its last client leaves (see mpi-common.sh).
 if [ -z "${OCTREEVOLUME_OWN_XVFB:-}" ]; then
   export OCTREEVOLUME_OWN_XVFB=1
-  exec xvfb-run -a -s "-screen 0 1280x1024x24 -maxclients 2048" bash "$0" "$@"
+  exec xvfb-run -a -s "-screen 0 1280x1024x24 -maxclients 2048 -noreset" bash "$0" "$@"
 fi
 plugin="$1"
 src="$2"
