@@ -962,6 +962,8 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   isd = std::isfinite(isd) ? std::min(std::max(isd, 1.0), 16.0) : 1.0; // NaN passes the clamp macro
   const int castW = std::max(1, int(std::lround(width / isd)));
   const int castH = std::max(1, int(std::lround(height / isd)));
+  // A magnified image part interpolates across its border: cast a pixel more around it.
+  rs.imagePartMargin = castW != width || castH != height ? 1 : 0;
 
   // ---- Opaque geometry drawn so far: its depth stops the rays.
   vtkOpenGLState* state = win->GetState();

@@ -1057,6 +1057,7 @@ RenderSettings Sanitized(RenderSettings s, const Volume& vol)
   s.tileSize = std::clamp(s.tileSize, 1, 1024);
   s.imageParts = std::max(s.imageParts, 1);
   s.imagePart = std::clamp(s.imagePart, 0, s.imageParts - 1);
+  s.imagePartMargin = std::clamp(s.imagePartMargin, 0, s.tileSize);
   // Planes that are not finite would make every ray NaN: drop them.
   std::vector<ClipPlane> planes;
   for (const ClipPlane& p : s.clipPlanes)
@@ -1245,16 +1246,38 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
         {
           const int tx = int(tile % tilesX), ty = int(tile / tilesX);
           const int px0 = x0 + tx * ts, py0 = y0 + ty * ts;
-          if (parts > 1 && ImagePartOfTile(px0 / ts, py0 / ts, parts) != f.Settings.imagePart)
+          const int part = f.Settings.imagePart, margin = f.Settings.imagePartMargin;
+          const bool own = parts <= 1 || ImagePartOfTile(px0 / ts, py0 / ts, parts) == part;
+          if (!own && margin == 0)
           {
             return; // another renderer's part: left empty
           }
+          // In another part's tile (margin > 0): only the pixels within `margin` of one of ours.
+          auto nearOwn = [&](int px, int py)
+          {
+            for (int dy = -margin; dy <= margin; dy += margin)
+            {
+              for (int dx = -margin; dx <= margin; dx += margin)
+              {
+                const int qx = px + dx, qy = py + dy;
+                if (qx >= 0 && qy >= 0 && ImagePartOfTile(qx / ts, qy / ts, parts) == part)
+                {
+                  return true;
+                }
+              }
+            }
+            return false;
+          };
           const int px1 = std::min(px0 + ts, x1), py1 = std::min(py0 + ts, y1);
           FrameStats& st = tileStats[static_cast<std::size_t>(tile)];
           for (int py = py0; py < py1; ++py)
           {
             for (int px = px0; px < px1; ++px)
             {
+              if (!own && !nearOwn(px, py))
+              {
+                continue;
+              }
               const std::size_t p = std::size_t(py) * f.Width + px;
               CastPixel(f, data, px, py, &image.rgba[4 * p], &image.depth[p], st);
             }

@@ -140,6 +140,9 @@ struct RenderSettings
   /// Pixels of other parts stay empty, so the parts' images add up to the whole image.
   int imageParts = 1;
   int imagePart = 0;
+  /// Pixels of other parts within this distance of this part's tiles are cast too (so that a
+  /// magnified part interpolates like the whole image), in [0, tileSize]; default 0.
+  int imagePartMargin = 0;
   /// False walks every cell (the reference for the octree's correctness).
   bool useOctree = true;
   /// Octree level whose cells bound the sampled stretches of point data (0 = single cells;

@@ -333,3 +333,56 @@ TEST(RendererOptions, ImagePartsAddUpToTheImage)
     }
   }
 }
+
+// With a margin, a part also casts the pixels of other parts next to its own tiles, exactly as
+// the whole image has them (a magnified part then interpolates across its border correctly).
+TEST(RendererOptions, ImagePartMarginCastsTheBorder)
+{
+  const std::array<std::int64_t, 3> d{ 21, 18, 15 };
+  const OwnedVolume vol = ovtest::MakeVolume(d, ov::VoxelType::Float32, ov::Centering::Point,
+    ovtest::SmoothField(d), { 1.0, 1.2, 0.9 }, { -4, 2, 1 });
+  const ov::TransferFunction tf = ovtest::RampTF(0, 1, 0.1, 0.8);
+  ov::Octree tree;
+  ASSERT_TRUE(tree.Build(vol.view, &tf));
+  const ov::Camera cam = ovtest::OrbitCamera(vol.view, 30, 20, 75, 61, true);
+  ov::RenderSettings rs;
+  rs.tileSize = 8;
+  ov::Image whole;
+  ASSERT_EQ(ov::Render(vol.view, tree, &tf, cam, rs, whole).error, "");
+  for (int parts : { 2, 3 })
+  {
+    for (int part = 0; part < parts; ++part)
+    {
+      rs.imageParts = parts;
+      rs.imagePart = part;
+      rs.imagePartMargin = 1;
+      ov::Image img;
+      ASSERT_EQ(ov::Render(vol.view, tree, &tf, cam, rs, img).error, "");
+      int border = 0;
+      for (int y = 0; y < whole.height; ++y)
+      {
+        for (int x = 0; x < whole.width; ++x)
+        {
+          bool near = false, own = ov::ImagePartOfTile(x / 8, y / 8, parts) == part;
+          for (int dy = -1; dy <= 1; ++dy)
+          {
+            for (int dx = -1; dx <= 1; ++dx)
+            {
+              near = near ||
+                (x + dx >= 0 && y + dy >= 0 &&
+                  ov::ImagePartOfTile((x + dx) / 8, (y + dy) / 8, parts) == part);
+            }
+          }
+          const std::size_t p = std::size_t(y) * whole.width + x;
+          for (int c = 0; c < 4; ++c)
+          {
+            ASSERT_EQ(img.rgba[4 * p + c], near ? whole.rgba[4 * p + c] : 0.0f)
+              << parts << " parts, part " << part << ", pixel " << x << " " << y;
+          }
+          border += near && !own && whole.rgba[4 * p + 3] > 0 ? 1 : 0;
+        }
+      }
+      EXPECT_GT(border, 0);
+    }
+  }
+}
