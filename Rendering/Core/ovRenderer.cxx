@@ -365,12 +365,18 @@ struct GridRay
   double anchor;           // where the sample grid starts (<= 0: at or before the entry)
 };
 
-// What a ray has accumulated so far.
+// Precision of what a ray accumulates (see Accum).
+using AccumReal = double;
+
+// What a ray has accumulated so far: premultiplied colour and opacity, in both orders. Front to
+// back adds w = (1 - alpha) * a to alpha and w * rgb to the colour rather than multiplying a
+// transmittance: alpha keeps its relative precision when small (1 - T cancels), and colour <=
+// alpha holds exactly whatever the rounding, as rgb <= 1. In double, because float sums over
+// thousands of samples drift (measured: 3e-4 of alpha after 16k faint steps in float).
 struct Accum
 {
-  float c[3] = { 0, 0, 0 };
-  float trans = 1;                                     // front-to-back transmittance
-  float alpha = 0;                                     // back-to-front opacity
+  AccumReal c[3] = { 0, 0, 0 };
+  AccumReal alpha = 0;
   double t = std::numeric_limits<double>::quiet_NaN(); // depth point (rebased distance)
   bool done = false;
   std::uint64_t samples = 0, segments = 0, steps = 0;
@@ -542,7 +548,7 @@ void IntegratePoint(const Frame& f, const T* data, const GridRay& r, double t0, 
         {
           continue;
         }
-        const float a = rgba[3];
+        const AccumReal a = rgba[3];
         for (int q = 0; q < 3; ++q)
         {
           acc.c[q] = a * rgba[q] + (1 - a) * acc.c[q];
@@ -561,7 +567,7 @@ void IntegratePoint(const Frame& f, const T* data, const GridRay& r, double t0, 
 
   const bool firstHit = s.mode == CompositingMode::FirstHit;
   const float threshold = float(s.firstHitOpacityThreshold);
-  const float stopAt = float(1.0 - s.earlyTerminationOpacity);
+  const AccumReal stopAt = AccumReal(s.earlyTerminationOpacity);
   CellIterator it(f.Tree, f.CellDims, r.o, r.d, t0, t1, f.LeafLevel);
   std::int64_t k = 0;
   while (!acc.done)
@@ -598,7 +604,7 @@ void IntegratePoint(const Frame& f, const T* data, const GridRay& r, double t0, 
           acc.c[0] = rgba[0];
           acc.c[1] = rgba[1];
           acc.c[2] = rgba[2];
-          acc.trans = 0;
+          acc.alpha = 1;
           acc.t = t;
           acc.done = true;
           break;
@@ -609,17 +615,17 @@ void IntegratePoint(const Frame& f, const T* data, const GridRay& r, double t0, 
       {
         continue;
       }
-      const float w = acc.trans * rgba[3];
+      const AccumReal w = (1 - acc.alpha) * rgba[3];
       for (int q = 0; q < 3; ++q)
       {
         acc.c[q] += w * rgba[q];
       }
-      acc.trans *= 1 - rgba[3];
+      acc.alpha += w;
       if (acc.t != acc.t)
       {
         acc.t = t;
       }
-      if (acc.trans <= stopAt)
+      if (acc.alpha >= stopAt)
       {
         acc.done = true;
         break;
@@ -734,7 +740,7 @@ void IntegrateCells(
         continue;
       }
       ++acc.samples;
-      const float al = float(-std::expm1((seg->t1 - seg->t0) * logT));
+      const AccumReal al = AccumReal(-std::expm1((seg->t1 - seg->t0) * logT));
       for (int q = 0; q < 3; ++q)
       {
         acc.c[q] = al * rgb[q] + (1 - al) * acc.c[q];
@@ -747,7 +753,7 @@ void IntegrateCells(
   }
   const bool firstHit = s.mode == CompositingMode::FirstHit;
   const double threshold = s.firstHitOpacityThreshold;
-  const float stopAt = float(1.0 - s.earlyTerminationOpacity);
+  const AccumReal stopAt = AccumReal(s.earlyTerminationOpacity);
   CellIterator it(f.Tree, f.CellDims, r.o, r.d, t0, t1);
   while (auto seg = it.Next())
   {
@@ -764,25 +770,25 @@ void IntegrateCells(
         acc.c[0] = rgb[0];
         acc.c[1] = rgb[1];
         acc.c[2] = rgb[2];
-        acc.trans = 0;
+        acc.alpha = 1;
         acc.t = seg->t0;
         acc.done = true;
         break;
       }
       continue;
     }
-    const float al = float(-std::expm1((seg->t1 - seg->t0) * logT));
-    const float w = acc.trans * al;
+    const AccumReal al = AccumReal(-std::expm1((seg->t1 - seg->t0) * logT));
+    const AccumReal w = (1 - acc.alpha) * al;
     for (int q = 0; q < 3; ++q)
     {
       acc.c[q] += w * rgb[q];
     }
-    acc.trans *= 1 - al;
+    acc.alpha += w;
     if (acc.t != acc.t)
     {
       acc.t = seg->t0;
     }
-    if (acc.trans <= stopAt)
+    if (acc.alpha >= stopAt)
     {
       acc.done = true;
       break;
@@ -985,10 +991,11 @@ void CastPixel(
   stats.samples += acc.samples;
   stats.segments += acc.segments;
   stats.steps += acc.steps;
-  rgba[0] = acc.c[0];
-  rgba[1] = acc.c[1];
-  rgba[2] = acc.c[2];
-  rgba[3] = backToFront ? acc.alpha : 1 - acc.trans;
+  // Rounding to float is monotone, so colour <= alpha survives it.
+  rgba[0] = float(acc.c[0]);
+  rgba[1] = float(acc.c[1]);
+  rgba[2] = float(acc.c[2]);
+  rgba[3] = float(acc.alpha);
   if (acc.t == acc.t && rgba[3] > 0)
   {
     *depth = WindowDepth(f, nearP, dir, r.tEntry + acc.t);
