@@ -80,8 +80,12 @@ inline bool Lookup(const Frame& f, double s, std::size_t& i, float& w)
   return true;
 }
 
+// Interpolation runs in double for every type: float cannot hold int32 values apart above
+// 2^24 (a transfer function a few units wide near 2^31 saw steps of 128) and overflows on
+// differences of opposite float32 extremes (FLT_MAX - -FLT_MAX = inf, then inf - inf = NaN).
+// Measured cost within the benchmark's noise: x86-64 does scalar double as fast as float.
 template <typename T>
-using RealFor = std::conditional_t<std::is_same_v<T, double>, double, float>;
+using RealFor = double;
 
 // Interpolates point data at grid positions, caching the eight corners of the last cell used.
 // The cell comes from the position alone, so a sample's value never depends on how the ray got
