@@ -1159,6 +1159,10 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
     f.TFScale = (n > 1 && tf->RangeMax() > tf->RangeMin())
       ? double(n - 1) / (tf->RangeMax() - tf->RangeMin())
       : 0.0;
+    if (!std::isfinite(f.TFScale))
+    {
+      f.TFScale = 0.0; // a range too narrow for a double (denormal): as TransferFunction does
+    }
     f.UnitDistance = tf->UnitDistance();
     f.Table.resize(4 * m);
     f.Opacity.resize(m);
