@@ -959,6 +959,13 @@ void CastPixel(
     r.o[a] = og[a] + t0 * dg[a];
     r.d[a] = dg[a];
     r.toEye[a] = -dir[a];
+    // A ray that moves less than 2^-40 of a cell on an axis over its whole length lies in a
+    // lattice plane up to the rounding of the camera's inverse: make that exact, or the two
+    // walking orders see the cells on opposite sides of the plane (front-to-back != back-to-front).
+    if (std::fabs(dg[a]) * (t1 - t0) < 0x1p-40)
+    {
+      r.d[a] = 0.0;
+    }
   }
   r.tEntry = t0;
   r.length = t1 - t0;
