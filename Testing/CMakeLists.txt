@@ -28,6 +28,7 @@ add_test(NAME TestCoreHasNoVTK
 set_tests_properties(TestCoreHasNoVTK PROPERTIES LABELS core)
 
 add_subdirectory(Benchmarks)
+add_subdirectory(Stress)
 
 # The kernel benchmark's quick mode runs in CI so it never rots (its timings are not checked).
 add_test(NAME BenchmarkCoreQuick
