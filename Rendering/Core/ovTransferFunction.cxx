@@ -71,6 +71,11 @@ void TransferFunction::SetTables(double rangeMin, double rangeMax, std::vector<f
   {
     this->Rgb.resize(3 * n, 1.f);
   }
+  // Colours too: a colour outside [0,1] (or NaN) would break premultiplied colour <= alpha.
+  for (float& c : this->Rgb)
+  {
+    c = (c > 0.f) ? (c < 1.f ? c : 1.f) : 0.f; // NaN -> 0
+  }
 }
 
 //------------------------------------------------------------------------------

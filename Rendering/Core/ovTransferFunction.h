@@ -5,7 +5,8 @@
  *
  * The tables hold N entries spaced evenly over [rangeMin, rangeMax]; between entries the
  * functions are linear, outside the range they are clamped to the end entries (VTK's default).
- * Colour is non-premultiplied RGB in [0,1]; opacity is the opacity of a path of length
+ * Colour is non-premultiplied RGB in [0,1] (SetTables clamps both tables to [0,1], NaN to 0);
+ * opacity is the opacity of a path of length
  * unitDistance (world units) through material of that value, as vtkVolumeProperty's scalar
  * opacity with ScalarOpacityUnitDistance. A NaN scalar is fully transparent.
  */
