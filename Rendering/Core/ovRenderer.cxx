@@ -399,8 +399,10 @@ inline void ApplyLighting(
     opacity *= f.GradientTable.empty() ? 1.f
                                        : [&]
     {
-      const double x = std::clamp((mag - s.gradientOpacity.rangeMin) * f.GradientScale, 0.0,
-        double(f.GradientTable.size() - 1));
+      // A NaN magnitude (inf - inf beside a non-finite voxel) reads the first entry, as a
+      // vanishing gradient does; std::clamp would pass the NaN on to a size_t conversion.
+      const double u = (mag - s.gradientOpacity.rangeMin) * f.GradientScale;
+      const double x = u > 0 ? std::min(u, double(f.GradientTable.size() - 1)) : 0.0;
       const std::size_t i = std::min(std::size_t(x), f.GradientTable.size() - 2);
       const float w = float(x - double(i));
       return f.GradientTable[i] + w * (f.GradientTable[i + 1] - f.GradientTable[i]);
@@ -440,8 +442,11 @@ inline void ApplyLighting(
   }
   for (int q = 0; q < 3; ++q)
   {
-    rgb[q] = rgb[q] * (s.shading.ambient + s.shading.diffuse * diffuse[q]) +
+    const float v = rgb[q] * (s.shading.ambient + s.shading.diffuse * diffuse[q]) +
       s.shading.specular * specular[q];
+    // Emission stays in [0,1] (bright lights or coefficients summing over 1 would push the
+    // premultiplied colour above alpha); NaN (a NaN light) -> 0.
+    rgb[q] = v > 0.f ? (v < 1.f ? v : 1.f) : 0.f;
   }
 }
 

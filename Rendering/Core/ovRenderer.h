@@ -86,9 +86,9 @@ struct Light
  * Phong shading of samples with the normal -grad(s)/|grad(s)|, the gradient taken by central
  * differences one voxel apart (one-sided at the box faces). Colour becomes
  * c * (ambient + diffuse * sum(max(n.l, 0) * light)) + specular * sum(max(n.h, 0)^power * light),
- * with the view direction from the sample towards the eye. Where the gradient vanishes (|grad|
- * below 1e-12 of the value range per voxel) the sample is lit as if it faced each light.
- * Packed RGBA voxels are shaded with the gradient of their alpha.
+ * clamped to [0,1], with the view direction from the sample towards the eye. Where the gradient
+ * vanishes (|grad| below 1e-12 of the value range per voxel) the sample is lit as if it faced each
+ * light. Packed RGBA voxels are shaded with the gradient of their alpha.
  */
 struct Shading
 {
