@@ -7,6 +7,7 @@ set -euo pipefail
 packages=(
   cmake ninja-build g++ pkg-config clang-format
   libgtest-dev libpng-dev
+  clang-14 libomp-14-dev
   paraview paraview-dev python3-paraview python3-numpy
   libopenmpi-dev openmpi-bin python3-mpi4py
   xvfb xauth libgl1-mesa-dri libgl-dev

@@ -10,7 +10,9 @@ bash "$here/build.sh"
 # Rendering tests need a display: one Xvfb for the whole run (the MPI tests start their own).
 cd "$build"
 xvfb-run -a -s "-screen 0 1280x1024x24" ctest --output-on-failure --timeout 900 "$@"
-# Without a label filter (the full suite, as CI runs it): the kernel again under sanitizers.
+# Without a label filter (the full suite, as CI runs it): the kernel again under sanitizers
+# (ASan+UBSan, TSan) and a minute of libFuzzer.
 if [ "$#" -eq 0 ]; then
   bash "$here/test-sanitizers.sh" "$root/build-sanitizers"
+  bash "$here/test-fuzz.sh" 60 "$root/build-fuzz"
 fi
