@@ -20,7 +20,7 @@ echo "== ASan + LSan + UBSan (GCC): core, accuracy, stress"
 cmake -S "$root" -B "$build" -G Ninja -DOCTREEVOLUME_CORE_ONLY=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" \
   > /dev/null
-cmake --build "$build" --parallel "$jobs"
+cmake --build "$build" --parallel "$jobs" --target ovCoreTests ovAccuracyTests ovStressTests
 (cd "$build" &&
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --output-on-failure --parallel "$jobs" -L "core|accuracy|stress")
