@@ -80,8 +80,12 @@ inline bool Lookup(const Frame& f, double s, std::size_t& i, float& w)
   return true;
 }
 
+// Interpolation runs in double for every type: float cannot hold int32 values apart above
+// 2^24 (a transfer function a few units wide near 2^31 saw steps of 128) and overflows on
+// differences of opposite float32 extremes (FLT_MAX - -FLT_MAX = inf, then inf - inf = NaN).
+// Measured cost within the benchmark's noise: x86-64 does scalar double as fast as float.
 template <typename T>
-using RealFor = std::conditional_t<std::is_same_v<T, double>, double, float>;
+using RealFor = double;
 
 // Interpolates point data at grid positions, caching the eight corners of the last cell used.
 // The cell comes from the position alone, so a sample's value never depends on how the ray got
@@ -365,12 +369,18 @@ struct GridRay
   double anchor;           // where the sample grid starts (<= 0: at or before the entry)
 };
 
-// What a ray has accumulated so far.
+// Precision of what a ray accumulates (see Accum).
+using AccumReal = double;
+
+// What a ray has accumulated so far: premultiplied colour and opacity, in both orders. Front to
+// back adds w = (1 - alpha) * a to alpha and w * rgb to the colour rather than multiplying a
+// transmittance: alpha keeps its relative precision when small (1 - T cancels), and colour <=
+// alpha holds exactly whatever the rounding, as rgb <= 1. In double, because float sums over
+// thousands of samples drift (measured: 3e-4 of alpha after 16k faint steps in float).
 struct Accum
 {
-  float c[3] = { 0, 0, 0 };
-  float trans = 1;                                     // front-to-back transmittance
-  float alpha = 0;                                     // back-to-front opacity
+  AccumReal c[3] = { 0, 0, 0 };
+  AccumReal alpha = 0;
   double t = std::numeric_limits<double>::quiet_NaN(); // depth point (rebased distance)
   bool done = false;
   std::uint64_t samples = 0, segments = 0, steps = 0;
@@ -389,8 +399,10 @@ inline void ApplyLighting(
     opacity *= f.GradientTable.empty() ? 1.f
                                        : [&]
     {
-      const double x = std::clamp((mag - s.gradientOpacity.rangeMin) * f.GradientScale, 0.0,
-        double(f.GradientTable.size() - 1));
+      // A NaN magnitude (inf - inf beside a non-finite voxel) reads the first entry, as a
+      // vanishing gradient does; std::clamp would pass the NaN on to a size_t conversion.
+      const double u = (mag - s.gradientOpacity.rangeMin) * f.GradientScale;
+      const double x = u > 0 ? std::min(u, double(f.GradientTable.size() - 1)) : 0.0;
       const std::size_t i = std::min(std::size_t(x), f.GradientTable.size() - 2);
       const float w = float(x - double(i));
       return f.GradientTable[i] + w * (f.GradientTable[i + 1] - f.GradientTable[i]);
@@ -430,8 +442,11 @@ inline void ApplyLighting(
   }
   for (int q = 0; q < 3; ++q)
   {
-    rgb[q] = rgb[q] * (s.shading.ambient + s.shading.diffuse * diffuse[q]) +
+    const float v = rgb[q] * (s.shading.ambient + s.shading.diffuse * diffuse[q]) +
       s.shading.specular * specular[q];
+    // Emission stays in [0,1] (bright lights or coefficients summing over 1 would push the
+    // premultiplied colour above alpha); NaN (a NaN light) -> 0.
+    rgb[q] = v > 0.f ? (v < 1.f ? v : 1.f) : 0.f;
   }
 }
 
@@ -542,7 +557,7 @@ void IntegratePoint(const Frame& f, const T* data, const GridRay& r, double t0, 
         {
           continue;
         }
-        const float a = rgba[3];
+        const AccumReal a = rgba[3];
         for (int q = 0; q < 3; ++q)
         {
           acc.c[q] = a * rgba[q] + (1 - a) * acc.c[q];
@@ -561,7 +576,7 @@ void IntegratePoint(const Frame& f, const T* data, const GridRay& r, double t0, 
 
   const bool firstHit = s.mode == CompositingMode::FirstHit;
   const float threshold = float(s.firstHitOpacityThreshold);
-  const float stopAt = float(1.0 - s.earlyTerminationOpacity);
+  const AccumReal stopAt = AccumReal(s.earlyTerminationOpacity);
   CellIterator it(f.Tree, f.CellDims, r.o, r.d, t0, t1, f.LeafLevel);
   std::int64_t k = 0;
   while (!acc.done)
@@ -598,7 +613,7 @@ void IntegratePoint(const Frame& f, const T* data, const GridRay& r, double t0, 
           acc.c[0] = rgba[0];
           acc.c[1] = rgba[1];
           acc.c[2] = rgba[2];
-          acc.trans = 0;
+          acc.alpha = 1;
           acc.t = t;
           acc.done = true;
           break;
@@ -609,17 +624,17 @@ void IntegratePoint(const Frame& f, const T* data, const GridRay& r, double t0, 
       {
         continue;
       }
-      const float w = acc.trans * rgba[3];
+      const AccumReal w = (1 - acc.alpha) * rgba[3];
       for (int q = 0; q < 3; ++q)
       {
         acc.c[q] += w * rgba[q];
       }
-      acc.trans *= 1 - rgba[3];
+      acc.alpha += w;
       if (acc.t != acc.t)
       {
         acc.t = t;
       }
-      if (acc.trans <= stopAt)
+      if (acc.alpha >= stopAt)
       {
         acc.done = true;
         break;
@@ -734,7 +749,7 @@ void IntegrateCells(
         continue;
       }
       ++acc.samples;
-      const float al = float(-std::expm1((seg->t1 - seg->t0) * logT));
+      const AccumReal al = AccumReal(-std::expm1((seg->t1 - seg->t0) * logT));
       for (int q = 0; q < 3; ++q)
       {
         acc.c[q] = al * rgb[q] + (1 - al) * acc.c[q];
@@ -747,7 +762,7 @@ void IntegrateCells(
   }
   const bool firstHit = s.mode == CompositingMode::FirstHit;
   const double threshold = s.firstHitOpacityThreshold;
-  const float stopAt = float(1.0 - s.earlyTerminationOpacity);
+  const AccumReal stopAt = AccumReal(s.earlyTerminationOpacity);
   CellIterator it(f.Tree, f.CellDims, r.o, r.d, t0, t1);
   while (auto seg = it.Next())
   {
@@ -764,25 +779,25 @@ void IntegrateCells(
         acc.c[0] = rgb[0];
         acc.c[1] = rgb[1];
         acc.c[2] = rgb[2];
-        acc.trans = 0;
+        acc.alpha = 1;
         acc.t = seg->t0;
         acc.done = true;
         break;
       }
       continue;
     }
-    const float al = float(-std::expm1((seg->t1 - seg->t0) * logT));
-    const float w = acc.trans * al;
+    const AccumReal al = AccumReal(-std::expm1((seg->t1 - seg->t0) * logT));
+    const AccumReal w = (1 - acc.alpha) * al;
     for (int q = 0; q < 3; ++q)
     {
       acc.c[q] += w * rgb[q];
     }
-    acc.trans *= 1 - al;
+    acc.alpha += w;
     if (acc.t != acc.t)
     {
       acc.t = seg->t0;
     }
-    if (acc.trans <= stopAt)
+    if (acc.alpha >= stopAt)
     {
       acc.done = true;
       break;
@@ -949,6 +964,13 @@ void CastPixel(
     r.o[a] = og[a] + t0 * dg[a];
     r.d[a] = dg[a];
     r.toEye[a] = -dir[a];
+    // A ray that moves less than 2^-40 of a cell on an axis over its whole length lies in a
+    // lattice plane up to the rounding of the camera's inverse: make that exact, or the two
+    // walking orders see the cells on opposite sides of the plane (front-to-back != back-to-front).
+    if (std::fabs(dg[a]) * (t1 - t0) < 0x1p-40)
+    {
+      r.d[a] = 0.0;
+    }
   }
   r.tEntry = t0;
   r.length = t1 - t0;
@@ -985,10 +1007,11 @@ void CastPixel(
   stats.samples += acc.samples;
   stats.segments += acc.segments;
   stats.steps += acc.steps;
-  rgba[0] = acc.c[0];
-  rgba[1] = acc.c[1];
-  rgba[2] = acc.c[2];
-  rgba[3] = backToFront ? acc.alpha : 1 - acc.trans;
+  // Rounding to float is monotone, so colour <= alpha survives it.
+  rgba[0] = float(acc.c[0]);
+  rgba[1] = float(acc.c[1]);
+  rgba[2] = float(acc.c[2]);
+  rgba[3] = float(acc.alpha);
   if (acc.t == acc.t && rgba[3] > 0)
   {
     *depth = WindowDepth(f, nearP, dir, r.tEntry + acc.t);
@@ -1151,6 +1174,10 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
     f.TFScale = (n > 1 && tf->RangeMax() > tf->RangeMin())
       ? double(n - 1) / (tf->RangeMax() - tf->RangeMin())
       : 0.0;
+    if (!std::isfinite(f.TFScale))
+    {
+      f.TFScale = 0.0; // a range too narrow for a double (denormal): as TransferFunction does
+    }
     f.UnitDistance = tf->UnitDistance();
     f.Table.resize(4 * m);
     f.Opacity.resize(m);
