@@ -7,9 +7,10 @@ root="$(cd "$here/../.." && pwd)"
 build="${BUILD_DIR:-$root/build}"
 bash "$here/install-dependencies.sh"
 bash "$here/build.sh"
-# Rendering tests need a display: one Xvfb for the whole run (the MPI tests start their own).
+# Rendering tests need a display: one Xvfb for the whole run (the MPI tests start their own),
+# kept from resetting between clients (see mpi-common.sh).
 cd "$build"
-xvfb-run -a -s "-screen 0 1280x1024x24" ctest --output-on-failure --timeout 900 "$@"
+xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" ctest --output-on-failure --timeout 900 "$@"
 # Without a label filter (the full suite, as CI runs it): the kernel again under sanitizers
 # (ASan+UBSan, TSan) and a minute of libFuzzer.
 if [ "$#" -eq 0 ]; then
