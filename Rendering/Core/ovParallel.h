@@ -8,6 +8,7 @@
  */
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 
 #ifdef _OPENMP
@@ -37,19 +38,25 @@ template <typename Fn>
 void ParallelFor(std::int64_t n, int threads, Fn&& fn)
 {
 #ifdef _OPENMP
-  const int t = ResolveThreadCount(threads);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(t)
-  for (std::int64_t i = 0; i < n; ++i)
+  // More threads than items would only wait; one item (a tiny frame) needs no team at all,
+  // whose start-up costs milliseconds on a busy machine.
+  const std::int64_t t = std::min<std::int64_t>(ResolveThreadCount(threads), n);
+  if (t > 1)
   {
-    fn(i);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(int(t))
+    for (std::int64_t i = 0; i < n; ++i)
+    {
+      fn(i);
+    }
+    return;
   }
 #else
   (void)threads;
+#endif
   for (std::int64_t i = 0; i < n; ++i)
   {
     fn(i);
   }
-#endif
 }
 
 } // namespace ov
