@@ -7,3 +7,8 @@ find_package(PNG REQUIRED) # Debian: libpng-dev
 add_executable(ovRenderScene ovRenderScene.cxx)
 target_include_directories(ovRenderScene PRIVATE ../Core)
 target_link_libraries(ovRenderScene PRIVATE OctreeVolumeCore PNG::PNG)
+
+# The float64 reference renderer benchmark.py compares every mapper with (ovReference.h).
+add_executable(ovReferenceRender ovReferenceRender.cxx)
+target_include_directories(ovReferenceRender PRIVATE ../Reference)
+target_link_libraries(ovReferenceRender PRIVATE OctreeVolumeCore)

@@ -37,6 +37,9 @@ struct Scene
   std::vector<double> values; ///< x fastest
   std::vector<Node> tf;
   double unitDistance = 1.0;
+  /// Per cell (cells only): r, g, b, opacity per unit distance, not premultiplied. When set, it
+  /// replaces values and tf (packed RGBA voxels).
+  std::vector<std::array<double, 4>> colors;
 };
 
 inline std::array<double, 4> EvaluateTF(const Scene& s, double v)
@@ -115,15 +118,30 @@ inline double Sample(const Scene& s, const ov::Vec3& p)
   return r;
 }
 
-/// Premultiplied RGBA per pixel (row 0 at the bottom), substep `d` world units.
-inline std::vector<double> Render(
-  const Scene& s, const ov::Mat4& viewProj, int width, int height, double d)
+/// Colour and opacity per unit distance at world position p.
+inline std::array<double, 4> Classify(const Scene& s, const ov::Vec3& p)
 {
-  std::vector<double> img(4 * std::size_t(width) * height, 0.0);
+  if (s.colors.empty())
+  {
+    return EvaluateTF(s, Sample(s, p));
+  }
+  long long c[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    c[a] = (long long)std::floor((p[a] - s.origin[a]) / s.spacing[a]);
+    c[a] = c[a] < 0 ? 0 : (c[a] >= s.dims[a] ? s.dims[a] - 1 : c[a]);
+  }
+  return s.colors[std::size_t((c[2] * s.dims[1] + c[1]) * s.dims[0] + c[0])];
+}
+
+/// Rows [y0, y1) of the image of Render() into img (4 * width * height doubles).
+inline void RenderRows(const Scene& s, const ov::Mat4& viewProj, int width, int height, double d,
+  int y0, int y1, std::vector<double>& img)
+{
   ov::Mat4 inv;
   if (!ov::Invert(viewProj, inv))
   {
-    return img;
+    return;
   }
   double lo[3], hi[3];
   for (int a = 0; a < 3; ++a)
@@ -132,7 +150,7 @@ inline std::vector<double> Render(
     lo[a] = s.origin[a];
     hi[a] = s.origin[a] + extent * s.spacing[a];
   }
-  for (int y = 0; y < height; ++y)
+  for (int y = y0; y < y1; ++y)
   {
     for (int x = 0; x < width; ++x)
     {
@@ -209,8 +227,7 @@ inline std::vector<double> Render(
           continue;
         }
         const double t = 0.5 * (cuts[k] + cuts[k + 1]);
-        const double v = Sample(s, { n[0] + t * dir[0], n[1] + t * dir[1], n[2] + t * dir[2] });
-        const auto m = EvaluateTF(s, v);
+        const auto m = Classify(s, { n[0] + t * dir[0], n[1] + t * dir[1], n[2] + t * dir[2] });
         const double a = m[3] >= 1 ? 1 : (m[3] <= 0 ? 0 : m[3]);
         if (a <= 0)
         {
@@ -230,6 +247,14 @@ inline std::vector<double> Render(
       px[3] = 1 - T;
     }
   }
+}
+
+/// Premultiplied RGBA per pixel (row 0 at the bottom), substep `d` world units.
+inline std::vector<double> Render(
+  const Scene& s, const ov::Mat4& viewProj, int width, int height, double d)
+{
+  std::vector<double> img(4 * std::size_t(width) * height, 0.0);
+  RenderRows(s, viewProj, width, height, d, 0, height, img);
   return img;
 }
 
