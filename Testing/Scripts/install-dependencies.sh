@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libpng-dev
   paraview paraview-dev python3-paraview python3-numpy
   libopenmpi-dev openmpi-bin python3-mpi4py
+  python3-matplotlib insighttoolkit5-examples
   xvfb xauth libgl1-mesa-dri libgl-dev
   qtbase5-dev qttools5-dev libqt5opengl5-dev libqt5svg5-dev qtxmlpatterns5-dev-tools libqt5x11extras5-dev
   libhdf5-mpi-dev libhdf5-openmpi-dev libutfcpp-dev libboost-dev libexpat1-dev libeigen3-dev
