@@ -35,6 +35,18 @@ add_test(NAME BenchmarkCoreQuick
 set_tests_properties(BenchmarkCoreQuick PROPERTIES LABELS benchmark)
 
 if (OCTREEVOLUME_WITH_PARAVIEW)
+  # The benchmark against VTK's mappers and the float64 reference, quick mode (small sizes):
+  # timings unchecked, but it fails on a blank image, an error beyond sanity (RMSE > 20/255) or
+  # an unconverged reference. Full run: Testing/Scripts/benchmark.sh.
+  add_test(NAME BenchmarkQuick
+    COMMAND "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks/benchmark.py" --quick
+            --python-dir "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/${PARAVIEW_PLUGIN_SUBDIR}/OctreeVolume/python"
+            --bin-dir "$<TARGET_FILE_DIR:ovReferenceRender>"
+            --out "${CMAKE_CURRENT_BINARY_DIR}/Output/benchmark-quick")
+  set_tests_properties(BenchmarkQuick PROPERTIES LABELS benchmark TIMEOUT 300)
+endif ()
+
+if (OCTREEVOLUME_WITH_PARAVIEW)
   find_program(OCTREEVOLUME_PVPYTHON pvpython REQUIRED)
   set(_plugin "$<TARGET_FILE:OctreeVolume>")
   add_test(NAME TestLoadPlugin

@@ -29,6 +29,8 @@ p.add_argument("--bin-dir", required=True, help="folder with ovReferenceRender a
 p.add_argument("--out", required=True)
 p.add_argument("--quick", action="store_true", help="small sizes, for CI (about a minute)")
 p.add_argument("--only", default="", help="comma-separated scene names (default: all)")
+p.add_argument("--report", default="", help="write results.md and plots from this results.json "
+               "without measuring")
 a = p.parse_args()
 sys.path.insert(0, a.python_dir)
 
@@ -419,6 +421,7 @@ def render_row(scene, spec, size, refs, frames, still_frames, data_cache):
     row = dict(scene=scene.name, size=list(scene.dims), image=size, mapper=spec["mapper"],
                label=spec["label"], mode=spec["mode"], sd=spec["sd"], first_ms=first,
                median_ms=statistics.median(orbit) if orbit else first,
+               min_ms=min(orbit) if orbit else first,
                still_ms=statistics.median(still) if still else None)
     if spec["mapper"] == "smart":
         row["smart_mode"] = m.GetLastUsedRenderMode()
@@ -498,68 +501,79 @@ else:
 only = set(filter(None, a.only.split(",")))
 rows, convergence = [], []
 t_start = time.perf_counter()
+extras = {}
+if a.report:
+    # Only the report again, from a results.json (for instance after changing its layout).
+    with open(a.report) as f:
+        saved = json.load(f)
+    rows, convergence, extras = saved["rows"], saved["convergence"], saved["extras"]
+    configs[-1]["n"] = max(r["size"][0] for r in rows if r["scene"] != "mri")
+    configs[-1]["image"] = max(r["image"] for r in rows)
 
-for cfg in configs:
-    n, size = cfg["n"], cfg["image"]
-    makers = [dense, blobs, shell, voxels, lambda n_: mri()]
-    for make in makers:
-        scene = make(n)
-        if scene is None:
-            log("MRI volume not found (%s): apt-get install insighttoolkit5-examples" % MRI)
-            continue
-        if only and scene.name not in only:
-            continue
-        if scene.name == "mri" and cfg is not configs[-1]:
-            continue  # native size: once
-        log("== %s %s (%.2f %% visible), %d^2 image" % (scene.name, "x".join(map(str, scene.dims)),
-                                                       100 * scene.nonempty(), size))
-        # References, one per view, in the cameras VTK uses (they depend only on the data's
-        # bounds, identical for every mapper here).
-        ren, rw = make_window(size)
-        vol = vtkVolume()
-        ren.AddVolume(vol)
-        dummy = vtkOpenGLGPUVolumeRayCastMapper()
-        dummy.SetInputData(vtk_image(scene, False))
-        vol.SetMapper(dummy)
-        refs = []
-        step = cfg["step"] * min(scene.spacing)
-        for view in views(scene)[:cfg["views"]]:
-            set_view(ren, scene, view)
+if not a.report:
+    for cfg in configs:
+        n, size = cfg["n"], cfg["image"]
+        makers = [dense, blobs, shell, voxels, lambda n_: mri()]
+        for make in makers:
+            scene = make(n)
+            if scene is None:
+                log("MRI volume not found (%s): apt-get install insighttoolkit5-examples" % MRI)
+                continue
+            if only and scene.name not in only:
+                continue
+            if scene.name == "mri" and cfg is not configs[-1]:
+                continue  # native size: once
+            log("== %s %s (%.2f %% visible), %d^2 image" % (scene.name, "x".join(map(str, scene.dims)),
+                                                           100 * scene.nonempty(), size))
+            # References, one per view, in the cameras VTK uses (they depend only on the data's
+            # bounds, identical for every mapper here).
+            ren, rw = make_window(size)
+            vol = vtkVolume()
+            ren.AddVolume(vol)
+            dummy = vtkOpenGLGPUVolumeRayCastMapper()
+            dummy.SetInputData(vtk_image(scene, False))
+            vol.SetMapper(dummy)
+            refs = []
+            step = cfg["step"] * min(scene.spacing)
+            for view in views(scene)[:cfg["views"]]:
+                set_view(ren, scene, view)
+                t0 = time.perf_counter()
+                refs.append(reference(scene, camera_matrix(ren), size, step))
+                log("reference %s: %.1f s" % (view[0], time.perf_counter() - t0))
+            # Convergence: the first view again at half the step.
             t0 = time.perf_counter()
-            refs.append(reference(scene, camera_matrix(ren), size, step))
-            log("reference %s: %.1f s" % (view[0], time.perf_counter() - t0))
-        # Convergence: the first view again at half the step.
-        t0 = time.perf_counter()
-        set_view(ren, scene, views(scene)[0])
-        half = reference(scene, camera_matrix(ren), size, step / 2)
-        d = 255.0 * (half - refs[0])
-        conv = dict(scene=scene.name, size=list(scene.dims), image=size, step=step,
-                    rmse=math.sqrt(float(np.mean(d * d))), max=float(np.max(np.abs(d))),
-                    max_alpha=float(refs[0][..., 3].max()), seconds=time.perf_counter() - t0)
-        convergence.append(conv)
-        log("reference convergence step %.4g -> %.4g: RMSE %.4f, max %.3f (%.1f s)"
-            % (step, step / 2, conv["rmse"], conv["max"], conv["seconds"]))
-        if conv["rmse"] >= 0.05:
-            failures.append("%s: reference not converged (%.3f)" % (scene.name, conv["rmse"]))
-        if conv["max_alpha"] < 0.2:
-            failures.append("%s: reference nearly empty" % scene.name)
-        del dummy
-        specs = [ours(sd) for sd in cfg["sds"]]
-        if cfg["extra_modes"]:
-            specs += [ours(1.0, "btf"), ours(1.0, "firsthit"), ours(1.0, octree=False),
-                      ours(1.0, et=1.0)]
-        specs += [fixed_point(sd) for sd in cfg["sds"]]
-        specs += [gpu(sd) for sd in cfg["sds"]]
-        specs += [smart(sd) for sd in cfg["sds"][1:3]] + [smart(None)]
-        cache = {}
-        for spec in specs:
-            row = render_row(scene, spec, size, refs, cfg["frames"],
-                             cfg["still"] if spec["sd"] in (1.0, None) else 0, cache)
-            sanity(row)
-            rows.append(row)
-            log("%-24s sd %-5s first %8.1f ms  median %8.1f ms  RMSE %s" % (
-                row["label"], row["sd"], row["first_ms"], row["median_ms"],
-                "%.3f" % row["rmse"] if "rmse" in row else "n/a"))
+            set_view(ren, scene, views(scene)[0])
+            half = reference(scene, camera_matrix(ren), size, step / 2)
+            d = 255.0 * (half - refs[0])
+            conv = dict(scene=scene.name, size=list(scene.dims), image=size, step=step,
+                        rmse=math.sqrt(float(np.mean(d * d))), max=float(np.max(np.abs(d))),
+                        max_alpha=float(refs[0][..., 3].max()), seconds=time.perf_counter() - t0)
+            convergence.append(conv)
+            log("reference convergence step %.4g -> %.4g: RMSE %.4f, max %.3f (%.1f s)"
+                % (step, step / 2, conv["rmse"], conv["max"], conv["seconds"]))
+            if conv["rmse"] >= 0.05:
+                failures.append("%s: reference not converged (%.3f)" % (scene.name, conv["rmse"]))
+            if conv["max_alpha"] < 0.2:
+                failures.append("%s: reference nearly empty" % scene.name)
+            del dummy
+            specs = [ours(sd) for sd in cfg["sds"]]
+            if cfg["extra_modes"]:
+                specs += [ours(1.0, "btf"), ours(1.0, "firsthit"), ours(1.0, octree=False),
+                          ours(1.0, et=1.0)]
+            specs += [fixed_point(sd) for sd in cfg["sds"]]
+            specs += [gpu(sd) for sd in cfg["sds"]]
+            specs += [smart(sd) for sd in cfg["sds"][1:3]] + [smart(None)]
+            cache = {}
+            for spec in specs:
+                row = render_row(scene, spec, size, refs, cfg["frames"],
+                                 cfg["still"] if spec["sd"] in (1.0, None) else 0, cache)
+                sanity(row)
+                rows.append(row)
+                with open(os.path.join(a.out, "rows-partial.json"), "w") as f:
+                    json.dump(rows, f, default=str)  # kept if the run dies later
+                log("%-24s sd %-5s first %8.1f ms  median %8.1f ms  RMSE %s" % (
+                    row["label"], row["sd"], row["first_ms"], row["median_ms"],
+                    "%.3f" % row["rmse"] if "rmse" in row else "n/a"))
 speedups(rows)
 log("matrix done in %.0f s" % (time.perf_counter() - t_start))
 
@@ -567,43 +581,43 @@ log("matrix done in %.0f s" % (time.perf_counter() - t_start))
 # ---------------------------------------------------------------------------------------------
 # Extras: thread scaling, large volumes, kernel costs, ray geometry against the GPU mapper.
 
-extras = {}
 big = configs[-1]
 n_threads = os.cpu_count() or 1
-extras["threads"] = []
-for make in (blobs, dense):
-    scene = make(big["n"])
-    if only and scene.name not in only:
-        continue
-    cache = {}
-    for t in sorted(set([1, 2, n_threads])):
-        if t > n_threads:
-            continue
-        row = render_row(scene, ours(1.0, threads=t), big["image"], [], big["frames"], 0, cache)
-        extras["threads"].append(row)
-        log("threads %d %s: median %.1f ms" % (t, scene.name, row["median_ms"]))
-
-extras["large"] = []
-if not a.quick:
+if not a.report:
+    extras["threads"] = []
     for make in (blobs, dense):
-        scene = make(512)
+        scene = make(big["n"])
         if only and scene.name not in only:
             continue
         cache = {}
-        for spec in (ours(1.0), fixed_point(1.0), gpu(1.0)):
-            row = render_row(scene, spec, 1024, [], 2, 0, cache)
-            sanity(row)
-            extras["large"].append(row)
-            log("512^3 %s %s: first %.0f ms, median %.0f ms" % (scene.name, spec["label"],
-                                                                 row["first_ms"], row["median_ms"]))
-        del scene, cache
+        for t in sorted(set([1, 2, n_threads])):
+            if t > n_threads:
+                continue
+            row = render_row(scene, ours(1.0, threads=t), big["image"], [], big["frames"], 0, cache)
+            extras["threads"].append(row)
+            log("threads %d %s: median %.1f ms" % (t, scene.name, row["median_ms"]))
 
-# Kernel costs from the kernel benchmark: octree build, TF re-derivation, voxel update, memory.
-kb = [os.path.join(a.bin_dir, "ovCoreBenchmark")] + (
-    ["--size", "48", "--image", "64", "--frames", "1"] if a.quick
-    else ["--size", "256", "--image", "512", "--frames", "3"])
-extras["kernel"] = subprocess.run(kb, check=True, capture_output=True, text=True).stdout
-log(extras["kernel"])
+    extras["large"] = []
+    if not a.quick:
+        for make in (blobs, dense):
+            scene = make(512)
+            if only and scene.name not in only:
+                continue
+            cache = {}
+            for spec in (ours(1.0), fixed_point(1.0), gpu(1.0)):
+                row = render_row(scene, spec, 1024, [], 2, 0, cache)
+                sanity(row)
+                extras["large"].append(row)
+                log("512^3 %s %s: first %.0f ms, median %.0f ms" % (scene.name, spec["label"],
+                                                                     row["first_ms"], row["median_ms"]))
+            del scene, cache
+
+    # Kernel costs from the kernel benchmark: octree build, TF re-derivation, voxel update, memory.
+    kb = [os.path.join(a.bin_dir, "ovCoreBenchmark")] + (
+        ["--size", "48", "--image", "64", "--frames", "1"] if a.quick
+        else ["--size", "256", "--image", "512", "--frames", "3"])
+    extras["kernel"] = subprocess.run(kb, check=True, capture_output=True, text=True).stdout
+    log(extras["kernel"])
 
 
 def coverage_check():
@@ -651,7 +665,8 @@ def coverage_check():
     return out
 
 
-extras["coverage"] = coverage_check()
+if not a.report:
+    extras["coverage"] = coverage_check()
 speedups(rows)
 
 
@@ -689,9 +704,10 @@ def speed(r, peer):
 
 
 def row_line(r):
-    return "| %s | %s | %d² | %s | %s | %.0f | %.1f | %s | %s | %s | %s | %s | %s |" % (
+    return "| %s | %s | %d² | %s | %s | %.0f | %.1f | %.1f | %s | %s | %s | %s | %s | %s |" % (
         r["scene"], "×".join(map(str, r["size"])), r["image"], r["label"],
         "auto" if r["sd"] is None else "%g" % r["sd"], r["first_ms"], r["median_ms"],
+        r.get("min_ms", r["median_ms"]),
         fmt(r.get("still_ms")), fmt(r.get("rmse"), "%.3f"), fmt(r.get("max"), "%.1f"),
         fmt(r.get("psnr"), "%.1f"), speed(r, "fixedpoint"), speed(r, "gpu"))
 
@@ -720,18 +736,20 @@ def targets():
         out.append(("%s %d³ at %d², default settings vs %s, equal-or-lower error"
                     % (scene, n, big["image"], peer), "≥ %g×" % goal,
                     "—" if v is None else "%s%.2f×" % (b, v),
-                    "—" if v is None else ("met" if v >= goal else "missed by %.1f×" % (goal / v))))
-    worst = None
-    for r in rows:
-        if r["mapper"] == "octree" and r["label"] == "octree ftb" and r["sd"] == 1.0 and "rmse" in r:
-            if worst is None or r["rmse"] > worst["rmse"]:
-                worst = r
-    if worst:
-        out.append(("default settings RMSE, every scene (worst: %s %s)"
-                    % (worst["scene"], "×".join(map(str, worst["size"]))), "≤ 0.5",
-                    "%.3f" % worst["rmse"], "met" if worst["rmse"] <= 0.5 else "missed"))
+                    "—" if v is None else ("met" if v >= goal else "missed by %.1f×" % (goal / v))
+                    + (" (peer never as accurate: a lower bound)" if b else "")))
+    for label, pick in (("%d³ (and the MRI)" % n, lambda r: r["size"][0] == n or r["scene"] == "mri"),
+                        ("small sizes", lambda r: r["size"][0] != n and r["scene"] != "mri")):
+        d = [r for r in rows if r["label"] == "octree ftb" and r["sd"] == 1.0 and "rmse" in r
+             and pick(r)]
+        if d:
+            worst = max(d, key=lambda r: r["rmse"])
+            out.append(("default settings RMSE, every scene, %s" % label, "≤ 0.5",
+                        ", ".join("%s %.2f" % (r["scene"], r["rmse"]) for r in d),
+                        "met" if worst["rmse"] <= 0.5 else "missed (worst: %s %.2f)"
+                        % (worst["scene"], worst["rmse"])))
     vox = [r for r in rows if r["scene"] == "voxels" and r["label"] == "octree ftb ET 1"
-           and "rmse" in r]
+           and "rmse" in r and r["size"][0] == n]
     if vox:
         w = max(vox, key=lambda r: r["max"])
         out.append(("per-cell (RGBA voxels) exact to 8-bit rounding (early termination off)",
@@ -790,7 +808,9 @@ def plots():
     return files
 
 
-info = machine()
+info = saved["machine"] if a.report else machine()
+if not a.report:
+    info["seconds"] = time.perf_counter() - t_start
 plot_files = plots()
 results = dict(machine=info, rows=rows, convergence=convergence, extras=extras,
                targets=targets(), failures=failures)
@@ -801,7 +821,7 @@ md = []
 md.append("# OctreeVolume benchmark%s\n" % (" (quick mode)" if a.quick else ""))
 md.append("%s; %d cores, %.0f GiB; %s; OpenGL: %s; VTK %s. Ran in %.0f s.\n"
           % (info["date"], info["cores"], info["memory_gib"], info["cpu"], info["gl"],
-             info["vtk"], time.perf_counter() - t_start))
+             info["vtk"], info.get("seconds", 0)))
 md.append("Error: RGB of the 8-bit framebuffer (black background) against the float64 reference, "
           "pooled over %d views (perspective 30°/20°, perspective 120°/−25°, parallel 30°/20°). "
           "Times: first frame (octree build, texture upload, min/max tables) after the window "
@@ -815,9 +835,9 @@ md.append("| target | goal | measured | |\n|---|---|---|---|")
 for t in results["targets"]:
     md.append("| %s | %s | %s | %s |" % t)
 md.append("\n## Time against error\n")
-md.append("| scene | size | image | mapper | sample distance | first ms | median ms | still ms "
-          "| RMSE | max | PSNR dB | × fixed point | × GPU |")
-md.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+md.append("| scene | size | image | mapper | sample distance | first ms | median ms | min ms "
+          "| still ms | RMSE | max | PSNR dB | × fixed point | × GPU |")
+md.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 for r in rows:
     md.append(row_line(r))
 md.append("\n## Reference convergence (halving the reference's step)\n")
