@@ -29,6 +29,7 @@ p.add_argument("--bin-dir", required=True, help="folder with ovReferenceRender a
 p.add_argument("--out", required=True)
 p.add_argument("--quick", action="store_true", help="small sizes, for CI (about a minute)")
 p.add_argument("--only", default="", help="comma-separated scene names (default: all)")
+p.add_argument("--skip-large", action="store_true", help="no 512^3 volumes")
 p.add_argument("--report", default="", help="write results.md and plots from this results.json "
                "without measuring")
 a = p.parse_args()
@@ -598,7 +599,7 @@ if not a.report:
             log("threads %d %s: median %.1f ms" % (t, scene.name, row["median_ms"]))
 
     extras["large"] = []
-    if not a.quick:
+    if not a.quick and not a.skip_large:
         for make in (blobs, dense):
             scene = make(512)
             if only and scene.name not in only:
@@ -733,9 +734,16 @@ def targets():
     for scene, peer, goal in (("blobs", "fixedpoint", 20), ("blobs", "gpu", 20),
                               ("dense", "fixedpoint", 3), ("dense", "gpu", 1.5)):
         v, b = sp(scene, peer)
-        out.append(("%s %d³ at %d², default settings vs %s, equal-or-lower error"
-                    % (scene, n, big["image"], peer), "≥ %g×" % goal,
-                    "—" if v is None else "%s%.2f×" % (b, v),
+        # the best of our settings (any sample distance, mode or early termination)
+        ours_rows = [r for r in rows if r["mapper"] == "octree" and r["scene"] == scene
+                     and r["size"][0] == n and ("speedup_" + peer) in r]
+        best = max(ours_rows, key=lambda r: r["speedup_" + peer], default=None)
+        best_text = "" if best is None else "; best: %s%.2f× (%s, sd %g, RMSE %.3f)" % (
+            "≥" if best.get("speedup_" + peer + "_bound") else "", best["speedup_" + peer],
+            best["label"], best["sd"], best["rmse"])
+        out.append(("%s %d³ at %d² vs %s, equal-or-lower error" % (scene, n, big["image"], peer),
+                    "≥ %g×" % goal,
+                    ("—" if v is None else "default: %s%.2f×" % (b, v)) + best_text,
                     "—" if v is None else ("met" if v >= goal else "missed by %.1f×" % (goal / v))
                     + (" (peer never as accurate: a lower bound)" if b else "")))
     for label, pick in (("%d³ (and the MRI)" % n, lambda r: r["size"][0] == n or r["scene"] == "mri"),
@@ -770,20 +778,23 @@ def plots():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     files = []
-    styles = {"octree": ("tab:red", "o", "octree (ours, front to back)"),
-              "fixedpoint": ("tab:blue", "s", "vtkFixedPointVolumeRayCastMapper"),
-              "gpu": ("tab:green", "^", "vtkOpenGLGPUVolumeRayCastMapper (llvmpipe)"),
-              "smart": ("tab:purple", "v", "vtkSmartVolumeMapper")}
+    series = [("octree (ours, front to back, defaults)", "tab:red", "o",
+               lambda r: r["label"] == "octree ftb"),
+              ("octree, early termination 0.996", "tab:orange", "D",
+               lambda r: r["label"] == "octree ftb ET 0.996"),
+              ("vtkFixedPointVolumeRayCastMapper", "tab:blue", "s",
+               lambda r: r["label"] == "fixed point"),
+              ("vtkOpenGLGPUVolumeRayCastMapper (llvmpipe)", "tab:green", "^",
+               lambda r: r["label"] == "GPU (llvmpipe)"),
+              ("vtkSmartVolumeMapper", "tab:purple", "v", lambda r: r["mapper"] == "smart")]
     keys = sorted({(r["scene"], tuple(r["size"]), r["image"]) for r in rows},
                   key=lambda k: (k[1][0], k[0]))
     for scene, size, image in keys:
         fig, ax = plt.subplots(figsize=(6, 4.2))
-        for mapper, (color, marker, label) in styles.items():
+        for label, color, marker, pick in series:
             pts = sorted(((r["rmse"], r["median_ms"], r["sd"]) for r in rows
                           if r["scene"] == scene and tuple(r["size"]) == size
-                          and r["image"] == image and r["mapper"] == mapper and "rmse" in r
-                          and r["label"] in ("octree ftb", "fixed point", "GPU (llvmpipe)",
-                                             "smart", "smart (defaults)")),
+                          and r["image"] == image and "rmse" in r and pick(r)),
                          key=lambda q: -1 if q[2] is None else q[2])
             if not pts:
                 continue
