@@ -560,7 +560,7 @@ if not a.report:
             specs = [ours(sd) for sd in cfg["sds"]]
             if cfg["extra_modes"]:
                 specs += [ours(1.0, "btf"), ours(1.0, "firsthit"), ours(1.0, octree=False),
-                          ours(1.0, et=1.0)]
+                          ours(1.0, et=1.0), ours(1.0, et=0.996), ours(0.5, et=0.996)]
             specs += [fixed_point(sd) for sd in cfg["sds"]]
             specs += [gpu(sd) for sd in cfg["sds"]]
             specs += [smart(sd) for sd in cfg["sds"][1:3]] + [smart(None)]
@@ -833,6 +833,8 @@ md.append("# OctreeVolume benchmark%s\n" % (" (quick mode)" if a.quick else ""))
 md.append("%s; %d cores, %.0f GiB; %s; OpenGL: %s; VTK %s. Ran in %.0f s.\n"
           % (info["date"], info["cores"], info["memory_gib"], info["cpu"], info["gl"],
              info["vtk"], info.get("seconds", 0)))
+if info.get("note"):
+    md.append(info["note"] + ".\n")
 md.append("Error: RGB of the 8-bit framebuffer (black background) against the float64 reference, "
           "pooled over %d views (perspective 30°/20°, perspective 120°/−25°, parallel 30°/20°). "
           "Times: first frame (octree build, texture upload, min/max tables) after the window "
