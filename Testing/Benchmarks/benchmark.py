@@ -30,6 +30,9 @@ p.add_argument("--out", required=True)
 p.add_argument("--quick", action="store_true", help="small sizes, for CI (about a minute)")
 p.add_argument("--only", default="", help="comma-separated scene names (default: all)")
 p.add_argument("--skip-large", action="store_true", help="no 512^3 volumes")
+p.add_argument("--skip-small", action="store_true", help="no 64^3 volumes (full mode)")
+p.add_argument("--labels", default="", help="only rows whose label contains one of these "
+               "comma-separated strings, and no extras (to add rows to an earlier run)")
 p.add_argument("--report", default="", help="write results.md and plots from this results.json "
                "without measuring")
 a = p.parse_args()
@@ -499,6 +502,8 @@ else:
                     sds=[2.0, 1.0, 0.5, 0.25], extra_modes=False),
                dict(n=256, image=512, frames=4, still=3, views=3, step=1 / 8.0,
                     sds=[2.0, 1.0, 0.5, 0.25], extra_modes=True)]
+if a.skip_small and not a.quick:
+    configs = configs[-1:]
 only = set(filter(None, a.only.split(",")))
 rows, convergence = [], []
 t_start = time.perf_counter()
@@ -564,6 +569,9 @@ if not a.report:
             specs += [fixed_point(sd) for sd in cfg["sds"]]
             specs += [gpu(sd) for sd in cfg["sds"]]
             specs += [smart(sd) for sd in cfg["sds"][1:3]] + [smart(None)]
+            if a.labels:
+                specs = [sp for sp in specs
+                         if any(x in sp["label"] for x in a.labels.split(","))]
             cache = {}
             for spec in specs:
                 row = render_row(scene, spec, size, refs, cfg["frames"],
@@ -584,7 +592,9 @@ log("matrix done in %.0f s" % (time.perf_counter() - t_start))
 
 big = configs[-1]
 n_threads = os.cpu_count() or 1
-if not a.report:
+if a.labels:
+    extras = dict(threads=[], large=[], kernel="", coverage=[])
+if not a.report and not a.labels:
     extras["threads"] = []
     for make in (blobs, dense):
         scene = make(big["n"])
@@ -666,7 +676,7 @@ def coverage_check():
     return out
 
 
-if not a.report:
+if not a.report and not a.labels:
     extras["coverage"] = coverage_check()
 speedups(rows)
 

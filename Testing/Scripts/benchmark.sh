@@ -5,8 +5,8 @@
 #   Usage: Testing/Scripts/benchmark.sh [--quick] [--out DIR] [more benchmark.py options]
 # Writes DIR/results.md, DIR/results.json and DIR/plots/*.png (default DIR:
 # benchmark-results/ in the repository, or benchmark-results-quick/ with --quick).
-# --quick (small sizes, about a minute) is what CI runs; the full run takes about 20 minutes on
-# 2 cores.
+# --quick (small sizes, about 30 s) is what CI runs; the full run took 42 minutes on 2 cores
+# shared with other jobs (less on a quiet machine).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
