@@ -36,6 +36,7 @@ add_test(NAME BenchmarkCoreQuick
 set_tests_properties(BenchmarkCoreQuick PROPERTIES LABELS benchmark)
 
 if (OCTREEVOLUME_WITH_PARAVIEW)
+  find_program(OCTREEVOLUME_PVPYTHON pvpython REQUIRED)
   # The benchmark against VTK's mappers and the float64 reference, quick mode (small sizes):
   # timings unchecked, but it fails on a blank image, an error beyond sanity (RMSE > 20/255) or
   # an unconverged reference. Full run: Testing/Scripts/benchmark.sh.
