@@ -25,6 +25,8 @@ parser.add_argument("--python-dir", required=True)
 parser.add_argument("--no-alloc", action="store_true")
 args = parser.parse_args()
 sys.path.insert(0, args.python_dir)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from ovimages import check, finish  # noqa: E402
 
 import numpy as np  # noqa: E402
 from octreevolume.OctreeVolumeRendering import vtkOctreeVolumeMapper  # noqa: E402
@@ -42,13 +44,7 @@ SIZE = 160
 BACKGROUND = (0.1, 0.1, 0.15)
 FRAMES = 4            # bad frames rendered per case: still exactly one message
 MAX_FRAME_SECONDS = 10.0
-failures = []
 
-
-def check(condition, message):
-    if not condition:
-        failures.append(message)
-        print("FAIL:", message)
 
 
 # ------------------------------------------------------------------ messages
@@ -448,7 +444,4 @@ elif args.case in CASES:
 else:
     print("unknown case", args.case)
     sys.exit(2)
-if failures:
-    print("%d check(s) failed" % len(failures))
-    sys.exit(1)
-print("ok")
+finish()

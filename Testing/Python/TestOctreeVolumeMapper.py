@@ -23,7 +23,7 @@ sys.path.insert(0, args.python_dir)
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import numpy as np  # noqa: E402
-from ovimages import read_png  # noqa: E402
+from ovimages import check, finish, read_png  # noqa: E402
 from octreevolume.OctreeVolumeRendering import vtkOctreeVolumeMapper  # noqa: E402
 from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy  # noqa: E402
 from vtkmodules.vtkCommonCore import VTK_FLOAT, vtkCommand  # noqa: E402,F401
@@ -41,13 +41,7 @@ from vtkmodules.vtkRenderingVolume import vtkFixedPointVolumeRayCastMapper  # no
 from vtkmodules.vtkRenderingVolumeOpenGL2 import vtkOpenGLGPUVolumeRayCastMapper  # noqa: E402
 
 SIZE = 256
-failures = []
 
-
-def check(condition, message):
-    if not condition:
-        failures.append(message)
-        print("FAIL:", message)
 
 
 # ------------------------------------------------------------------ scenes
@@ -636,7 +630,4 @@ CASES = {
 
 os.makedirs(args.out, exist_ok=True)
 CASES[args.case]()
-if failures:
-    print("%d check(s) failed" % len(failures))
-    sys.exit(1)
-print("ok")
+finish()

@@ -8,14 +8,9 @@ import sys
 import traceback
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from ovimages import check, finish  # noqa: E402
 
-failures = []
 
-
-def check(ok, message):
-    if not ok:
-        failures.append(message)
-        print("FAIL:", message)
 
 
 try:
@@ -192,7 +187,4 @@ except Exception:
     os.write(2, traceback.format_exc().encode())
     os._exit(1)
 
-if failures:
-    print("%d check(s) failed" % len(failures))
-    os._exit(1)
-print("ok")
+finish(os._exit)

@@ -2,10 +2,31 @@
 import math
 import os
 import shutil
+import sys
 
 import numpy as np
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkIOImage import vtkPNGReader
+
+
+failures = []
+
+
+def check(condition, message):
+    """Records (and prints) a failed check; finish() then fails the test script."""
+    if not condition:
+        failures.append(message)
+        print("FAIL:", message)
+
+
+def finish(exit=sys.exit):
+    """Ends a test script: status 1 if any check failed (exit: sys.exit, or os._exit)."""
+    if failures:
+        print("%d check(s) failed" % len(failures))
+        sys.stdout.flush()
+        exit(1)
+    print("ok")
+    sys.stdout.flush()
 
 
 def read_png(path):
