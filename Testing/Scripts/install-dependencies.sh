@@ -7,7 +7,7 @@ set -euo pipefail
 packages=(
   cmake ninja-build g++ pkg-config clang-format
   libgtest-dev libpng-dev
-  clang-14 libomp-14-dev
+  clang-14 libomp-14-dev libclang-rt-14-dev libhwy-dev
   paraview paraview-dev python3-paraview python3-numpy
   libopenmpi-dev openmpi-bin python3-mpi4py
   python3-matplotlib insighttoolkit5-examples
