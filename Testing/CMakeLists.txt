@@ -92,6 +92,15 @@ if (OCTREEVOLUME_WITH_PARAVIEW)
     COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/test-install.sh" "${CMAKE_BINARY_DIR}"
             "${PROJECT_SOURCE_DIR}")
   set_tests_properties(TestInstall PROPERTIES LABELS paraview TIMEOUT 300)
+  find_program(OCTREEVOLUME_PVBATCH pvbatch REQUIRED)
+  # The README's first command (Testing/Scripts/demo.sh) minus install and build: the T1 MRI in
+  # pvbatch as "Octree Volume" and as "Volume"; --check fails on a blank image, a missing
+  # figure, or images that disagree.
+  add_test(NAME TestDemo
+    COMMAND "${OCTREEVOLUME_PVBATCH}" "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/demo.py"
+            --plugin "$<TARGET_FILE:OctreeVolume>" --size 300 240 --frames 2 --check
+            --out "${CMAKE_CURRENT_BINARY_DIR}/Output/demo")
+  set_tests_properties(TestDemo PROPERTIES LABELS paraview TIMEOUT 300)
 endif ()
 
 if (OCTREEVOLUME_WITH_PARAVIEW)
@@ -143,38 +152,40 @@ if (OCTREEVOLUME_WITH_PARAVIEW)
   # fails on leaks allocated by our libraries): every bad-input case in one process (all but
   # alloc_failure, whose RLIMIT_AS LSan's allocator does not survive), a normal mapper run and
   # the representation, good and bad. Slow (softpipe, full unwinding): labels stress and leaks.
-  find_program(OCTREEVOLUME_PYTHON3 python3)
+  # Required, not optional: a machine without them would silently drop the leak check.
+  find_program(OCTREEVOLUME_PYTHON3 python3 REQUIRED)
   set(_lsan "/usr/lib/x86_64-linux-gnu/liblsan.so.0")
-  if (OCTREEVOLUME_PYTHON3 AND EXISTS "${_lsan}")
-    set(_check_leaks "${OCTREEVOLUME_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/check-leaks.py"
-      --lsan "${_lsan}" --timeout 500)
-    set(_py_dir "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/${PARAVIEW_PLUGIN_SUBDIR}/OctreeVolume/python")
-    add_test(NAME TestLeaks.bad_input
-      COMMAND ${_check_leaks} --log-dir "${CMAKE_CURRENT_BINARY_DIR}/Output/leaks/bad_input" --
-              "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestBadInput.py"
-              --case all --no-alloc --python-dir "${_py_dir}")
-    foreach (_case IN ITEMS modes caching)
-      add_test(NAME TestLeaks.mapper_${_case}
-        COMMAND ${_check_leaks} --log-dir "${CMAKE_CURRENT_BINARY_DIR}/Output/leaks/mapper_${_case}" --
-                "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestOctreeVolumeMapper.py"
-                --case ${_case} --python-dir "${_py_dir}"
-                --baselines "${CMAKE_CURRENT_SOURCE_DIR}/Data/Baselines"
-                --out "${CMAKE_CURRENT_BINARY_DIR}/Output/leaks/mapper_${_case}")
-      list(APPEND _leak_tests TestLeaks.mapper_${_case})
-    endforeach ()
-    add_test(NAME TestLeaks.representation_modes
-      COMMAND ${_check_leaks} --log-dir "${CMAKE_CURRENT_BINARY_DIR}/Output/leaks/representation_modes" --
-              "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestRepresentation.py"
-              "$<TARGET_FILE:OctreeVolume>" modes "${CMAKE_CURRENT_SOURCE_DIR}/Data/Baselines"
-              "${CMAKE_CURRENT_BINARY_DIR}/Output/leaks/representation_modes")
-    add_test(NAME TestLeaks.representation_bad_input
-      COMMAND ${_check_leaks} --log-dir "${CMAKE_CURRENT_BINARY_DIR}/Output/leaks/representation_bad_input" --
-              "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestBadInputRepresentation.py"
-              "$<TARGET_FILE:OctreeVolume>" components5
-              "${CMAKE_CURRENT_BINARY_DIR}/Output/leaks/representation_bad_input")
-    set_tests_properties(TestLeaks.bad_input ${_leak_tests} TestLeaks.representation_modes
-      TestLeaks.representation_bad_input PROPERTIES LABELS "stress;leaks" TIMEOUT 600)
+  if (NOT EXISTS "${_lsan}")
+    message(FATAL_ERROR "${_lsan} not found: install liblsan0 (Testing/Scripts/install-dependencies.sh)")
   endif ()
+  set(_check_leaks "${OCTREEVOLUME_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/check-leaks.py"
+    --lsan "${_lsan}" --timeout 500)
+  set(_py_dir "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/${PARAVIEW_PLUGIN_SUBDIR}/OctreeVolume/python")
+  add_test(NAME TestLeaks.bad_input
+    COMMAND ${_check_leaks} --log-dir "${CMAKE_CURRENT_BINARY_DIR}/Output/leaks/bad_input" --
+            "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestBadInput.py"
+            --case all --no-alloc --python-dir "${_py_dir}")
+  foreach (_case IN ITEMS modes caching)
+    add_test(NAME TestLeaks.mapper_${_case}
+      COMMAND ${_check_leaks} --log-dir "${CMAKE_CURRENT_BINARY_DIR}/Output/leaks/mapper_${_case}" --
+              "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestOctreeVolumeMapper.py"
+              --case ${_case} --python-dir "${_py_dir}"
+              --baselines "${CMAKE_CURRENT_SOURCE_DIR}/Data/Baselines"
+              --out "${CMAKE_CURRENT_BINARY_DIR}/Output/leaks/mapper_${_case}")
+    list(APPEND _leak_tests TestLeaks.mapper_${_case})
+  endforeach ()
+  add_test(NAME TestLeaks.representation_modes
+    COMMAND ${_check_leaks} --log-dir "${CMAKE_CURRENT_BINARY_DIR}/Output/leaks/representation_modes" --
+            "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestRepresentation.py"
+            "$<TARGET_FILE:OctreeVolume>" modes "${CMAKE_CURRENT_SOURCE_DIR}/Data/Baselines"
+            "${CMAKE_CURRENT_BINARY_DIR}/Output/leaks/representation_modes")
+  add_test(NAME TestLeaks.representation_bad_input
+    COMMAND ${_check_leaks} --log-dir "${CMAKE_CURRENT_BINARY_DIR}/Output/leaks/representation_bad_input" --
+            "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/TestBadInputRepresentation.py"
+            "$<TARGET_FILE:OctreeVolume>" components5
+            "${CMAKE_CURRENT_BINARY_DIR}/Output/leaks/representation_bad_input")
+  set_tests_properties(TestLeaks.bad_input ${_leak_tests} TestLeaks.representation_modes
+    TestLeaks.representation_bad_input PROPERTIES LABELS "stress;leaks" TIMEOUT 600)
 endif ()
 
 if (OCTREEVOLUME_WITH_PARAVIEW)
@@ -209,6 +220,10 @@ endif ()
 
 # Sources follow .clang-format (ParaView's style).
 find_program(OCTREEVOLUME_CLANG_FORMAT NAMES clang-format clang-format-14)
+if (NOT OCTREEVOLUME_CLANG_FORMAT AND OCTREEVOLUME_WITH_PARAVIEW)
+  # The full test build (Testing/Scripts/test.sh) must not lose the style check silently.
+  message(FATAL_ERROR "clang-format not found: install clang-format")
+endif ()
 if (OCTREEVOLUME_CLANG_FORMAT)
   file(GLOB_RECURSE _ov_sources
     "${PROJECT_SOURCE_DIR}/Rendering/*.h" "${PROJECT_SOURCE_DIR}/Rendering/*.cxx"
