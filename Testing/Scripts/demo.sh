@@ -11,8 +11,11 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 build="${BUILD_DIR:-$root/build}"
+start=$SECONDS
 bash "$here/install-dependencies.sh"
+echo "demo.sh: dependencies in $((SECONDS - start)) s"
 bash "$here/build.sh"
+echo "demo.sh: build done after $((SECONDS - start)) s"
 args=("$@")
 case " $* " in *" --out "*) ;; *) args+=(--out "$root/demo-output") ;; esac
 run=(pvbatch "$here/demo.py" --plugin "$build/lib/paraview-5.11/plugins/OctreeVolume/OctreeVolume.so"
@@ -22,3 +25,4 @@ if [ -n "${DISPLAY:-}" ]; then
 else
   xvfb-run -a -n $((100 + RANDOM % 800)) -s "-screen 0 1280x1024x24 -noreset" "${run[@]}"
 fi
+echo "demo.sh: done after $((SECONDS - start)) s"
