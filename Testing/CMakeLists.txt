@@ -7,6 +7,7 @@ add_executable(ovCoreTests
   Core/TestCellIterator.cxx
   Core/TestOctree.cxx
   Core/TestRenderer.cxx
+  Core/TestRendererGolden.cxx
   Core/TestRendererOptions.cxx)
 target_include_directories(ovCoreTests PRIVATE Core)
 target_link_libraries(ovCoreTests PRIVATE OctreeVolumeCore GTest::gtest GTest::gtest_main)
