@@ -10,13 +10,19 @@ set(_ov_core_sources
   ovVolume.cxx)
 set(_ov_core_headers
   ovCamera.h
+  ovClassify.h
+  ovCompositors.h
   ovOctree.h
   ovParallel.h
   ovRay.h
+  ovRenderFrame.h
   ovRenderer.h
+  ovSampling.h
   ovTransferFunction.h
   ovTraversal.h
-  ovVolume.h)
+  ovVolume.h
+  ovVoxels.h
+  ovWalker.h)
 
 add_library(OctreeVolumeCore STATIC ${_ov_core_sources} ${_ov_core_headers})
 add_library(OctreeVolume::Core ALIAS OctreeVolumeCore)

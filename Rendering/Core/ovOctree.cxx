@@ -2,6 +2,7 @@
 #include "ovOctree.h"
 
 #include "ovParallel.h"
+#include "ovVoxels.h"
 
 #include <algorithm>
 #include <cmath>
@@ -15,20 +16,6 @@ namespace ov
 namespace
 {
 constexpr double Inf = std::numeric_limits<double>::infinity();
-
-// Value of a voxel as a double; packed types give their RGBA word.
-template <typename T>
-double AsDouble(T v)
-{
-  if constexpr (std::is_same_v<T, std::uint64_t>)
-  {
-    return double(std::uint32_t(v & 0xffffffffu));
-  }
-  else
-  {
-    return double(v);
-  }
-}
 
 void Widen(double v, double& lo, double& hi)
 {
@@ -156,76 +143,25 @@ void Octree::DequantizeRange(std::uint8_t qlo, std::uint8_t qhi, double& lo, dou
 }
 
 //------------------------------------------------------------------------------
-void Octree::CellRange(const Volume& volume, std::int64_t x, std::int64_t y, std::int64_t z,
-  double& lo, double& hi) const
-{
-  lo = Inf;
-  hi = -Inf;
-  DispatchVoxelType(volume,
-    [&](auto* data)
-    {
-      if (volume.centering == Centering::Cell)
-      {
-        Widen(AsDouble(data[volume.Index(x, y, z)]), lo, hi);
-        return;
-      }
-      const auto& n = volume.dims;
-      for (int dz = 0; dz < 2; ++dz)
-      {
-        for (int dy = 0; dy < 2; ++dy)
-        {
-          for (int dx = 0; dx < 2; ++dx)
-          {
-            const std::int64_t i = std::min(x + dx, n[0] - 1);
-            const std::int64_t j = std::min(y + dy, n[1] - 1);
-            const std::int64_t k = std::min(z + dz, n[2] - 1);
-            Widen(AsDouble(data[volume.Index(i, j, k)]), lo, hi);
-          }
-        }
-      }
-    });
-}
-
-//------------------------------------------------------------------------------
-bool Octree::ClassifyCell(const Volume& volume, const TransferFunction* tf, std::int64_t x,
-  std::int64_t y, std::int64_t z) const
-{
-  if (this->Packed)
-  {
-    return AlphaOf(std::uint32_t(ValueAt(volume, x, y, z))) > 0;
-  }
-  double lo, hi;
-  this->CellRange(volume, x, y, z, lo, hi);
-  return tf && tf->MayBeVisible(lo, hi);
-}
-
-//------------------------------------------------------------------------------
 std::uint8_t Octree::ClassifyBlock(const Volume& volume, const TransferFunction* tf,
   std::int64_t bx, std::int64_t by, std::int64_t bz, bool storeRange)
 {
   const auto& cd = this->LevelDims[0];
-  const auto& n = volume.dims;
   std::uint8_t mask = 0;
   double blockLo = Inf, blockHi = -Inf;
-  DispatchVoxelType(volume,
-    [&](auto* data)
+  DispatchVoxels(volume,
+    [&](const auto& vox)
     {
       // Load the values the block's cells read once: 3^3 points, or 2^3 cell values.
       const bool point = volume.centering == Centering::Point;
-      const int span = point ? 3 : 2;
       double v[3][3][3];
-      for (int dz = 0; dz < span; ++dz)
+      if (point)
       {
-        const std::int64_t k = std::min(2 * bz + dz, n[2] - 1);
-        for (int dy = 0; dy < span; ++dy)
-        {
-          const std::int64_t j = std::min(2 * by + dy, n[1] - 1);
-          for (int dx = 0; dx < span; ++dx)
-          {
-            const std::int64_t i = std::min(2 * bx + dx, n[0] - 1);
-            v[dz][dy][dx] = AsDouble(data[volume.Index(i, j, k)]);
-          }
-        }
+        vox.template Block<3>(2 * bx, 2 * by, 2 * bz, v);
+      }
+      else
+      {
+        vox.template Block<2>(2 * bx, 2 * by, 2 * bz, v);
       }
       for (int cz = 0; cz < 2; ++cz)
       {
@@ -349,13 +285,13 @@ bool Octree::Build(const Volume& volume, const TransferFunction* tf, int threads
     const auto& n = volume.dims;
     const std::int64_t rows = n[1] * n[2];
     std::vector<double> rowMin(rows, Inf), rowMax(rows, -Inf);
-    DispatchVoxelType(volume,
-      [&](auto* data)
+    DispatchVoxels(volume,
+      [&](const auto& vox)
       {
         ChunkedParallelFor(rows, threads, progress, 0.0, 0.3,
           [&](std::int64_t r)
           {
-            const auto* p = data + r * n[0];
+            const auto* p = vox.Row(r % n[1], r / n[1]);
             double lo = Inf, hi = -Inf;
             for (std::int64_t i = 0; i < n[0]; ++i)
             {

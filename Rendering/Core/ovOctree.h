@@ -144,10 +144,6 @@ private:
   // Classifies the level-1 cell b (linear index) and, if storeRange, records its value range.
   std::uint8_t ClassifyBlock(const Volume& volume, const TransferFunction* tf, std::int64_t bx,
     std::int64_t by, std::int64_t bz, bool storeRange);
-  void CellRange(const Volume& volume, std::int64_t x, std::int64_t y, std::int64_t z, double& lo,
-    double& hi) const;
-  bool ClassifyCell(const Volume& volume, const TransferFunction* tf, std::int64_t x,
-    std::int64_t y, std::int64_t z) const;
   void QuantizeRange(double lo, double hi, std::uint8_t& qlo, std::uint8_t& qhi) const;
   void DequantizeRange(std::uint8_t qlo, std::uint8_t qhi, double& lo, double& hi) const;
 

@@ -79,6 +79,39 @@ void TransferFunction::SetTables(double rangeMin, double rangeMax, std::vector<f
 }
 
 //------------------------------------------------------------------------------
+StepTable TransferFunction::Steps(double stepLength) const
+{
+  StepTable t;
+  const std::size_t n = this->Opacity.size();
+  if (n == 0)
+  {
+    return t;
+  }
+  const std::size_t m = std::max<std::size_t>(n, 2); // a lone entry is repeated
+  t.Min = this->Min;
+  t.Scale = this->Scale;
+  t.Last = this->Last;
+  t.LastPair = m - 2;
+  t.UnitDistance = this->Unit;
+  t.StepLength = stepLength;
+  t.RGBA.resize(4 * m);
+  t.Opacity.resize(m);
+  const double ratio = stepLength / this->Unit;
+  for (std::size_t i = 0; i < m; ++i)
+  {
+    const std::size_t src = std::min(i, n - 1);
+    const float op = this->Opacity[src];
+    t.Opacity[i] = op;
+    for (int q = 0; q < 3; ++q)
+    {
+      t.RGBA[4 * i + q] = this->Rgb[3 * src + q];
+    }
+    t.RGBA[4 * i + 3] = float(-std::expm1(ratio * std::log1p(-double(op))));
+  }
+  return t;
+}
+
+//------------------------------------------------------------------------------
 float TransferFunction::OpacityAt(double s) const
 {
   const double x = this->Position(s);

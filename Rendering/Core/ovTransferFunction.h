@@ -13,12 +13,49 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 namespace ov
 {
+
+/**
+ * What a ray composites per sample of point data at one step length: the colour and the opacity
+ * of a whole step for every table entry (opacity corrected once, 1 - (1 - a)^(step / unit)),
+ * and the opacity per unit distance for partial steps. At least two entries (a lone entry is
+ * repeated), so every lookup has a right neighbour. Made by TransferFunction::Steps().
+ */
+struct StepTable
+{
+  double Min = 0.0;         ///< scalar of entry 0
+  double Scale = 0.0;       ///< entries per scalar unit (0: everything maps to entry 0)
+  double Last = 0.0;        ///< position of the last entry of the function (N - 1)
+  std::size_t LastPair = 0; ///< last entry i that has an entry i + 1 in the tables
+  double UnitDistance = 1.0;
+  double StepLength = 1.0;
+  std::vector<float> RGBA;    ///< r, g, b, opacity of one whole step, per entry
+  std::vector<float> Opacity; ///< opacity per unit distance, per entry
+
+  /// Entry i and weight w of scalar s (linear between i and i + 1); false for NaN.
+  bool Lookup(double s, std::size_t& i, float& w) const
+  {
+    if (s != s)
+    {
+      return false;
+    }
+    double x = this->Scale == 0 ? 0.0 : (s - this->Min) * this->Scale;
+    x = x < 0 ? 0 : (x > this->Last ? this->Last : x);
+    i = static_cast<std::size_t>(x);
+    if (i + 1 > this->LastPair)
+    {
+      i = this->LastPair;
+    }
+    w = float(x - double(i));
+    return true;
+  }
+};
 
 class TransferFunction
 {
@@ -56,6 +93,9 @@ public:
     const double x = (s - this->Min) * this->Scale;
     return x < 0 ? 0.0 : (x > this->Last ? this->Last : x);
   }
+
+  /// The per-step table for samples `stepLength` apart (world units, > 0).
+  StepTable Steps(double stepLength) const;
 
   /// Interpolated opacity per unit distance at scalar s.
   float OpacityAt(double s) const;

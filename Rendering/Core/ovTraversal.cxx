@@ -81,6 +81,23 @@ CellIterator::CellIterator(const Octree* octree, const std::array<std::int64_t, 
 }
 
 //------------------------------------------------------------------------------
+CellIterator CellIterator::Reversed(const Octree* octree,
+  const std::array<std::int64_t, 3>& cellDims, const std::array<double, 3>& origin,
+  const std::array<double, 3>& dir, double tMin, double tMax, int leafLevel)
+{
+  std::array<double, 3> farO, backD;
+  for (int a = 0; a < 3; ++a)
+  {
+    farO[a] = origin[a] + tMax * dir[a];
+    backD[a] = -dir[a];
+  }
+  CellIterator it(octree, cellDims, farO, backD, 0.0, tMax - tMin, leafLevel);
+  it.Flip = true;
+  it.FlipAt = tMax;
+  return it;
+}
+
+//------------------------------------------------------------------------------
 bool CellIterator::Locate(int a, double t, std::int64_t i)
 {
   const std::int64_t n = this->Dims[a];

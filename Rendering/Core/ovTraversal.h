@@ -42,8 +42,11 @@ namespace ov
 struct Segment
 {
   std::array<std::int64_t, 3> cell;
-  double t0;
-  double t1;
+  double t0; ///< where the ray enters the cell (forward distance, also for a reversed walk)
+  double t1; ///< where it leaves (t0 < t1)
+  /// The stretch's length as the walk measured it: t1 - t0 forward; a reversed walk measures
+  /// from its own start, so its length can differ from t1 - t0 in the last bit.
+  double length;
 };
 
 class CellIterator
@@ -58,6 +61,15 @@ public:
    * @param leafLevel the octree level whose cells the segments cover (0 = single cells).
    */
   CellIterator(const Octree* octree, const std::array<std::int64_t, 3>& cellDims,
+    const std::array<double, 3>& origin, const std::array<double, 3>& dir, double tMin, double tMax,
+    int leafLevel = 0);
+
+  /**
+   * The same ray walked the other way: from tMax back to tMin, the cells in reverse order.
+   * Segments keep forward distances (t0 < t1 along the ray as given); internally the walk starts
+   * at origin + tMax * dir with direction -dir, so it is exactly the forward walk of that ray.
+   */
+  static CellIterator Reversed(const Octree* octree, const std::array<std::int64_t, 3>& cellDims,
     const std::array<double, 3>& origin, const std::array<double, 3>& dir, double tMin, double tMax,
     int leafLevel = 0);
 
@@ -79,7 +91,9 @@ public:
       }
       const auto& idx = this->Index;
       const double tExit = std::min({ this->NextExit[0], this->NextExit[1], this->NextExit[2] });
-      const Segment seg{ idx, this->T, tExit < this->TMax ? tExit : this->TMax };
+      const double s0 = this->T, s1 = tExit < this->TMax ? tExit : this->TMax;
+      const Segment seg = this->Flip ? Segment{ idx, this->FlipAt - s1, this->FlipAt - s0, s1 - s0 }
+                                     : Segment{ idx, s0, s1, s1 - s0 };
       for (int a = 0; a < 3; ++a)
       {
         if (this->NextExit[a] <= tExit && !this->Locate(a, tExit, idx[a] + this->Step[a]))
@@ -88,7 +102,7 @@ public:
         }
       }
       this->T = tExit;
-      if (seg.t1 > seg.t0)
+      if (s1 > s0)
       {
         return seg;
       }
@@ -145,6 +159,8 @@ private:
   double TMax;
   double Infinity;
   bool Done = false;
+  bool Flip = false;   // reversed: report forward distances FlipAt - s
+  double FlipAt = 0.0; // the forward tMax of a reversed walk
   std::uint64_t StepCount = 0;
 };
 

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "ovVolume.h"
 
+#include "ovVoxels.h"
+
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -130,20 +132,7 @@ std::string Volume::Validate() const
 //------------------------------------------------------------------------------
 double ValueAt(const Volume& v, std::int64_t i, std::int64_t j, std::int64_t k)
 {
-  const std::size_t idx = v.Index(i, j, k);
-  return DispatchVoxelType(v,
-    [&](auto* p)
-    {
-      using T = std::remove_cv_t<std::remove_pointer_t<decltype(p)>>;
-      if constexpr (std::is_same_v<T, std::uint64_t>)
-      {
-        return double(std::uint32_t(p[idx] & 0xffffffffu));
-      }
-      else
-      {
-        return double(p[idx]);
-      }
-    });
+  return DispatchVoxels(v, [&](const auto& vox) { return vox.Value(i, j, k); });
 }
 
 } // namespace ov

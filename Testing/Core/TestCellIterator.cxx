@@ -346,6 +346,53 @@ TEST_P(CellIteratorTest, LeafLevelsWalkNonEmptyBlocks)
   }
 }
 
+// The reversed constructor is the forward walk of the flipped ray: the same cells in reverse
+// order, with forward distances (t1 - s of the flipped walk's s) and that walk's own lengths.
+TEST_P(CellIteratorTest, ReversedWalksTheFlippedRayBackwards)
+{
+  const auto dims = GetParam();
+  const OwnedVolume vol = RandomOccupancy(dims, 0.4, 11);
+  ov::Octree tree;
+  ASSERT_TRUE(tree.Build(vol.view, nullptr, 1));
+  const ov::Octree* trees[] = { nullptr, &tree };
+  for (const ov::Octree* t : trees)
+  {
+    for (int level : { 0, 2 })
+    {
+      for (const auto& r : MakeRays(dims, 77, 300))
+      {
+        RayCase flipped = r;
+        for (int a = 0; a < 3; ++a)
+        {
+          flipped.o[a] = r.o[a] + r.t1 * r.d[a];
+          flipped.d[a] = -r.d[a];
+        }
+        flipped.t0 = 0;
+        flipped.t1 = r.t1 - r.t0;
+        const auto expected = Walk(t, dims, flipped, level);
+        ov::CellIterator it = ov::CellIterator::Reversed(t, dims, r.o, r.d, r.t0, r.t1, level);
+        std::size_t i = 0;
+        while (auto s = it.Next())
+        {
+          ASSERT_LT(i, expected.size());
+          const ov::Segment& e = expected[i++];
+          ASSERT_EQ(s->cell, e.cell);
+          ASSERT_EQ(s->t0, r.t1 - e.t1);
+          ASSERT_EQ(s->t1, r.t1 - e.t0);
+          ASSERT_EQ(s->length, e.t1 - e.t0);
+          ASSERT_LT(s->t0, s->t1 + 1e-12 * std::max(1.0, std::fabs(r.t1)));
+        }
+        EXPECT_EQ(i, expected.size());
+        // Forward walks report their own distances and t1 - t0 as the length.
+        for (const auto& s : Walk(t, dims, r, level))
+        {
+          ASSERT_EQ(s.length, s.t1 - s.t0);
+        }
+      }
+    }
+  }
+}
+
 TEST(CellIterator, EmptyVolumeIsLeaptInOneStep)
 {
   const std::array<std::int64_t, 3> dims{ 64, 64, 64 };

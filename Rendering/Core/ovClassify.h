@@ -1,0 +1,285 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file ovClassify.h
+ * @brief Classification: what colour and opacity a sample (point data) or a cell (cell data,
+ * packed RGBA) contributes. The walker (ovWalker.h) calls these policies; compositors
+ * (ovCompositors.h) blend what they return.
+ *
+ * A point classifier answers two questions for the walker:
+ * - Step(grid, k, t, rgba): colour (not premultiplied) and opacity of step k of `grid`, sampled
+ *   at ray distance t = grid.At(k); false when it adds nothing (NaN, zero opacity). Used by the
+ *   translucent compositors.
+ * - Raw(t, rgb, opacity): colour and opacity per unit distance at t, no step correction; false
+ *   for NaN only. Used by FirstHit.
+ * It reads values through its field (PointField: Position, Value, Gradient), so a
+ * classification that needs more than the sample's own scalar (pre-integration: the scalars at
+ * both ends of the step, grid.Boundary(k) and grid.Boundary(k + 1), or the previous sample's
+ * scalar, which it may keep itself between calls) evaluates the field where it needs to. Calls
+ * come in walking order (k rising; falling for a reversed compositor) within a stretch; samples
+ * in empty octree blocks are not offered, so k can jump (grid.IsFull and k say where).
+ *
+ * A cell classifier answers Cell(cell, rgb, a, logT): colour, opacity per unit distance and
+ * ln(1 - a) / unit distance of one cell; false if it is transparent.
+ */
+#pragma once
+
+#include "ovRenderFrame.h"
+#include "ovSampling.h"
+#include "ovVoxels.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+namespace ov
+{
+
+/// Opacity of a path of `length` through material of opacity `a` per unit distance.
+inline float PathAlpha(double a, double length, double unit)
+{
+  return float(-std::expm1(length / unit * std::log1p(-std::min(a, 1.0))));
+}
+
+/// Applies gradient opacity and Phong shading to a sample with gradient g (scalar units per
+/// world unit). Scales `opacity`; rewrites rgb.
+inline void ApplyLighting(
+  const Frame& f, const GridRay& r, const Vec3& g, float rgb[3], float& opacity)
+{
+  const double mag2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+  const double mag = std::sqrt(mag2);
+  const RenderSettings& s = f.Settings;
+  if (s.gradientOpacity.enabled)
+  {
+    opacity *= f.GradientTable.empty() ? 1.f
+                                       : [&]
+    {
+      // A NaN magnitude (inf - inf beside a non-finite voxel) reads the first entry, as a
+      // vanishing gradient does; std::clamp would pass the NaN on to a size_t conversion.
+      const double u = (mag - s.gradientOpacity.rangeMin) * f.GradientScale;
+      const double x = u > 0 ? std::min(u, double(f.GradientTable.size() - 1)) : 0.0;
+      const std::size_t i = std::min(std::size_t(x), f.GradientTable.size() - 2);
+      const float w = float(x - double(i));
+      return f.GradientTable[i] + w * (f.GradientTable[i + 1] - f.GradientTable[i]);
+    }();
+  }
+  if (!s.shading.enabled)
+  {
+    return;
+  }
+  float diffuse[3] = { 0, 0, 0 }, specular[3] = { 0, 0, 0 };
+  const bool flat = !(mag > f.FlatGradient);
+  Vec3 n{ 0, 0, 0 };
+  if (!flat)
+  {
+    n = { -g[0] / mag, -g[1] / mag, -g[2] / mag };
+  }
+  for (const auto& L : f.Lights)
+  {
+    const double nl = flat ? 1.0 : n[0] * L.dir[0] + n[1] * L.dir[1] + n[2] * L.dir[2];
+    if (nl <= 0)
+    {
+      continue;
+    }
+    double spec = 0;
+    if (!flat && s.shading.specular > 0)
+    {
+      Vec3 h{ L.dir[0] + r.toEye[0], L.dir[1] + r.toEye[1], L.dir[2] + r.toEye[2] };
+      const double hn = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+      const double nh = hn > 0 ? (n[0] * h[0] + n[1] * h[1] + n[2] * h[2]) / hn : 0.0;
+      spec = nh > 0 ? std::pow(nh, double(s.shading.specularPower)) : 0.0;
+    }
+    for (int q = 0; q < 3; ++q)
+    {
+      diffuse[q] += float(nl) * L.rgb[q];
+      specular[q] += float(spec) * L.rgb[q];
+    }
+  }
+  for (int q = 0; q < 3; ++q)
+  {
+    const float v = rgb[q] * (s.shading.ambient + s.shading.diffuse * diffuse[q]) +
+      s.shading.specular * specular[q];
+    // Emission stays in [0,1] (bright lights or coefficients summing over 1 would push the
+    // premultiplied colour above alpha); NaN (a NaN light) -> 0.
+    rgb[q] = v > 0.f ? (v < 1.f ? v : 1.f) : 0.f;
+  }
+}
+
+/// Colour and opacity per unit distance of scalar s from the step table; false for NaN.
+inline bool RawColor(const StepTable& t, double s, float rgb[3], float& opacity)
+{
+  std::size_t i;
+  float w;
+  if (!t.Lookup(s, i, w))
+  {
+    return false;
+  }
+  const float* a = &t.RGBA[4 * i];
+  for (int q = 0; q < 3; ++q)
+  {
+    rgb[q] = a[q] + w * (a[q + 4] - a[q]);
+  }
+  opacity = t.Opacity[i] + w * (t.Opacity[i + 1] - t.Opacity[i]);
+  return true;
+}
+
+/**
+ * Post-classification (the default for point data): the transfer function at the sample's
+ * interpolated value. Whole steps take the step table's corrected opacity, partial steps (a
+ * stretch's first and last) and lit samples an exact correction for their length.
+ */
+template <class Field>
+class PostClassifier
+{
+public:
+  static constexpr bool Cells = false;
+
+  PostClassifier(const Frame& f, Field& field)
+    : F(f)
+    , Fld(field)
+    , Lit(f.NeedGradient)
+  {
+  }
+
+  OV_HOT bool Step(const SampleGrid& g, std::int64_t k, double t, float rgba[4])
+  {
+    const auto p = this->Fld.Position(t);
+    const double v = double(this->Fld.Value(p));
+    if (!this->Lit)
+    {
+      std::size_t i;
+      float w;
+      const StepTable& st = this->F.Steps;
+      if (!st.Lookup(v, i, w))
+      {
+        return false;
+      }
+      const float* a = &st.RGBA[4 * i];
+      for (int q = 0; q < 4; ++q)
+      {
+        rgba[q] = a[q] + w * (a[q + 4] - a[q]);
+      }
+      if (!g.IsFull(k))
+      {
+        const double op = st.Opacity[i] + w * (st.Opacity[i + 1] - st.Opacity[i]);
+        rgba[3] =
+          float(-std::expm1(g.StepLength(k) / st.UnitDistance * std::log1p(-std::min(op, 1.0))));
+      }
+      return rgba[3] > 0;
+    }
+    float op;
+    if (!RawColor(this->F.Steps, v, rgba, op) || !(op > 0))
+    {
+      return false;
+    }
+    ApplyLighting(this->F, this->Fld.GetRay(), this->Fld.Gradient(p), rgba, op);
+    rgba[3] = PathAlpha(op, g.StepLength(k), this->F.UnitDistance);
+    return rgba[3] > 0;
+  }
+
+  OV_HOT bool Raw(double t, float rgb[3], float& opacity)
+  {
+    const auto p = this->Fld.Position(t);
+    if (!RawColor(this->F.Steps, double(this->Fld.Value(p)), rgb, opacity))
+    {
+      return false;
+    }
+    if (this->Lit)
+    {
+      ApplyLighting(this->F, this->Fld.GetRay(), this->Fld.Gradient(p), rgb, opacity);
+    }
+    return true;
+  }
+
+private:
+  const Frame& F;
+  Field& Fld;
+  bool Lit;
+};
+
+/// Cell-centred scalars and packed RGBA voxels: one constant material per cell.
+template <typename T>
+class CellClassifier
+{
+public:
+  static constexpr bool Cells = true;
+
+  CellClassifier(const Frame& f, const Voxels<T>& voxels, const GridRay& ray)
+    : F(f)
+    , Vox(voxels)
+    , Ray(ray)
+  {
+  }
+
+  OV_HOT bool Cell(
+    const std::array<std::int64_t, 3>& cell, float rgb[3], double& a, double& logT) const
+  {
+    const T v = this->Vox.Raw(cell[0], cell[1], cell[2]);
+    float op = 0;
+    double unit = this->F.UnitDistance;
+    if constexpr (IsPackedStorage<T>)
+    {
+      const std::uint32_t w = RGBAWord(v);
+      const std::uint8_t alpha = AlphaOf(w);
+      if (alpha == 0)
+      {
+        return false;
+      }
+      rgb[0] = RedOf(w) / 255.f;
+      rgb[1] = GreenOf(w) / 255.f;
+      rgb[2] = BlueOf(w) / 255.f;
+      op = alpha / 255.f;
+      unit = this->F.Settings.voxelUnitDistance;
+      if (!this->F.NeedGradient)
+      {
+        a = op;
+        logT = this->F.LogTransmit[alpha];
+        return true;
+      }
+    }
+    else if (!RawColor(this->F.Steps, double(v), rgb, op) || !(op > 0))
+    {
+      return false;
+    }
+    if (this->F.NeedGradient)
+    {
+      Vec3 g{ 0, 0, 0 };
+      const auto& n = this->Vox.Dims();
+      for (int q = 0; q < 3; ++q)
+      {
+        auto lo = cell, hi = cell;
+        lo[q] = std::max<std::int64_t>(cell[q] - 1, 0);
+        hi[q] = std::min<std::int64_t>(cell[q] + 1, n[q] - 1);
+        if (hi[q] > lo[q])
+        {
+          g[q] = (this->ShadingValue(hi) - this->ShadingValue(lo)) /
+            (double(hi[q] - lo[q]) * this->F.Vol->spacing[q]);
+        }
+      }
+      ApplyLighting(this->F, this->Ray, g, rgb, op);
+    }
+    a = op;
+    logT = std::log1p(-std::min(a, 1.0)) / unit;
+    return a > 0;
+  }
+
+private:
+  // The value a cell is shaded by: the scalar, or the alpha of a packed voxel.
+  double ShadingValue(const std::array<std::int64_t, 3>& c) const
+  {
+    const T v = this->Vox.Raw(c[0], c[1], c[2]);
+    if constexpr (IsPackedStorage<T>)
+    {
+      return double(AlphaOf(RGBAWord(v))) / 255.0;
+    }
+    else
+    {
+      return double(v);
+    }
+  }
+
+  const Frame& F;
+  Voxels<T> Vox;
+  const GridRay& Ray;
+};
+
+} // namespace ov

@@ -1,0 +1,91 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file ovRenderFrame.h
+ * @brief What every ray of a frame shares (Frame), and one ray in grid coordinates (GridRay).
+ *
+ * Internal to the kernel: ovRenderer.cxx fills a Frame once per ov::Render call; the walker
+ * (ovWalker.h), the classifiers (ovClassify.h) and the compositors (ovCompositors.h) read it.
+ */
+#pragma once
+
+#include "ovOctree.h"
+#include "ovRenderer.h"
+#include "ovTransferFunction.h"
+#include "ovVolume.h"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+// The per-sample helpers must inline into the ray loop; GCC's heuristics stop short of that.
+#if defined(__GNUC__) || defined(__clang__)
+#define OV_HOT inline __attribute__((always_inline))
+#else
+#define OV_HOT inline
+#endif
+
+namespace ov
+{
+
+struct Frame
+{
+  const Volume* Vol = nullptr;
+  const Octree* Tree = nullptr; // nullptr: walk every cell
+  const TransferFunction* TF = nullptr;
+  RenderSettings Settings;
+  Mat4 ViewProj{};
+  Mat4 InvViewProj{};
+  int Width = 0, Height = 0;
+  const float* DepthLimit = nullptr;
+  Vec3 InvSpacing{};
+  Vec3 Extent{};
+  std::array<std::int64_t, 3> CellDims{};
+  /// Scalar classification for steps of Settings.sampleDistance (TransferFunction::Steps).
+  StepTable Steps;
+  double UnitDistance = 1;
+  int LeafLevel = 0; // octree level of the segments for point data
+  // Packed RGBA: ln(1 - alpha/255) / voxelUnitDistance per alpha byte.
+  std::array<double, 256> LogTransmit{};
+  // Clip planes and cropping planes in grid coordinates.
+  std::vector<ClipPlane> GridPlanes;
+  std::array<double, 6> GridCrop{};
+  Vec3 GridAnchorLo{ 0, 0, 0 }, GridAnchorHi{ 0, 0, 0 };
+  // Shading and gradient opacity.
+  bool NeedGradient = false;
+  struct PreparedLight
+  {
+    Vec3 dir;
+    float rgb[3];
+  };
+  std::vector<PreparedLight> Lights;
+  std::vector<float> GradientTable;
+  double GradientScale = 0;
+  double FlatGradient = 0;
+};
+
+/// A ray in grid coordinates, clipped to the box and re-based to its entry point.
+struct GridRay
+{
+  std::array<double, 3> o; ///< entry point
+  std::array<double, 3> d; ///< direction per unit of world distance
+  double tEntry;           ///< world distance from the near plane to the entry
+  double length;           ///< world length inside the box
+  Vec3 toEye;              ///< unit direction towards the eye, data coordinates
+  double anchor;           ///< where the sample grid starts (<= 0: at or before the entry)
+
+  std::array<double, 3> At(double t) const
+  {
+    return { this->o[0] + t * this->d[0], this->o[1] + t * this->d[1],
+      this->o[2] + t * this->d[2] };
+  }
+};
+
+/// Work counters of one ray.
+struct RayCounters
+{
+  std::uint64_t samples = 0;  ///< samples taken (point data) or cells composited
+  std::uint64_t segments = 0; ///< non-empty cells or blocks handed out by the traversal
+  std::uint64_t steps = 0;    ///< traversal steps
+};
+
+} // namespace ov
