@@ -68,10 +68,11 @@ def compare_baseline(png, baseline, update=False, max_rmse=1.0, max_bad=0.002):
 
 
 def new_view(size=260):
-    """A paraview.simple render view with a fixed background, no FXAA, no orientation axes."""
+    """A paraview.simple render view with a fixed background, no FXAA, no orientation axes;
+    size: the edge of a square view, or [width, height]."""
     from paraview.simple import CreateRenderView
     v = CreateRenderView()
-    v.ViewSize = [size, size]
+    v.ViewSize = list(size) if isinstance(size, (list, tuple)) else [size, size]
     v.OrientationAxesVisibility = 0
     # FXAA (on by default in parallel runs) would smooth the multi-rank images only.
     v.UseFXAA = 0

@@ -37,7 +37,6 @@ args = parser.parse_args()
 
 from paraview.simple import (  # noqa: E402
     ColorBy,
-    CreateRenderView,
     GetColorTransferFunction,
     GetOpacityTransferFunction,
     LoadPlugin,
@@ -52,6 +51,9 @@ if not os.path.exists(args.file):
     sys.exit("demo: %s not found%s" % (args.file, " (Debian package insighttoolkit5-examples)"
                                         if args.file == DEFAULT_FILE else ""))
 LoadPlugin(args.plugin, remote=False, ns=globals())
+# The tests' helpers (a view with a fixed background and no FXAA, PNG reading).
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Python"))
+import ovimages  # noqa: E402
 os.makedirs(args.out, exist_ok=True)
 
 
@@ -115,18 +117,6 @@ else:
     otf.Points = [lo, 0, 0.5, 0, lo + 0.2 * span, 0, 0.5, 0, hi, 0.5, 0.5, 0]
 
 
-def new_view():
-    v = CreateRenderView()
-    v.ViewSize = list(args.size)
-    v.OrientationAxesVisibility = 0
-    v.Background = [0.1, 0.1, 0.15]
-    try:
-        v.UseColorPaletteForBackground = 0
-    except AttributeError:
-        pass
-    return v
-
-
 def place_camera(v):
     v.ResetCamera()
     cam = v.GetActiveCamera()
@@ -138,7 +128,7 @@ def place_camera(v):
 
 
 def measure(representation, png):
-    v = new_view()
+    v = ovimages.new_view(args.size)
     Render(v)  # the empty view's own first frame (window, context) is not the volume's
     t0 = time.perf_counter()
     d = Show(source, v)
@@ -178,27 +168,14 @@ print('"Octree Volume" vs "Volume": first frame %.1fx, still frame %.1fx faster 
 
 
 if args.check:
-    import numpy as np
-    from vtkmodules.util.numpy_support import vtk_to_numpy
-    from vtkmodules.vtkIOImage import vtkPNGReader
-
-    def pixels(path):
-        r = vtkPNGReader()
-        r.SetFileName(path)
-        r.Update()
-        d = r.GetOutput().GetDimensions()
-        return vtk_to_numpy(r.GetOutput().GetPointData().GetScalars()).reshape(
-            d[1], d[0], -1)[:, :, :3].astype(float)
-
-    ours, theirs = pixels(rows[0][3]), pixels(rows[1][3])
-    background = np.array([0.1, 0.1, 0.15]) * 255
+    ours, theirs = ovimages.read_png(rows[0][3]), ovimages.read_png(rows[1][3])
     failed = []
     for name, img in (("Octree Volume", ours), ("Volume", theirs)):
-        share = float(np.mean(np.abs(img - background).max(axis=2) > 8))
+        share = ovimages.visible(img)
         print("check: %s covers %.1f %% of the image" % (name, 100 * share))
         if share < 0.05:
             failed.append("%s image is (nearly) blank" % name)
-    rmse = float(np.sqrt(np.mean((ours - theirs) ** 2)))
+    rmse = ovimages.rmse(ours, theirs)
     print("check: RMSE between the two images %.2f/255" % rmse)
     # The two differ by the peers' own sampling error (the GPU mapper's is ~1/255 here).
     if rmse > 6:
