@@ -60,11 +60,15 @@ if (_octreevolume_plugin_pass OR NOT CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOU
     VERSION "${OCTREEVOLUME_VERSION}"
     UI_INTERFACES ${_octreevolume_ui_interfaces}
     SOURCES ${_octreevolume_ui_sources}
+    # Rendering/Mapper: the VTK mapper, plain VTK (no ParaView); Rendering/ParaView: the
+    # representation and its replication-group policy; Filters: data preparation.
     MODULES
       OctreeVolume::Rendering
+      OctreeVolume::RenderingParaView
       OctreeVolume::Filters
     MODULE_FILES
-      "${CMAKE_CURRENT_SOURCE_DIR}/Rendering/vtk.module"
+      "${CMAKE_CURRENT_SOURCE_DIR}/Rendering/Mapper/vtk.module"
+      "${CMAKE_CURRENT_SOURCE_DIR}/Rendering/ParaView/vtk.module"
       "${CMAKE_CURRENT_SOURCE_DIR}/Filters/vtk.module"
     SERVER_MANAGER_XML
       Plugin/OctreeVolume.xml
@@ -155,12 +159,14 @@ else ()
       PLUGINS              ${octreevolume_plugins})
 
     # paraview_add_plugin() wraps the modules for the server manager only. Python wrapping makes
-    # `from octreevolume.OctreeVolumeRendering import vtkOctreeVolumeMapper` work in pvpython
+    # `from octreevolume.OctreeVolumeRendering import vtkOctreeVolumeMapper` (and
+    # octreevolume.OctreeVolumeRenderingParaView for the representation) work in pvpython
     # (and python3) with <libdir>/paraview-5.11/plugins/OctreeVolume/python on PYTHONPATH, the
     # same folder in the build tree and in the installed tree, beside the plugin.
     if (PARAVIEW_USE_PYTHON)
       vtk_module_wrap_python(
-        MODULES             OctreeVolume::Rendering OctreeVolume::Filters
+        MODULES             OctreeVolume::Rendering OctreeVolume::RenderingParaView
+                            OctreeVolume::Filters
         PYTHON_PACKAGE      "octreevolume"
         MODULE_DESTINATION  "${CMAKE_INSTALL_LIBDIR}/${PARAVIEW_PLUGIN_SUBDIR}/OctreeVolume/python"
         LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
@@ -168,7 +174,8 @@ else ()
         BUILD_STATIC        OFF
         TARGET              OctreeVolume::pythonmodules)
       # The module sits two folders below the plugin's own libraries (python/octreevolume/).
-      set_property(TARGET OctreeVolumeRenderingPython OctreeVolumeFiltersPython
+      set_property(TARGET OctreeVolumeRenderingPython OctreeVolumeRenderingParaViewPython
+                          OctreeVolumeFiltersPython
         PROPERTY INSTALL_RPATH "\$ORIGIN/../..")
     endif ()
   endfunction ()

@@ -224,7 +224,7 @@ if (OCTREEVOLUME_WITH_PARAVIEW)
   # Replication groups: ParaView's rank visibility sort with identical (snapped) boxes, and
   # pvbatch --symmetric on 1, 3 and 4 ranks in every G x K layout (images and work counters).
   add_executable(TestVisibilitySort Rendering/TestVisibilitySort.cxx)
-  target_link_libraries(TestVisibilitySort PRIVATE OctreeVolume::Rendering ParaView::RemotingViews)
+  target_link_libraries(TestVisibilitySort PRIVATE OctreeVolume::RenderingParaView ParaView::RemotingViews)
   add_test(NAME TestVisibilitySort COMMAND TestVisibilitySort)
   set_tests_properties(TestVisibilitySort PROPERTIES LABELS paraview TIMEOUT 60)
   add_test(NAME TestReplicationGroups

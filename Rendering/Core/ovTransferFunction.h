@@ -72,6 +72,16 @@ public:
   /// True if every entry has zero opacity.
   bool IsFullyTransparent() const { return this->PositivePrefix.back() == 0; }
 
+  /// True when MayBeVisible() answers alike for every interval under both functions (same range
+  /// and table size, opacity > 0 at the same entries): an octree classified with one is exactly
+  /// the octree of the other, so a colour edit or a change of non-zero opacities needs no
+  /// Octree::Reclassify().
+  bool SameVisibility(const TransferFunction& other) const
+  {
+    return this->Min == other.Min && this->Max == other.Max && this->Scale == other.Scale &&
+      this->PositivePrefix == other.PositivePrefix;
+  }
+
   /// Empty string when usable, else what is wrong.
   std::string Validate() const;
 

@@ -481,7 +481,22 @@ def case_caching():
     rw.Render()
     check(not m.GetLastFrameWasCached() and m.GetNumberOfOctreeBuilds() == 1,
           "camera change casts again without rebuilding")
+    # Colours, and opacities where they stay above zero, leave every cell's emptiness as it is:
+    # the octree is kept (neither rebuilt nor re-derived), and the picture is a fresh mapper's.
+    prop.GetRGBTransferFunction().AddRGBPoint(150, 1.0, 0.0, 1.0)
     prop.GetScalarOpacity().AddPoint(200, 0.5)
+    edited, _ = capture(rw)
+    check(not m.GetLastFrameWasCached() and m.GetNumberOfOctreeBuilds() == 1 and
+          m.GetNumberOfOctreeReclassifications() == 0,
+          "colour / non-zero opacity edit keeps the octree (builds %d, re-derivations %d)"
+          % (m.GetNumberOfOctreeBuilds(), m.GetNumberOfOctreeReclassifications()))
+    fresh_ren, fresh_rw = make_window(None)
+    fresh_ren.AddVolume(volume_for(data, prop)[0])
+    fresh_ren.SetActiveCamera(ren.GetActiveCamera())
+    fresh, _ = capture(fresh_rw)
+    check(np.array_equal(edited, fresh), "kept octree: the picture differs from a fresh mapper's")
+    # Opacity that becomes non-zero where it was zero: re-derived, not rebuilt.
+    prop.GetScalarOpacity().AddPoint(80, 0.2)
     rw.Render()
     check(m.GetNumberOfOctreeBuilds() == 1 and m.GetNumberOfOctreeReclassifications() == 1,
           "transfer-function change re-derives, does not rebuild")

@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // ParaView's rank visibility sort (vtkOrderedCompositingHelper, used by vtkPVRenderView for
 // ordered compositing) on the boxes replication groups report: the members of a group report
-// identical boxes. With the boxes snapped by vtkOctreeVolumeRepresentation::
+// identical boxes. With the boxes snapped by vtkOctreeVolumeReplicationLayout::
 // SnapBoundsToDyadicGrid every order must be a valid back-to-front order of the groups, for
 // perspective and parallel cameras from many directions. Raw float bounds are counted too.
 #include "vtkBoundingBox.h"
 #include "vtkCamera.h"
 #include "vtkNew.h"
-#include "vtkOctreeVolumeRepresentation.h"
+#include "vtkOctreeVolumeReplicationLayout.h"
 #include "vtkOrderedCompositingHelper.h"
 
 #include <cmath>
@@ -39,7 +39,7 @@ std::vector<vtkBoundingBox> GroupBoxes(bool snap)
     }
     if (snap)
     {
-      vtkOctreeVolumeRepresentation::SnapBoundsToDyadicGrid(b, reference);
+      vtkOctreeVolumeReplicationLayout::SnapBoundsToDyadicGrid(b, reference);
     }
     boxes.emplace_back(b);
     boxes.emplace_back(b); // the group's second member

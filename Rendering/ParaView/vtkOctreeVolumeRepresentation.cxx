@@ -4,7 +4,6 @@
 #include "vtkCellData.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkDataArray.h"
-#include "vtkExtentTranslator.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
@@ -12,6 +11,7 @@
 #include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkOctreeVolumeMapper.h"
+#include "vtkOctreeVolumeReplicationLayout.h"
 #include "vtkPVLODVolume.h"
 #include "vtkPVRenderView.h"
 #include "vtkPiecewiseFunction.h"
@@ -28,65 +28,46 @@ vtkStandardNewMacro(vtkOctreeVolumeRepresentation);
 namespace
 {
 using SDDP = vtkStreamingDemandDrivenPipeline;
+using Layout = vtkOctreeVolumeReplicationLayout;
 
-// Cells of point extent a inside point extent b (axes that are one point thick count as one).
-double OverlapCells(const int* a, const int* b)
+// The colour array chosen for the representation (name, association), if any.
+const char* ChosenArray(vtkInformation* info, int& association)
 {
-  double n = 1;
-  for (int i = 0; i < 3; ++i)
-  {
-    const int lo = std::max(a[2 * i], b[2 * i]), hi = std::min(a[2 * i + 1], b[2 * i + 1]);
-    if (hi < lo)
-    {
-      return 0;
-    }
-    n *= a[2 * i] == a[2 * i + 1] ? 1 : hi - lo;
-  }
-  return n;
+  association = (info && info->Has(vtkDataObject::FIELD_ASSOCIATION()))
+    ? info->Get(vtkDataObject::FIELD_ASSOCIATION())
+    : vtkDataObject::FIELD_ASSOCIATION_POINTS;
+  const char* name = (info && info->Has(vtkDataObject::FIELD_NAME()))
+    ? info->Get(vtkDataObject::FIELD_NAME())
+    : nullptr;
+  return name && name[0] ? name : nullptr;
 }
 
-// The largest number of sub-volumes whose predicted imbalance stays within this.
-constexpr double AcceptedImbalance = 1.15;
-
-// Bad input the mapper never sees, so would show nothing without a word: ParaView's
-// vtkPVLODVolume skips a volume whose mapper finds no vtkDataArray to render (a colour array
-// that is not numeric, such as a vtkStringArray), and the renderer culls a volume without
-// bounds (an extent empty along some axis). Returns the message for it, or "".
-std::string CheckInput(vtkImageData* image, const char* name, int association)
+// What to render when no colour array is chosen (ParaView picks one only for the type named
+// "Volume"): the active point scalars, else the first named one-component point array, else cell
+// array.
+vtkDataArray* FallbackArray(vtkImageData* image, bool& cells)
 {
-  const int* e = image->GetExtent();
-  const bool empty[3] = { e[0] > e[1], e[2] > e[3], e[4] > e[5] };
-  if ((empty[0] || empty[1] || empty[2]) && !(empty[0] && empty[1] && empty[2]))
+  cells = false;
+  if (vtkDataArray* scalars = image->GetPointData()->GetScalars())
   {
-    // (Empty along every axis is "no data here": the client, a rank without a piece.)
-    const int a = empty[0] ? 0 : (empty[1] ? 1 : 2);
-    return "the input image has no points: its extent (" + std::to_string(e[0]) + ", " +
-      std::to_string(e[1]) + ", " + std::to_string(e[2]) + ", " + std::to_string(e[3]) + ", " +
-      std::to_string(e[4]) + ", " + std::to_string(e[5]) + ") is empty along " + "xyz"[a];
+    return scalars->GetName() ? scalars : nullptr;
   }
-  if (!name || !name[0])
+  for (int pass = 0; pass < 2; ++pass)
   {
-    return std::string();
+    vtkDataSetAttributes* attributes = pass == 0
+      ? static_cast<vtkDataSetAttributes*>(image->GetPointData())
+      : static_cast<vtkDataSetAttributes*>(image->GetCellData());
+    for (int i = 0; i < attributes->GetNumberOfArrays(); ++i)
+    {
+      vtkDataArray* a = attributes->GetArray(i);
+      if (a && a->GetNumberOfComponents() == 1 && a->GetName())
+      {
+        cells = pass == 1;
+        return a;
+      }
+    }
   }
-  vtkDataSetAttributes* data = nullptr;
-  const char* where = "";
-  if (association == vtkDataObject::FIELD_ASSOCIATION_POINTS)
-  {
-    data = image->GetPointData();
-    where = "point";
-  }
-  else if (association == vtkDataObject::FIELD_ASSOCIATION_CELLS)
-  {
-    data = image->GetCellData();
-    where = "cell";
-  }
-  vtkAbstractArray* array = data ? data->GetAbstractArray(name) : nullptr;
-  if (!array || vtkArrayDownCast<vtkDataArray>(array))
-  {
-    return std::string(); // absent (ParaView hides the volume then) or numeric: the mapper's job
-  }
-  return std::string(where) + " array '" + name + "' is a " + array->GetClassName() + " of " +
-    array->GetDataTypeAsString() + ", not numeric: it cannot be rendered";
+  return nullptr;
 }
 } // namespace
 
@@ -157,150 +138,51 @@ void vtkOctreeVolumeRepresentation::SetReplicationGroupSize(int v)
 }
 
 //------------------------------------------------------------------------------
-void vtkOctreeVolumeRepresentation::SnapBoundsToDyadicGrid(
-  double bounds[6], const double reference[6])
-{
-  double m = 0;
-  for (int q = 0; q < 6; ++q)
-  {
-    m = std::max(m, std::fabs(reference[q]));
-  }
-  if (!(m > 0) || !std::isfinite(m))
-  {
-    return;
-  }
-  int e;
-  std::frexp(m, &e);
-  const double step = std::ldexp(1.0, e - 20);
-  for (int q = 0; q < 6; ++q)
-  {
-    if (std::isfinite(bounds[q]))
-    {
-      bounds[q] = std::round(bounds[q] / step) * step;
-    }
-  }
-}
-
-//------------------------------------------------------------------------------
-double vtkOctreeVolumeRepresentation::AssignRanksToGroups(
-  int ranks, const std::vector<double>& costs, std::vector<int>& members)
-{
-  const int groups = static_cast<int>(costs.size());
-  members.assign(costs.size(), 1);
-  if (groups == 0 || ranks < groups)
-  {
-    members.assign(costs.size(), 0);
-    return 0;
-  }
-  double total = 0;
-  for (double c : costs)
-  {
-    total += std::max(c, 0.0);
-  }
-  const bool uniform = !(total > 0);
-  auto cost = [&](int g) { return uniform ? 1.0 : std::max(costs[g], 0.0); };
-  for (int extra = ranks - groups; extra > 0; --extra)
-  {
-    int best = 0;
-    for (int g = 1; g < groups; ++g)
-    {
-      if (cost(g) * members[best] > cost(best) * members[g])
-      {
-        best = g;
-      }
-    }
-    ++members[best];
-  }
-  double worst = 0;
-  for (int g = 0; g < groups; ++g)
-  {
-    worst = std::max(worst, cost(g) / members[g]);
-  }
-  return worst / ((uniform ? groups : total) / ranks);
-}
-
-//------------------------------------------------------------------------------
-void vtkOctreeVolumeRepresentation::ComputeFixedLayout(int ranks, int rank)
-{
-  const int size = std::max(this->ReplicationGroupSize, 1);
-  const int groups = std::max(1, ranks / size);
-  std::vector<int> members(groups, ranks / groups);
-  for (int g = 0; g < ranks % groups; ++g)
-  {
-    ++members[g];
-  }
-  this->SetLayout(rank, members);
-}
-
-//------------------------------------------------------------------------------
 void vtkOctreeVolumeRepresentation::SetLayout(int rank, const std::vector<int>& members)
 {
-  // Groups hold consecutive ranks: group g has members[g] of them.
-  this->NumberOfGroups = static_cast<int>(members.size());
-  for (int g = 0, first = 0; g < this->NumberOfGroups; first += members[g++])
+  const Layout::Place place = Layout::Locate(rank, members);
+  this->NumberOfGroups = place.NumberOfGroups;
+  this->Group = place.Group;
+  this->GroupMembers = place.GroupMembers;
+  this->GroupMember = place.GroupMember;
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeRepresentation::SelectMapperArray(vtkImageData* image)
+{
+  int association;
+  if (const char* name = ChosenArray(this->GetInputArrayInformation(0), association))
   {
-    if (rank < first + members[g])
-    {
-      this->Group = g;
-      this->GroupMembers = members[g];
-      this->GroupMember = rank - first;
-      return;
-    }
+    this->VolumeMapper->SelectScalarArray(name);
+    this->VolumeMapper->SetScalarMode(association == vtkDataObject::FIELD_ASSOCIATION_CELLS
+        ? VTK_SCALAR_MODE_USE_CELL_FIELD_DATA
+        : VTK_SCALAR_MODE_USE_POINT_FIELD_DATA);
+    return true;
   }
+  bool cells = false;
+  vtkDataArray* array = image ? FallbackArray(image, cells) : nullptr;
+  if (!array)
+  {
+    return false;
+  }
+  this->VolumeMapper->SelectScalarArray(array->GetName());
+  this->VolumeMapper->SetScalarMode(
+    cells ? VTK_SCALAR_MODE_USE_CELL_FIELD_DATA : VTK_SCALAR_MODE_USE_POINT_FIELD_DATA);
+  return true;
 }
 
 //------------------------------------------------------------------------------
 double vtkOctreeVolumeRepresentation::EstimateCost(vtkDataObject* input)
 {
   vtkImageData* image = vtkImageData::SafeDownCast(input);
-  if (!image)
+  if (!image || !this->SelectMapperArray(image))
   {
     return 0;
   }
-  vtkInformation* info = this->GetInputArrayInformation(0);
-  const char* name = (info && info->Has(vtkDataObject::FIELD_NAME()))
-    ? info->Get(vtkDataObject::FIELD_NAME())
-    : nullptr;
-  vtkDataArray* array = nullptr;
-  if (name && name[0])
-  {
-    array = image->GetPointData()->GetArray(name);
-    array = array ? array : image->GetCellData()->GetArray(name);
-  }
-  array = array ? array : image->GetPointData()->GetScalars();
-  if (!array)
-  {
-    return double(image->GetNumberOfPoints());
-  }
-  const vtkIdType n = array->GetNumberOfTuples();
-  vtkPiecewiseFunction* opacity = this->Property->GetScalarOpacity();
-  double count = 0;
-  if (!this->MapScalars || array->GetNumberOfComponents() != 1 || !opacity ||
-    opacity->GetSize() == 0)
-  {
-    // Colours carried by the voxels (or no usable function): non-empty voxels.
-    for (vtkIdType i = 0; i < n; ++i)
-    {
-      count += array->GetComponent(i, 0) != 0 ? 1 : 0;
-    }
-    return count;
-  }
-  double range[2];
-  opacity->GetRange(range);
-  constexpr int tableSize = 1024;
-  std::vector<double> table(tableSize);
-  opacity->GetTable(range[0], range[1], tableSize, table.data());
-  const double scale = range[1] > range[0] ? (tableSize - 1) / (range[1] - range[0]) : 0;
-  for (vtkIdType i = 0; i < n; ++i)
-  {
-    const double v = array->GetComponent(i, 0);
-    if (std::isfinite(v))
-    {
-      const double t = std::min(std::max((v - range[0]) * scale, 0.0), double(tableSize - 1));
-      count += table[static_cast<std::size_t>(t + 0.5)] > 0 ? 1 : 0;
-    }
-  }
-  return count;
+  // The octree's own count (the same rule that decides what a ray skips), built on this piece
+  // with the current transfer function.
+  const vtkIdType cells = this->OctreeMapper->CountNonEmptyCells(image, this->Property);
+  return cells > 0 ? double(cells) : 0.0;
 }
 
 //------------------------------------------------------------------------------
@@ -322,45 +204,22 @@ bool vtkOctreeVolumeRepresentation::ComputeContentLayout(
   {
     return false;
   }
-  int whole[6];
   if (!inInfo->Has(SDDP::WHOLE_EXTENT()))
   {
     return false;
   }
+  int whole[6];
   inInfo->Get(SDDP::WHOLE_EXTENT(), whole);
-  // The cost of a candidate sub-volume: each rank's cost spread evenly over its piece.
-  vtkNew<vtkExtentTranslator> translator;
-  std::vector<int> chosenMembers{ ranks };
-  for (int groups = ranks; groups >= 1; --groups)
+  std::vector<Layout::RankCost> measured(static_cast<std::size_t>(ranks));
+  for (int r = 0; r < ranks; ++r)
   {
-    std::vector<double> costs(groups, 0.0);
-    for (int g = 0; g < groups; ++g)
+    measured[r].Cost = all[7 * r];
+    for (int q = 0; q < 6; ++q)
     {
-      int sub[6];
-      translator->PieceToExtentThreadSafe(
-        g, groups, 0, whole, sub, vtkExtentTranslator::BLOCK_MODE, 0);
-      for (int r = 0; r < ranks; ++r)
-      {
-        int e[6];
-        for (int q = 0; q < 6; ++q)
-        {
-          e[q] = static_cast<int>(all[7 * r + 1 + q]);
-        }
-        const double cells = OverlapCells(e, e);
-        if (cells > 0)
-        {
-          costs[g] += all[7 * r] * OverlapCells(e, sub) / cells;
-        }
-      }
-    }
-    std::vector<int> members;
-    if (AssignRanksToGroups(ranks, costs, members) <= AcceptedImbalance || groups == 1)
-    {
-      chosenMembers = members;
-      break;
+      measured[r].Extent[q] = static_cast<int>(all[7 * r + 1 + q]);
     }
   }
-  this->SetLayout(rank, chosenMembers);
+  this->SetLayout(rank, Layout::ContentGroups(ranks, measured, whole));
   return true;
 }
 
@@ -388,7 +247,7 @@ int vtkOctreeVolumeRepresentation::RequestUpdateExtent(
   }
   if (this->ReplicationGroupSize > 0)
   {
-    this->ComputeFixedLayout(ranks, rank);
+    this->SetLayout(rank, Layout::FixedGroups(ranks, this->ReplicationGroupSize));
   }
   for (int kk = 0; kk < inputVector[0]->GetNumberOfInformationObjects(); ++kk)
   {
@@ -444,12 +303,12 @@ int vtkOctreeVolumeRepresentation::ProcessViewRequest(
     vtkMath::AreBoundsInitialized(this->DataBounds))
   {
     // The members of a group report the same box: on a dyadic grid, so that the view's
-    // visibility sort handles identical boxes (see SnapBoundsToDyadicGrid).
+    // visibility sort handles identical boxes (see vtkOctreeVolumeReplicationLayout).
     double whole[6], bounds[6];
     std::copy(this->DataBounds, this->DataBounds + 6, bounds);
     if (this->GetWholeBounds(whole))
     {
-      SnapBoundsToDyadicGrid(bounds, whole);
+      Layout::SnapBoundsToDyadicGrid(bounds, whole);
       vtkPVRenderView::SetGeometryBounds(inInfo, this, bounds);
     }
   }
@@ -494,57 +353,28 @@ void vtkOctreeVolumeRepresentation::UpdateMapperParameters()
   this->OctreeMapper->SetClearOtherImageParts(this->GroupMembers > 1 &&
     this->OctreeMapper->GetCompositingMode() != vtkOctreeVolumeMapper::FirstHit);
 
-  vtkInformation* info = this->GetInputArrayInformation(0);
-  const char* name = (info && info->Has(vtkDataObject::FIELD_NAME()))
-    ? info->Get(vtkDataObject::FIELD_NAME())
-    : nullptr;
-  if (vtkImageData* image = vtkImageData::SafeDownCast(this->Cache))
+  vtkImageData* image = vtkImageData::SafeDownCast(this->Cache);
+  int association;
+  const char* name = ChosenArray(this->GetInputArrayInformation(0), association);
+  if (image)
   {
-    const std::string bad = CheckInput(image, name,
-      (info && info->Has(vtkDataObject::FIELD_ASSOCIATION()))
-        ? info->Get(vtkDataObject::FIELD_ASSOCIATION())
-        : vtkDataObject::FIELD_ASSOCIATION_POINTS);
+    // Input the mapper is never called for (ParaView skips such a volume) would show nothing
+    // without a word: report it here, once, with the mapper's message.
+    const std::string bad = vtkOctreeVolumeMapper::DescribeInputProblem(image, name, association);
     if (!bad.empty() && bad != this->LastInputError)
     {
-      vtkErrorMacro(<< bad); // once, not every frame
+      vtkErrorMacro(<< bad);
     }
     this->LastInputError = bad;
   }
-  if (name && name[0])
+  if (name || !image || !this->SelectMapperArray(image))
   {
     return;
   }
-  // No colour array chosen (ParaView picks one only for the type named "Volume"): fall back to
-  // the data's own scalars so that the volume shows at once.
-  vtkImageData* image = vtkImageData::SafeDownCast(this->Cache);
-  if (!image)
-  {
-    return;
-  }
-  vtkDataArray* array = image->GetPointData()->GetScalars();
+  // No colour array chosen (ParaView picks one only for the type named "Volume"): the fallback
+  // array with a default colour and opacity ramp over its range, so that the volume shows at once.
   bool cells = false;
-  for (int pass = 0; pass < 2 && !array; ++pass)
-  {
-    vtkDataSetAttributes* attributes = pass == 0
-      ? static_cast<vtkDataSetAttributes*>(image->GetPointData())
-      : static_cast<vtkDataSetAttributes*>(image->GetCellData());
-    for (int i = 0; i < attributes->GetNumberOfArrays() && !array; ++i)
-    {
-      vtkDataArray* a = attributes->GetArray(i);
-      if (a && a->GetNumberOfComponents() == 1 && a->GetName())
-      {
-        array = a;
-        cells = pass == 1;
-      }
-    }
-  }
-  if (!array || !array->GetName())
-  {
-    return;
-  }
-  this->VolumeMapper->SelectScalarArray(array->GetName());
-  this->VolumeMapper->SetScalarMode(
-    cells ? VTK_SCALAR_MODE_USE_CELL_FIELD_DATA : VTK_SCALAR_MODE_USE_POINT_FIELD_DATA);
+  vtkDataArray* array = FallbackArray(image, cells);
   double range[2];
   array->GetRange(range, 0);
   if (!(range[1] > range[0]))

@@ -19,25 +19,29 @@
  * ordered blend of the group's images adds up to the group's image. Group members report the
  * same bounds, snapped to a dyadic grid so that ParaView's visibility sort handles the identical
  * boxes. With ReplicationGroupSize 0 the groups follow the content: the ranks first load the
- * usual one piece each, measure its cost (voxels the opacity function makes visible), and then
- * choose the number of sub-volumes and the ranks given to each from those costs.
+ * usual one piece each, measure its cost (the octree's non-empty cells under the current
+ * transfer function), and then choose the number of sub-volumes and the ranks given to each from
+ * those costs. The rules are vtkOctreeVolumeReplicationLayout's; this class only gathers the
+ * measurements and asks the pipeline for the pieces.
  */
 
 #ifndef vtkOctreeVolumeRepresentation_h
 #define vtkOctreeVolumeRepresentation_h
 
-#include "OctreeVolumeRenderingModule.h" // for export macro
+#include "OctreeVolumeRenderingParaViewModule.h" // for export macro
 #include "vtkImageVolumeRepresentation.h"
 #include "vtkNew.h" // for vtkNew
 
 #include <string> // for std::string
 #include <vector> // for std::vector
 
+class vtkImageData;
+
 class vtkColorTransferFunction;
 class vtkOctreeVolumeMapper;
 class vtkPiecewiseFunction;
 
-class OCTREEVOLUMERENDERING_EXPORT vtkOctreeVolumeRepresentation
+class OCTREEVOLUMERENDERINGPARAVIEW_EXPORT vtkOctreeVolumeRepresentation
   : public vtkImageVolumeRepresentation
 {
 public:
@@ -79,33 +83,11 @@ public:
   vtkGetMacro(GroupMember, int);
   ///@}
 
-  /**
-   * Rounds bounds (xmin, xmax, ...) to the nearest multiple of a power of two about 2^-20 of
-   * the largest magnitude among `reference` (a box enclosing all pieces), so the values are
-   * exactly representable with few significant bits and sums of them are exact. Identical
-   * inputs give identical outputs, so pieces that touched still touch.
-   */
-  static void SnapBoundsToDyadicGrid(double bounds[6], const double reference[6]);
-
-  /**
-   * Replication layout for `ranks` ranks and sub-volume costs `costs` (one per sub-volume):
-   * every sub-volume gets at least one rank, the remaining ranks go one by one to the group with
-   * the largest cost per rank. Writes each group's number of ranks to `members` and returns the
-   * largest cost per rank divided by the mean cost per rank (1 = perfect balance).
-   */
-#ifndef __VTK_WRAP__
-  static double AssignRanksToGroups(
-    int ranks, const std::vector<double>& costs, std::vector<int>& members);
-#endif
-
   int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,
     vtkInformation* outInfo) override;
 
   /// The mapper, for tests.
-  vtkOctreeVolumeMapper* GetOctreeMapper()
-  {
-    return this->OctreeMapper;
-  }
+  vtkOctreeVolumeMapper* GetOctreeMapper() { return this->OctreeMapper; }
 
 protected:
   vtkOctreeVolumeRepresentation();
@@ -121,12 +103,13 @@ protected:
   bool GetWholeBounds(double bounds[6]);
   /// This rank's group from each group's number of (consecutive) ranks.
   void SetLayout(int rank, const std::vector<int>& members);
-  /// The fixed-size layout for ReplicationGroupSize > 0.
-  void ComputeFixedLayout(int ranks, int rank);
   /// Automatic mode, after the probe pass: gathers every rank's cost and extent, picks a layout.
   bool ComputeContentLayout(vtkInformation* inInfo, vtkDataObject* input);
-  /// This rank's cost: the voxels that the current opacity function makes visible.
+  /// This rank's cost: the octree's non-empty cells under the current transfer function.
   double EstimateCost(vtkDataObject* input);
+  /// Tells the mapper which array of `image` to render: the chosen colour array, else (no
+  /// colour array chosen, as for every type but "Volume") the fallback's. True if there is one.
+  bool SelectMapperArray(vtkImageData* image);
 
   int ReplicationGroupSize = 1;
   int NumberOfGroups = 1;

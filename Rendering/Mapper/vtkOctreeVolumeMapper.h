@@ -24,9 +24,22 @@
  * depth compositing see the voxels where they are; the translucent modes write no depth.
  *
  * Work is skipped where a frame does not need it: only pixels inside the projected box are cast;
- * the octree is rebuilt only when the data changes and re-derived (not rebuilt) when only the
- * transfer function changes; when camera, data, property, lights, viewport and the depth buffer
- * are all unchanged, the last image is drawn again without casting a ray.
+ * the octree is rebuilt only when the data changes, re-derived (not rebuilt) when the transfer
+ * function changes where its opacity is zero, and left alone when only colours or non-zero
+ * opacities change; when camera, data, property, lights, viewport and the depth buffer are all
+ * unchanged, the last image is drawn again without casting a ray.
+ *
+ * Render() runs these stages in order, each its own method (see Stages): the kernel's view of
+ * the input (UpdateVolumeView), the colour and opacity tables (UpdateTransferFunction), the
+ * octree (UpdateOctree), camera, settings and the cache signature (UpdateSettings), the depth of
+ * the opaque geometry (ReadOpaqueDepth), the rays (Cast) and the textured quad (Draw). The time
+ * each took in the last frame is GetLastStageTime().
+ *
+ * OpenGL: the quad, its shader program and the textures belong to the render window they were
+ * made in and are released with it (ReleaseGraphicsResources, or the window's own release);
+ * rendered into another window, the mapper releases them in the first and makes new ones. The
+ * mapper changes OpenGL state only through the window's vtkOpenGLState and restores what it
+ * changed.
  *
  * Cropping and clipping planes of vtkVolumeMapper are honoured, in the volume's data coordinates
  * and world coordinates respectively. The vtkVolume's matrix and the image's direction matrix
@@ -40,10 +53,12 @@
 #include "vtkVolumeMapper.h"
 
 #include <memory> // for std::unique_ptr
+#include <string> // for std::string
 
 class vtkImageData;
 class vtkRenderer;
 class vtkVolume;
+class vtkVolumeProperty;
 class vtkWindow;
 
 class OCTREEVOLUMERENDERING_EXPORT vtkOctreeVolumeMapper : public vtkVolumeMapper
@@ -221,6 +236,51 @@ public:
   vtkGetMacro(NumberOfOctreeReclassifications, int);
   ///@}
 
+  /**
+   * The stages of Render(), in order (see the class documentation).
+   */
+  enum Stages
+  {
+    VolumeViewStage = 0,   ///< the kernel's view of the input array (no copy for most types)
+    TransferFunctionStage, ///< colour and opacity tables from the volume property
+    OctreeStage,           ///< octree built, re-derived or kept
+    SettingsStage,         ///< camera matrices, kernel settings, cache signature
+    DepthStage,            ///< read-back of the opaque geometry's depth
+    CastStage,             ///< the rays (nothing when the cached image is drawn again)
+    DrawStage,             ///< texture upload and the quad
+    NumberOfStages
+  };
+
+  ///@{
+  /**
+   * Seconds each stage took in the last Render() (0 for stages it did not reach), and its name.
+   */
+  double GetLastStageTime(int stage);
+  static const char* GetStageName(int stage);
+  static int GetNumberOfStages() { return NumberOfStages; }
+  ///@}
+
+  /**
+   * The number of non-empty octree cells (cells whose voxels the transfer function makes
+   * visible: the octree's own definition of empty) of `image`, with this mapper's array
+   * selection (scalar mode, array) and `property`'s transfer functions. Builds a temporary
+   * octree and leaves this mapper's state alone. -1 when the image cannot be rendered. For
+   * load balancing (vtkOctreeVolumeRepresentation's automatic replication groups).
+   */
+  vtkIdType CountNonEmptyCells(vtkImageData* image, vtkVolumeProperty* property);
+
+#ifndef __VTK_WRAP__
+  /**
+   * The message Render() would report for `image` with the array `arrayName` of the given
+   * association (vtkDataObject::FIELD_ASSOCIATION_POINTS or _CELLS): an extent empty along some
+   * axis, or an array that is not numeric; "" when neither applies (an absent array or a name
+   * that is empty are not reported). For callers that must report the problem themselves because
+   * the mapper is never called for such input (ParaView skips the volume).
+   */
+  static std::string DescribeInputProblem(
+    vtkImageData* image, const char* arrayName, int association);
+#endif
+
 protected:
   vtkOctreeVolumeMapper();
   ~vtkOctreeVolumeMapper() override;
@@ -247,6 +307,25 @@ protected:
   double LastCastTime = 0.0;
   int NumberOfOctreeBuilds = 0;
   int NumberOfOctreeReclassifications = 0;
+
+  ///@{
+  /**
+   * The stages of Render(), called in this order. Each returns false when the frame draws
+   * nothing (after reporting why, when that is a mistake); the frame's state is in Internals.
+   */
+  bool BeginFrame(vtkRenderer* ren, vtkVolume* vol);
+  bool UpdateVolumeView();
+  bool UpdateTransferFunction();
+  bool UpdateOctree();
+  bool UpdateSettings();
+  bool ReadOpaqueDepth();
+  bool Cast();
+  bool Draw();
+  ///@}
+
+  /// Reports `message` with vtkErrorMacro once per distinct problem (again only after a good
+  /// frame or a change of the input).
+  void ReportError(const std::string& message);
 
 private:
   vtkOctreeVolumeMapper(const vtkOctreeVolumeMapper&) = delete;

@@ -1,0 +1,1229 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "vtkOctreeVolumeMapper.h"
+
+#include "vtkCamera.h"
+#include "vtkCellData.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkCommand.h"
+#include "vtkDataArray.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationObjectBaseVectorKey.h"
+#include "vtkLight.h"
+#include "vtkLightCollection.h"
+#include "vtkMatrix3x3.h"
+#include "vtkMatrix4x4.h"
+#include "vtkObjectFactory.h"
+#include "vtkOctreeVolumeImageFS.h" // the image shader, from glsl/vtkOctreeVolumeImageFS.glsl
+#include "vtkOctreeVolumeInput.h"
+#include "vtkOpenGLQuadHelper.h"
+#include "vtkOpenGLRenderPass.h"
+#include "vtkOpenGLRenderWindow.h"
+#include "vtkOpenGLShaderCache.h"
+#include "vtkOpenGLState.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPlane.h"
+#include "vtkPlaneCollection.h"
+#include "vtkPointData.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkShaderProgram.h"
+#include "vtkSmartPointer.h"
+#include "vtkTextureObject.h"
+#include "vtkTimerLog.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+#include "vtkWeakPointer.h"
+#include "vtk_glew.h"
+
+#include "ovOctree.h"
+#include "ovRenderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <new>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+vtkStandardNewMacro(vtkOctreeVolumeMapper);
+
+namespace
+{
+using Input = vtkOctreeVolumeInput;
+
+// Edge of the kernel's image tiles, in cast pixels (the unit of image parts).
+constexpr int CastTileSize = 16;
+
+bool IsIdentity(const vtkMatrix3x3* m)
+{
+  for (int i = 0; i < 3; ++i)
+  {
+    for (int j = 0; j < 3; ++j)
+    {
+      if (m->GetElement(i, j) != (i == j ? 1.0 : 0.0))
+      {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+ov::Mat4 RowMajor(const vtkMatrix4x4* m)
+{
+  ov::Mat4 r;
+  for (int i = 0; i < 4; ++i)
+  {
+    for (int j = 0; j < 4; ++j)
+    {
+      r[4 * i + j] = m->GetElement(i, j);
+    }
+  }
+  return r;
+}
+
+// What the kernel's view of the input was made from: when any of it changes, the view (and the
+// octree) is made again.
+struct DataKey
+{
+  vtkDataArray* Scalars = nullptr;
+  vtkMTimeType ScalarsTime = 0;
+  vtkMTimeType InputTime = 0;
+  const void* Pointer = nullptr;
+  Input::Kind Kind = Input::Kind::Invalid;
+  bool Cells = false;
+
+  bool operator==(const DataKey& o) const
+  {
+    return this->Scalars == o.Scalars && this->ScalarsTime == o.ScalarsTime &&
+      this->InputTime == o.InputTime && this->Pointer == o.Pointer && this->Kind == o.Kind &&
+      this->Cells == o.Cells;
+  }
+  bool operator!=(const DataKey& o) const { return !(*this == o); }
+};
+
+// What the transfer-function tables were sampled from.
+struct TableKey
+{
+  vtkMTimeType Time = 0; // the property's and its functions' modification times
+  double Range[2] = { 0, 0 };
+  int Resolution = 0;
+
+  bool operator==(const TableKey& o) const
+  {
+    return this->Time == o.Time && this->Range[0] == o.Range[0] && this->Range[1] == o.Range[1] &&
+      this->Resolution == o.Resolution;
+  }
+};
+
+// Modification time of everything in the property that the colour and opacity tables read.
+vtkMTimeType TableTime(vtkVolumeProperty* prop)
+{
+  vtkMTimeType t = std::max(prop->GetMTime(), prop->GetScalarOpacity(0)->GetMTime());
+  if (prop->GetColorChannels(0) == 1)
+  {
+    return std::max(t, prop->GetGrayTransferFunction(0)->GetMTime());
+  }
+  return std::max(t, prop->GetRGBTransferFunction(0)->GetMTime());
+}
+
+// The tables span the functions' own nodes (VTK's functions clamp outside them), not the data's
+// range: every piece of a distributed dataset then classifies identically. Only functions whose
+// nodes span nothing fall back to the data's range (computed once per data change by VTK).
+void TableRange(vtkVolumeProperty* prop, vtkDataArray* scalars, double range[2])
+{
+  double colorRange[2], opacityRange[2];
+  if (prop->GetColorChannels(0) == 1)
+  {
+    prop->GetGrayTransferFunction(0)->GetRange(colorRange);
+  }
+  else
+  {
+    prop->GetRGBTransferFunction(0)->GetRange(colorRange);
+  }
+  prop->GetScalarOpacity(0)->GetRange(opacityRange);
+  range[0] = std::min(colorRange[0], opacityRange[0]);
+  range[1] = std::max(colorRange[1], opacityRange[1]);
+  if (!std::isfinite(range[0]) || !std::isfinite(range[1]) || !(range[1] > range[0]))
+  {
+    scalars->GetRange(range, 0);
+  }
+  if (!std::isfinite(range[0]) || !std::isfinite(range[1]))
+  {
+    range[0] = range[1] = 0;
+  }
+  if (!(range[1] > range[0]))
+  {
+    range[1] = range[0] + 1;
+  }
+}
+
+// Samples the property's colour (or gray) and scalar opacity functions into the kernel's tables.
+void FillTables(vtkVolumeProperty* prop, const double range[2], int n, ov::TransferFunction& tf)
+{
+  std::vector<float> rgb(3 * std::size_t(n));
+  std::vector<float> opacity(static_cast<std::size_t>(n));
+  if (prop->GetColorChannels(0) == 1)
+  {
+    std::vector<float> gray(static_cast<std::size_t>(n));
+    prop->GetGrayTransferFunction(0)->GetTable(range[0], range[1], n, gray.data());
+    for (int i = 0; i < n; ++i)
+    {
+      rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = gray[i];
+    }
+  }
+  else
+  {
+    prop->GetRGBTransferFunction(0)->GetTable(range[0], range[1], n, rgb.data());
+  }
+  prop->GetScalarOpacity(0)->GetTable(range[0], range[1], n, opacity.data());
+  const double unit = prop->GetScalarOpacityUnitDistance(0);
+  tf.SetTables(range[0], range[1], std::move(rgb), std::move(opacity), unit > 0 ? unit : 1.0);
+}
+
+// Builds the octree; an allocation failure (a volume too big for the memory left) becomes a
+// message instead of an exception through the render loop. The octree is left empty then.
+std::string BuildOctree(ov::Octree& octree, const ov::Volume& volume,
+  const ov::TransferFunction* tf, int threads, const std::function<void(double)>& progress)
+{
+  const char* what = nullptr;
+  try
+  {
+    if (octree.Build(volume, tf, threads, progress))
+    {
+      return std::string();
+    }
+    return "octree build failed";
+  }
+  catch (const std::bad_alloc&)
+  {
+    what = "std::bad_alloc";
+  }
+  catch (const std::length_error&)
+  {
+    what = "std::length_error";
+  }
+  octree = ov::Octree(); // release what was allocated before the failure
+  const auto c = volume.CellDims();
+  std::ostringstream s;
+  s << "out of memory: the octree for " << c[0] << " x " << c[1] << " x " << c[2]
+    << " cells could not be allocated (" << what << "); nothing is rendered";
+  return s.str();
+}
+
+// True when a pass of VTK's dual depth peeling is calling the volume (it calls it several times
+// per frame).
+bool IsDepthPeelingPass(vtkVolume* vol)
+{
+  vtkInformation* keys = vol->GetPropertyKeys();
+  if (!keys || !keys->Has(vtkOpenGLRenderPass::RenderPasses()))
+  {
+    return false;
+  }
+  const int n = keys->Length(vtkOpenGLRenderPass::RenderPasses());
+  for (int i = 0; i < n; ++i)
+  {
+    vtkObjectBase* pass = keys->Get(vtkOpenGLRenderPass::RenderPasses(), i);
+    if (pass && pass->IsA("vtkDualDepthPeelingPass"))
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+// Data (index space with the image's spacing and origin) -> world: the vtkVolume's matrix and the
+// image's direction matrix, which rotates index space about the image origin.
+void DataToWorldMatrix(vtkVolume* vol, vtkImageData* image, vtkMatrix4x4* dataToWorld)
+{
+  vol->GetModelToWorldMatrix(dataToWorld);
+  vtkMatrix3x3* direction = image->GetDirectionMatrix();
+  if (IsIdentity(direction))
+  {
+    return;
+  }
+  double origin[3];
+  image->GetOrigin(origin);
+  vtkNew<vtkMatrix4x4> d;
+  for (int i = 0; i < 3; ++i)
+  {
+    double t = origin[i];
+    for (int j = 0; j < 3; ++j)
+    {
+      d->SetElement(i, j, direction->GetElement(i, j));
+      t -= direction->GetElement(i, j) * origin[j];
+    }
+    d->SetElement(i, 3, t);
+  }
+  vtkMatrix4x4::Multiply4x4(dataToWorld, d, dataToWorld);
+}
+
+// vtkVolumeMapper's clipping planes (world coordinates) in data coordinates: the world plane
+// n . (x - o) >= 0 with x = A y + b becomes (A^T n) . y + n . (b - o) >= 0.
+std::vector<ov::ClipPlane> ClipPlanesInData(vtkPlaneCollection* planes, vtkMatrix4x4* dataToWorld)
+{
+  std::vector<ov::ClipPlane> result;
+  if (!planes)
+  {
+    return result;
+  }
+  planes->InitTraversal();
+  while (vtkPlane* plane = planes->GetNextItem())
+  {
+    double n[3], o[3];
+    plane->GetNormal(n);
+    plane->GetOrigin(o);
+    ov::ClipPlane p;
+    p.offset = 0;
+    for (int j = 0; j < 3; ++j)
+    {
+      p.normal[j] = 0;
+      for (int i = 0; i < 3; ++i)
+      {
+        p.normal[j] += dataToWorld->GetElement(i, j) * n[i];
+      }
+      p.offset += n[j] * (dataToWorld->GetElement(j, 3) - o[j]);
+    }
+    result.push_back(p);
+  }
+  return result;
+}
+
+// The property's shading with the renderer's lights. Directions towards the lights are taken back
+// from world to data coordinates (the inverse of the linear part; exact for rotations and uniform
+// scales).
+ov::Shading ShadingInData(vtkVolumeProperty* prop, vtkRenderer* ren, vtkMatrix4x4* dataToWorld)
+{
+  ov::Shading shading;
+  if (!prop->GetShade(0))
+  {
+    return shading;
+  }
+  shading.enabled = true;
+  shading.ambient = float(prop->GetAmbient(0));
+  shading.diffuse = float(prop->GetDiffuse(0));
+  shading.specular = float(prop->GetSpecular(0));
+  shading.specularPower = float(prop->GetSpecularPower(0));
+  vtkNew<vtkMatrix4x4> worldToData;
+  vtkMatrix4x4::Invert(dataToWorld, worldToData);
+  vtkLightCollection* lights = ren->GetLights();
+  lights->InitTraversal();
+  while (vtkLight* light = lights->GetNextItem())
+  {
+    if (!light->GetSwitch() || light->GetIntensity() <= 0)
+    {
+      continue;
+    }
+    double p[3], fp[3];
+    light->GetTransformedPosition(p);
+    light->GetTransformedFocalPoint(fp);
+    const double w[3] = { p[0] - fp[0], p[1] - fp[1], p[2] - fp[2] };
+    ov::Light l;
+    for (int i = 0; i < 3; ++i)
+    {
+      l.direction[i] = worldToData->GetElement(i, 0) * w[0] + worldToData->GetElement(i, 1) * w[1] +
+        worldToData->GetElement(i, 2) * w[2];
+    }
+    double c[3];
+    light->GetDiffuseColor(c);
+    l.color = { float(c[0]), float(c[1]), float(c[2]) };
+    l.intensity = float(light->GetIntensity());
+    shading.lights.push_back(l);
+  }
+  return shading;
+}
+
+// The property's gradient opacity as a 256-entry table (disabled when it has none).
+ov::GradientOpacity GradientOpacityTable(vtkVolumeProperty* prop)
+{
+  ov::GradientOpacity g;
+  if (!prop->HasGradientOpacity(0) || prop->GetDisableGradientOpacity(0))
+  {
+    return g;
+  }
+  vtkPiecewiseFunction* go = prop->GetGradientOpacity(0);
+  double range[2];
+  go->GetRange(range);
+  g.enabled = true;
+  g.rangeMin = range[0];
+  g.rangeMax = range[1] > range[0] ? range[1] : range[0] + 1;
+  g.table.resize(256);
+  go->GetTable(g.rangeMin, g.rangeMax, 256, g.table.data());
+  return g;
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+class vtkOctreeVolumeMapper::vtkInternals
+{
+public:
+  // ---- Kept between frames: the kernel's inputs and what they were made from.
+  ov::Volume Volume;             // the kernel's view of the input array
+  DataKey Data;                  // what Volume was made from
+  std::vector<double> Converted; // scalars of types the kernel does not read directly
+
+  ov::TransferFunction TF; // colour and opacity tables (scalars only)
+  TableKey Tables;         // what TF was sampled from
+
+  ov::Octree Octree;
+  bool OctreeValid = false;
+  ov::TransferFunction OctreeTF; // the tables the octree was classified with
+
+  // The last cast image and what it depended on.
+  ov::Image Image;
+  std::vector<double> Signature;
+  std::vector<float> Depth;      // full-resolution opaque depth of this frame
+  std::vector<float> DepthSmall; // at the cast resolution
+  std::vector<float> CastDepth;  // DepthSmall as it was for the cached image
+  bool ImageValid = false;
+
+  // ---- This frame: set by BeginFrame() and the stages, read by the later stages.
+  struct FrameState
+  {
+    vtkRenderer* Renderer = nullptr;
+    vtkVolume* Volume = nullptr;
+    vtkVolumeProperty* Property = nullptr;
+    vtkOpenGLRenderWindow* Window = nullptr;
+    vtkImageData* Input = nullptr;
+    vtkDataArray* Scalars = nullptr;
+    bool Packed = false;      // colours carried by the voxels: no transfer function
+    bool DataChanged = false; // the volume view was made again this frame
+    vtkMTimeType TFTime = 0;  // the tables' and the gradient opacity's modification time
+    int Width = 0, Height = 0, X0 = 0, Y0 = 0; // the (tiled) viewport
+    int CastWidth = 0, CastHeight = 0;         // the cast image
+    vtkNew<vtkMatrix4x4> DataToWorld;
+    vtkNew<vtkMatrix4x4> DataToClip;
+    ov::RenderSettings Settings;
+    std::vector<double> Signature; // everything the image depends on but the opaque depth
+    bool Cached = false;           // the cached image is drawn again
+  };
+  FrameState Frame;
+  double StageTime[NumberOfStages] = {};
+
+  // Frame bookkeeping: several calls within one renderer frame (depth peeling passes).
+  vtkWeakPointer<vtkRenderer> ObservedRenderer; // may die before the mapper
+  unsigned long ObserverTag = 0;
+  unsigned long FrameNumber = 0;
+  unsigned long DrawnFrame = ~0ul;
+  bool WarnedAboutPeeling = false;
+  std::string LastError;
+  vtkMTimeType LastErrorInputTime = 0; // the input as it was when LastError was reported
+
+  // ---- OpenGL objects: all made in GLWindow's context. Each registers with that window, which
+  // releases it (in its own context) when the window goes; ReleaseGL() does it earlier.
+  vtkWeakPointer<vtkOpenGLRenderWindow> GLWindow;
+  std::unique_ptr<vtkOpenGLQuadHelper> Quad;
+  vtkSmartPointer<vtkTextureObject> ColorTexture;
+  vtkSmartPointer<vtkTextureObject> DepthTexture;
+  vtkSmartPointer<vtkTextureObject> PartTexture;
+  bool TexturesHoldImage = false;      // the textures hold the current Image
+  std::vector<float> PartMask;         // what PartTexture holds
+  int PartMaskKey[4] = { 0, 0, 0, 0 }; // tiles x, tiles y, parts, part
+
+  ~vtkInternals()
+  {
+    this->StopObserving();
+    this->ReleaseGL();
+  }
+
+  void StopObserving()
+  {
+    if (vtkRenderer* ren = this->ObservedRenderer)
+    {
+      ren->RemoveObserver(this->ObserverTag);
+    }
+    this->ObservedRenderer = nullptr;
+  }
+
+  void Observe(vtkRenderer* ren)
+  {
+    if (ren == this->ObservedRenderer)
+    {
+      return;
+    }
+    this->StopObserving();
+    this->ObservedRenderer = ren;
+    this->ObserverTag = ren->AddObserver(vtkCommand::StartEvent, this, &vtkInternals::OnStart);
+  }
+
+  void OnStart(vtkObject*, unsigned long, void*) { ++this->FrameNumber; }
+
+  // Releases the GL objects in the context they were made in. The resource callbacks of
+  // vtkTextureObject and vtkOpenGLQuadHelper make that context current and restore the caller's.
+  // Without the window (gone already) they were released with it; only memory is freed then.
+  void ReleaseGL()
+  {
+    vtkOpenGLRenderWindow* w = this->GLWindow;
+    if (this->Quad && w)
+    {
+      this->Quad->ReleaseGraphicsResources(w);
+    }
+    this->Quad.reset();
+    for (vtkSmartPointer<vtkTextureObject>* t :
+      { &this->ColorTexture, &this->DepthTexture, &this->PartTexture })
+    {
+      if (*t && w)
+      {
+        (*t)->ReleaseGraphicsResources(w);
+      }
+      *t = nullptr;
+    }
+    this->GLWindow = nullptr;
+    this->TexturesHoldImage = false;
+    this->PartMaskKey[2] = 0;
+  }
+};
+
+//------------------------------------------------------------------------------
+vtkOctreeVolumeMapper::vtkOctreeVolumeMapper()
+  : Internals(new vtkInternals)
+{
+}
+
+//------------------------------------------------------------------------------
+vtkOctreeVolumeMapper::~vtkOctreeVolumeMapper() = default;
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
+{
+  // Only the window the objects belong to may release them; another window's release (the
+  // mapper was shown there before, or is shown in two windows) has nothing of ours.
+  vtkInternals& in = *this->Internals;
+  if (!window || window == in.GLWindow.GetPointer())
+  {
+    in.ReleaseGL();
+  }
+}
+
+//------------------------------------------------------------------------------
+double vtkOctreeVolumeMapper::GetLastStageTime(int stage)
+{
+  return stage >= 0 && stage < NumberOfStages ? this->Internals->StageTime[stage] : 0.0;
+}
+
+//------------------------------------------------------------------------------
+const char* vtkOctreeVolumeMapper::GetStageName(int stage)
+{
+  static const char* const names[NumberOfStages] = { "volume view", "transfer function", "octree",
+    "settings", "opaque depth", "cast", "draw" };
+  return stage >= 0 && stage < NumberOfStages ? names[stage] : "";
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeMapper::ReportError(const std::string& message)
+{
+  // One message per distinct problem, not one per frame: again only after a good frame (which
+  // clears LastError) or once the input has changed.
+  vtkInternals& in = *this->Internals;
+  vtkDataObject* object = this->GetInputDataObject(0, 0);
+  const vtkMTimeType inputTime = object ? object->GetMTime() : 0;
+  if (message != in.LastError || inputTime != in.LastErrorInputTime)
+  {
+    vtkErrorMacro(<< message);
+    in.LastError = message;
+    in.LastErrorInputTime = inputTime;
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
+{
+  // The stages, in order. A stage that returns false ends the frame; the volume then draws
+  // nothing (bad input was reported, or there is nothing to draw).
+  using Stage = bool (vtkOctreeVolumeMapper::*)();
+  static constexpr Stage stages[NumberOfStages] = { &vtkOctreeVolumeMapper::UpdateVolumeView,
+    &vtkOctreeVolumeMapper::UpdateTransferFunction, &vtkOctreeVolumeMapper::UpdateOctree,
+    &vtkOctreeVolumeMapper::UpdateSettings, &vtkOctreeVolumeMapper::ReadOpaqueDepth,
+    &vtkOctreeVolumeMapper::Cast, &vtkOctreeVolumeMapper::Draw };
+
+  vtkInternals& in = *this->Internals;
+  std::fill(in.StageTime, in.StageTime + NumberOfStages, 0.0);
+  if (!this->BeginFrame(ren, vol))
+  {
+    return;
+  }
+  for (int s = 0; s < NumberOfStages; ++s)
+  {
+    const double t0 = vtkTimerLog::GetUniversalTime();
+    const bool go = (this->*stages[s])();
+    in.StageTime[s] = vtkTimerLog::GetUniversalTime() - t0;
+    if (!go)
+    {
+      return;
+    }
+  }
+  in.DrawnFrame = in.FrameNumber;
+  this->TimeToDraw = in.StageTime[CastStage] + in.StageTime[DrawStage];
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeMapper::BeginFrame(vtkRenderer* ren, vtkVolume* vol)
+{
+  vtkInternals& in = *this->Internals;
+  vtkInternals::FrameState& f = in.Frame;
+  this->LastRaysCast = 0;
+  this->LastSamples = 0;
+  this->LastFrameWasCached = false;
+  this->TimeToDraw = 0.0;
+  f.Cached = false;
+
+  vtkDataObject* object =
+    this->GetNumberOfInputConnections(0) ? this->GetInputDataObject(0, 0) : nullptr;
+  if (!object)
+  {
+    return false; // no input (the client, or a rank without data): nothing to draw, nothing to say
+  }
+  f.Input = vtkImageData::SafeDownCast(object);
+  if (!f.Input && !vtkDataSet::SafeDownCast(object) &&
+    object->GetNumberOfElements(vtkDataObject::POINT) == 0)
+  {
+    return false; // an empty placeholder (ParaView hands the client an empty partitioned dataset)
+  }
+  f.Renderer = ren;
+  f.Volume = vol;
+  f.Property = vol ? vol->GetProperty() : nullptr;
+  f.Window = ren ? vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow()) : nullptr;
+  if (!f.Input || !f.Property || !f.Window)
+  {
+    this->ReportError(!f.Input
+        ? std::string("the input is a ") + object->GetClassName() +
+          ": vtkOctreeVolumeMapper renders vtkImageData only"
+        : (!f.Property ? "volume has no property" : "needs an OpenGL render window"));
+    return false;
+  }
+  if (Input::HasNoExtentAtAll(f.Input))
+  {
+    return false; // an empty input renders nothing, silently (ranks without data)
+  }
+  const std::string bad = Input::CheckGeometry(f.Input);
+  if (!bad.empty())
+  {
+    this->ReportError(bad);
+    return false;
+  }
+
+  // Depth peeling calls the volume pass several times per frame: cast and draw once.
+  in.Observe(ren);
+  if (IsDepthPeelingPass(vol))
+  {
+    if (!in.WarnedAboutPeeling)
+    {
+      vtkWarningMacro("vtkOctreeVolumeMapper draws one image per frame and cannot take part in "
+                      "depth peeling of volumes; turning UseDepthPeelingForVolumes off on the "
+                      "renderer (the volume then composites after the translucent geometry).");
+      in.WarnedAboutPeeling = true;
+    }
+    ren->SetUseDepthPeelingForVolumes(false);
+    if (in.DrawnFrame == in.FrameNumber)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeMapper::UpdateVolumeView()
+{
+  vtkInternals& in = *this->Internals;
+  vtkInternals::FrameState& f = in.Frame;
+  int cellFlag = 0;
+  f.Scalars = vtkAbstractMapper::GetScalars(
+    f.Input, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+  const bool independent = f.Property->GetIndependentComponents() != 0;
+  DataKey key;
+  key.Kind = Input::Classify(f.Scalars, independent);
+  if (key.Kind == Input::Kind::Invalid)
+  {
+    this->ReportError(!f.Scalars ? Input::DescribeMissingScalars(f.Input, this->ScalarMode,
+                                     this->ArrayAccessMode, this->ArrayId, this->ArrayName)
+                                 : Input::DescribeUnsupportedArray(f.Scalars, independent));
+    return false;
+  }
+  key.Scalars = f.Scalars;
+  key.ScalarsTime = f.Scalars->GetMTime();
+  key.InputTime = f.Input->GetMTime();
+  key.Pointer = f.Scalars->GetVoidPointer(0);
+  key.Cells = cellFlag != 0;
+  f.Packed = key.Kind != Input::Kind::Scalars;
+  f.DataChanged = key != in.Data;
+  if (!f.DataChanged)
+  {
+    return true;
+  }
+
+  ov::Volume v = Input::Grid(f.Input, key.Cells, key.Kind);
+  std::string bad = Input::CheckTupleCount(f.Scalars, v, key.Cells);
+  if (bad.empty())
+  {
+    bad = Input::View(f.Scalars, key.Kind, v, in.Converted);
+  }
+  if (bad.empty())
+  {
+    const std::string err = v.Validate();
+    if (!err.empty())
+    {
+      bad = "invalid image: " + err.substr(0, err.size() >= 2 ? err.size() - 2 : 0); // no "; "
+    }
+  }
+  if (!bad.empty())
+  {
+    in.Data = DataKey(); // try again next frame
+    this->ReportError(bad);
+    return false;
+  }
+  in.Volume = v;
+  in.Data = key;
+  in.OctreeValid = false;
+  in.ImageValid = false;
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeMapper::UpdateTransferFunction()
+{
+  vtkInternals& in = *this->Internals;
+  vtkInternals::FrameState& f = in.Frame;
+  f.TFTime = f.Property->GetMTime();
+  if (f.Packed)
+  {
+    return true; // colours carried by the voxels
+  }
+  const std::string noNodes = Input::CheckTransferFunctions(f.Property);
+  if (!noNodes.empty())
+  {
+    this->ReportError(noNodes);
+    return false;
+  }
+  TableKey key;
+  key.Time = TableTime(f.Property);
+  key.Resolution = this->TransferFunctionResolution;
+  TableRange(f.Property, f.Scalars, key.Range);
+  f.TFTime = key.Time;
+  if (!(key == in.Tables) || f.DataChanged)
+  {
+    FillTables(f.Property, key.Range, key.Resolution, in.TF);
+    in.Tables = key;
+    in.ImageValid = false;
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeMapper::UpdateOctree()
+{
+  vtkInternals& in = *this->Internals;
+  const bool packed = in.Frame.Packed;
+  const ov::TransferFunction* tf = packed ? nullptr : &in.TF;
+  if (!in.OctreeValid)
+  {
+    this->UpdateProgress(0.0);
+    const std::string built = BuildOctree(in.Octree, in.Volume, tf, this->NumberOfThreads,
+      [this](double fraction) { this->UpdateProgress(fraction); });
+    if (!built.empty())
+    {
+      this->ReportError(built);
+      return false;
+    }
+    ++this->NumberOfOctreeBuilds;
+    in.OctreeValid = true;
+    if (!packed)
+    {
+      in.OctreeTF = in.TF;
+    }
+    this->UpdateProgress(1.0);
+  }
+  else if (!packed && !in.TF.SameVisibility(in.OctreeTF))
+  {
+    // Where the opacity is zero changed: re-derive emptiness. (A change of colours or of
+    // non-zero opacities leaves every cell's emptiness, hence the octree, as it is.)
+    in.Octree.Reclassify(in.Volume, in.TF, this->NumberOfThreads);
+    ++this->NumberOfOctreeReclassifications;
+    in.OctreeTF = in.TF;
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeMapper::UpdateSettings()
+{
+  vtkInternals& in = *this->Internals;
+  vtkInternals::FrameState& f = in.Frame;
+  vtkRenderer* ren = f.Renderer;
+
+  // ---- Viewport: this renderer's, within this tile (tiled displays, IceT).
+  ren->GetTiledSizeAndOrigin(&f.Width, &f.Height, &f.X0, &f.Y0);
+  if (f.Width < 1 || f.Height < 1)
+  {
+    // Outside this tile (tiled displays) is nothing to draw; an empty viewport is a mistake.
+    const int* size = ren->GetSize();
+    if (size[0] < 1 || size[1] < 1)
+    {
+      this->ReportError("the renderer's viewport is empty (" + std::to_string(size[0]) + " x " +
+        std::to_string(size[1]) + " pixels)");
+    }
+    return false;
+  }
+
+  // ---- Matrices: world -> clip for this viewport (the camera's projection as given: explicit
+  // under IceT, each stereo eye), and data -> world.
+  vtkCamera* cam = ren->GetActiveCamera();
+  vtkNew<vtkMatrix4x4> viewProj;
+  vtkMatrix4x4::Multiply4x4(cam->GetProjectionTransformMatrix(ren->GetTiledAspectRatio(), -1, 1),
+    cam->GetViewTransformMatrix(), viewProj);
+  DataToWorldMatrix(f.Volume, f.Input, f.DataToWorld);
+  vtkMatrix4x4::Multiply4x4(viewProj, f.DataToWorld, f.DataToClip);
+  const std::string badCamera = Input::CheckMatrices(viewProj, f.DataToWorld, cam);
+  if (!badCamera.empty())
+  {
+    this->ReportError(badCamera);
+    return false;
+  }
+
+  // ---- The kernel's settings.
+  ov::RenderSettings& rs = f.Settings;
+  rs = ov::RenderSettings();
+  vtkVolumeProperty* prop = f.Property;
+  const double minSpacing =
+    std::min({ in.Volume.spacing[0], in.Volume.spacing[1], in.Volume.spacing[2] });
+  // vtkSetClampMacro lets NaN through; the kernel replaces non-finite values by its defaults.
+  rs.sampleDistance = this->SampleDistance * minSpacing;
+  rs.mode = static_cast<ov::CompositingMode>(this->CompositingMode);
+  rs.earlyTerminationOpacity = this->EarlyTerminationOpacity;
+  rs.firstHitOpacityThreshold = this->FirstHitOpacityThreshold;
+  rs.numberOfThreads = this->NumberOfThreads;
+  rs.tileSize = CastTileSize;
+  rs.imageParts = this->NumberOfImageParts;
+  rs.imagePart = std::min(this->ImagePart, this->NumberOfImageParts - 1);
+  rs.useOctree = this->UseOctree;
+  rs.interpolation = prop->GetInterpolationType() == VTK_NEAREST_INTERPOLATION
+    ? ov::Interpolation::Nearest
+    : ov::Interpolation::Linear;
+  const double unit = prop->GetScalarOpacityUnitDistance(0);
+  rs.voxelUnitDistance = unit > 0 ? unit : 1.0;
+  const double* grid = this->SampleGridBounds;
+  if (grid[0] <= grid[1] && grid[2] <= grid[3] && grid[4] <= grid[5])
+  {
+    rs.sampleAnchor.enabled = true;
+    std::copy(grid, grid + 6, rs.sampleAnchor.bounds.begin());
+  }
+  if (this->Cropping)
+  {
+    rs.cropping.enabled = true;
+    std::copy(
+      this->CroppingRegionPlanes, this->CroppingRegionPlanes + 6, rs.cropping.planes.begin());
+    rs.cropping.flags = this->CroppingRegionFlags;
+  }
+  rs.clipPlanes = ClipPlanesInData(this->ClippingPlanes, f.DataToWorld);
+  rs.shading = ShadingInData(prop, ren, f.DataToWorld);
+  if (!f.Packed)
+  {
+    rs.gradientOpacity = GradientOpacityTable(prop);
+    if (rs.gradientOpacity.enabled)
+    {
+      f.TFTime = std::max(f.TFTime, prop->GetGradientOpacity(0)->GetMTime());
+    }
+  }
+
+  // ---- Image size: coarser while the user interacts (the window asks for more than one frame
+  // a second: VTK's interactors and ParaView's interactive renders do; still renders ask for far
+  // less).
+  const bool interactive =
+    this->AutoAdjustImageSampleDistance && f.Window->GetDesiredUpdateRate() > 1.0;
+  double isd = interactive ? this->InteractiveImageSampleDistance : this->ImageSampleDistance;
+  isd = std::isfinite(isd) ? std::min(std::max(isd, 1.0), 16.0) : 1.0; // NaN passes the clamp
+  f.CastWidth = std::max(1, int(std::lround(f.Width / isd)));
+  f.CastHeight = std::max(1, int(std::lround(f.Height / isd)));
+  // A magnified image part interpolates across its border: cast a pixel more around it.
+  rs.imagePartMargin = f.CastWidth != f.Width || f.CastHeight != f.Height ? 1 : 0;
+
+  // ---- Cache signature: everything the image depends on, except the opaque depth (compared on
+  // its own after the read-back).
+  std::vector<double>& sig = f.Signature;
+  sig.clear();
+  for (int i = 0; i < 4; ++i)
+  {
+    for (int j = 0; j < 4; ++j)
+    {
+      sig.push_back(f.DataToClip->GetElement(i, j));
+    }
+  }
+  for (double v : { double(f.CastWidth), double(f.CastHeight), double(f.Width), double(f.Height),
+         double(f.X0), double(f.Y0), double(in.Data.ScalarsTime), double(in.Data.InputTime),
+         double(f.TFTime), double(this->GetMTime()), double(f.Volume->GetMTime()) })
+  {
+    sig.push_back(v);
+  }
+  for (const ov::Light& l : rs.shading.lights)
+  {
+    sig.insert(sig.end(),
+      { l.direction[0], l.direction[1], l.direction[2], double(l.color[0]), double(l.color[1]),
+        double(l.color[2]), double(l.intensity) });
+  }
+  // A vtkPlane moved inside the collection changes neither the collection nor the mapper.
+  for (const ov::ClipPlane& p : rs.clipPlanes)
+  {
+    sig.insert(sig.end(), { p.normal[0], p.normal[1], p.normal[2], p.offset });
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeMapper::ReadOpaqueDepth()
+{
+  vtkInternals& in = *this->Internals;
+  vtkInternals::FrameState& f = in.Frame;
+  vtkOpenGLState* state = f.Window->GetState();
+  const int w = f.Width, h = f.Height;
+  in.Depth.resize(std::size_t(w) * std::size_t(h));
+
+  // The depth of the framebuffer being drawn into now. Under IceT that is IceT's own buffer, not
+  // the window's render framebuffer (which then holds the previous composited frame, with every
+  // rank's geometry in it), so read the bound one directly when it is single-sampled and has a
+  // depth buffer. Both are asked first: a read that fails would leave a GL error behind.
+  unsigned int drawBinding = 0, drawBuffer = 0;
+  state->GetCurrentDrawFramebufferState(drawBinding, drawBuffer);
+  GLint samples = 0;
+  state->vtkglGetIntegerv(GL_SAMPLES, &samples);
+  bool read = false;
+  if (samples <= 1)
+  {
+    state->PushReadFramebufferBinding();
+    state->vtkglBindFramebuffer(GL_READ_FRAMEBUFFER, drawBinding);
+    GLint depthType = GL_NONE;
+    glGetFramebufferAttachmentParameteriv(GL_READ_FRAMEBUFFER,
+      drawBinding == 0 ? GL_DEPTH : GL_DEPTH_ATTACHMENT, GL_FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE,
+      &depthType);
+    if (depthType != GL_NONE)
+    {
+      state->vtkglPixelStorei(GL_PACK_ALIGNMENT, 1);
+      glReadPixels(f.X0, f.Y0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, in.Depth.data());
+      read = true;
+    }
+    state->PopReadFramebufferBinding();
+  }
+  if (!read)
+  {
+    // Multisampled: GetZbufferData resolves it (from the window's render framebuffer) and leaves
+    // the scissor test off; keep the caller's scissor state.
+    vtkOpenGLState::ScopedglEnableDisable scissor(state, GL_SCISSOR_TEST);
+    if (!f.Window->GetZbufferData(f.X0, f.Y0, f.X0 + w - 1, f.Y0 + h - 1, in.Depth.data()))
+    {
+      std::fill(in.Depth.begin(), in.Depth.end(), 1.f);
+    }
+  }
+
+  // At the cast resolution: the depth at each cast pixel's centre.
+  const int cw = f.CastWidth, ch = f.CastHeight;
+  in.DepthSmall.resize(std::size_t(cw) * std::size_t(ch));
+  if (cw == w && ch == h)
+  {
+    std::copy(in.Depth.begin(), in.Depth.end(), in.DepthSmall.begin());
+    return true;
+  }
+  for (int y = 0; y < ch; ++y)
+  {
+    const int sy = std::min(h - 1, int((y + 0.5) * h / ch));
+    for (int x = 0; x < cw; ++x)
+    {
+      const int sx = std::min(w - 1, int((x + 0.5) * w / cw));
+      in.DepthSmall[std::size_t(y) * cw + x] = in.Depth[std::size_t(sy) * w + sx];
+    }
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeMapper::Cast()
+{
+  vtkInternals& in = *this->Internals;
+  vtkInternals::FrameState& f = in.Frame;
+  // Unless nothing the image depends on has changed, opaque geometry included (it may have moved
+  // without anything in the signature changing).
+  f.Cached = in.ImageValid && f.Signature == in.Signature && in.Image.width == f.CastWidth &&
+    in.Image.height == f.CastHeight && in.DepthSmall == in.CastDepth;
+  this->LastFrameWasCached = f.Cached;
+  this->LastImageSize[0] = f.CastWidth;
+  this->LastImageSize[1] = f.CastHeight;
+  if (f.Cached)
+  {
+    return true;
+  }
+  ov::Camera camera;
+  camera.viewProjection = RowMajor(f.DataToClip);
+  camera.width = f.CastWidth;
+  camera.height = f.CastHeight;
+  camera.depthLimit = in.DepthSmall.data();
+  const double t0 = vtkTimerLog::GetUniversalTime();
+  const ov::FrameStats stats =
+    ov::Render(in.Volume, in.Octree, f.Packed ? nullptr : &in.TF, camera, f.Settings, in.Image);
+  this->LastCastTime = vtkTimerLog::GetUniversalTime() - t0;
+  in.TexturesHoldImage = false;
+  if (!stats.error.empty())
+  {
+    in.ImageValid = false;
+    this->ReportError("cannot render: " + stats.error);
+    return false;
+  }
+  in.LastError.clear();
+  this->LastRaysCast = vtkIdType(stats.raysCast);
+  this->LastSamples = vtkIdType(stats.samples);
+  in.Signature = f.Signature;
+  in.CastDepth = in.DepthSmall;
+  in.ImageValid = true;
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeMapper::Draw()
+{
+  vtkInternals& in = *this->Internals;
+  vtkInternals::FrameState& f = in.Frame;
+  vtkOpenGLRenderWindow* win = f.Window;
+  vtkOpenGLState* state = win->GetState();
+
+  // ---- GL objects of this window's context: made here, once (again after a release, or in a
+  // new window, whose predecessor's objects are released in their own context first).
+  if (in.GLWindow.GetPointer() != win)
+  {
+    in.ReleaseGL();
+    in.GLWindow = win;
+  }
+  if (in.Quad && !in.Quad->Program)
+  {
+    in.Quad.reset(); // the window's shader cache was released under it
+  }
+  if (!in.Quad)
+  {
+    in.Quad.reset(new vtkOpenGLQuadHelper(win, nullptr, vtkOctreeVolumeImageFS, ""));
+    if (!in.Quad->Program)
+    {
+      in.Quad.reset();
+      this->ReportError("could not compile the image shader");
+      return false;
+    }
+  }
+  else
+  {
+    win->GetShaderCache()->ReadyShaderProgram(in.Quad->Program);
+  }
+  for (vtkSmartPointer<vtkTextureObject>* t :
+    { &in.ColorTexture, &in.DepthTexture, &in.PartTexture })
+  {
+    if (!*t)
+    {
+      *t = vtkSmartPointer<vtkTextureObject>::New();
+      (*t)->SetContext(win);
+      in.TexturesHoldImage = false;
+    }
+  }
+
+  // ---- Upload: the image when it changed; the part mask (one texel per tile, 1 = this
+  // mapper's part: ov::ImagePartOfTile is the one rule) when the split or the size changed.
+  const int cw = f.CastWidth, ch = f.CastHeight;
+  if (!in.TexturesHoldImage || int(in.ColorTexture->GetWidth()) != cw ||
+    int(in.ColorTexture->GetHeight()) != ch)
+  {
+    in.ColorTexture->Create2DFromRaw(
+      unsigned(cw), unsigned(ch), 4, VTK_FLOAT, static_cast<void*>(in.Image.rgba.data()));
+    in.DepthTexture->Create2DFromRaw(
+      unsigned(cw), unsigned(ch), 1, VTK_FLOAT, static_cast<void*>(in.Image.depth.data()));
+    in.TexturesHoldImage = true;
+  }
+  const ov::RenderSettings& rs = f.Settings;
+  const int tiles[2] = { (cw + CastTileSize - 1) / CastTileSize,
+    (ch + CastTileSize - 1) / CastTileSize };
+  const int partKey[4] = { tiles[0], tiles[1], rs.imageParts, rs.imagePart };
+  if (!std::equal(partKey, partKey + 4, in.PartMaskKey))
+  {
+    in.PartMask.resize(std::size_t(tiles[0]) * std::size_t(tiles[1]));
+    for (int ty = 0; ty < tiles[1]; ++ty)
+    {
+      for (int tx = 0; tx < tiles[0]; ++tx)
+      {
+        in.PartMask[std::size_t(ty) * tiles[0] + tx] =
+          ov::ImagePartOfTile(tx, ty, rs.imageParts) == rs.imagePart ? 1.f : 0.f;
+      }
+    }
+    in.PartTexture->Create2DFromRaw(
+      unsigned(tiles[0]), unsigned(tiles[1]), 1, VTK_FLOAT, static_cast<void*>(in.PartMask.data()));
+    std::copy(partKey, partKey + 4, in.PartMaskKey);
+  }
+  const bool magnify = cw != f.Width || ch != f.Height;
+  in.ColorTexture->SetMinificationFilter(
+    magnify ? vtkTextureObject::Linear : vtkTextureObject::Nearest);
+  in.ColorTexture->SetMagnificationFilter(
+    magnify ? vtkTextureObject::Linear : vtkTextureObject::Nearest);
+  for (vtkTextureObject* t : { in.DepthTexture.GetPointer(), in.PartTexture.GetPointer() })
+  {
+    t->SetMinificationFilter(vtkTextureObject::Nearest);
+    t->SetMagnificationFilter(vtkTextureObject::Nearest);
+  }
+
+  // ---- The quad, with every state it changes restored on the way out.
+  in.ColorTexture->Activate();
+  in.DepthTexture->Activate();
+  in.PartTexture->Activate();
+  vtkShaderProgram* program = in.Quad->Program;
+  program->SetUniformi("colorTexture", in.ColorTexture->GetTextureUnit());
+  program->SetUniformi("depthTexture", in.DepthTexture->GetTextureUnit());
+  program->SetUniformi("partTexture", in.PartTexture->GetTextureUnit());
+  const bool firstHit = this->CompositingMode == FirstHit;
+  program->SetUniformi("writeDepth", firstHit ? 1 : 0);
+  const float tileCount[2] = { float(cw) / CastTileSize, float(ch) / CastTileSize };
+  program->SetUniform2f("tileCount", tileCount);
+  {
+    vtkOpenGLState::ScopedglViewport viewport(state);
+    vtkOpenGLState::ScopedglEnableDisable blend(state, GL_BLEND);
+    vtkOpenGLState::ScopedglEnableDisable depthTest(state, GL_DEPTH_TEST);
+    vtkOpenGLState::ScopedglBlendFuncSeparate blendFunc(state);
+    vtkOpenGLState::ScopedglDepthMask depthMask(state);
+    vtkOpenGLState::ScopedglDepthFunc depthFunc(state);
+    state->vtkglViewport(f.X0, f.Y0, f.Width, f.Height);
+    if (rs.imageParts > 1 && this->ClearOtherImageParts)
+    {
+      // Other geometry this rank drew in the other parts' pixels: the rank casting them has it
+      // too, so it is counted once when the group's images are blended.
+      state->vtkglDisable(GL_BLEND);
+      state->vtkglDisable(GL_DEPTH_TEST);
+      state->vtkglDepthMask(GL_FALSE);
+      program->SetUniformi("clearPass", 1);
+      in.Quad->Render();
+    }
+    program->SetUniformi("clearPass", 0);
+    state->vtkglEnable(GL_BLEND);
+    state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    if (firstHit)
+    {
+      // Opaque voxels with their true depth: tested and written like any surface.
+      state->vtkglEnable(GL_DEPTH_TEST);
+      state->vtkglDepthFunc(GL_LEQUAL);
+      state->vtkglDepthMask(GL_TRUE);
+    }
+    else
+    {
+      // The rays already stopped at opaque geometry; translucent results write no depth.
+      state->vtkglDisable(GL_DEPTH_TEST);
+      state->vtkglDepthMask(GL_FALSE);
+    }
+    in.Quad->Render();
+  }
+  in.PartTexture->Deactivate();
+  in.DepthTexture->Deactivate();
+  in.ColorTexture->Deactivate();
+  return true;
+}
+
+//------------------------------------------------------------------------------
+vtkIdType vtkOctreeVolumeMapper::CountNonEmptyCells(
+  vtkImageData* image, vtkVolumeProperty* property)
+{
+  if (!image || !property || Input::HasNoExtentAtAll(image) || !Input::CheckGeometry(image).empty())
+  {
+    return -1;
+  }
+  int cellFlag = 0;
+  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(
+    image, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+  const Input::Kind kind = Input::Classify(scalars, property->GetIndependentComponents() != 0);
+  if (kind == Input::Kind::Invalid)
+  {
+    return -1;
+  }
+  ov::Volume volume = Input::Grid(image, cellFlag != 0, kind);
+  std::vector<double> converted;
+  if (!Input::CheckTupleCount(scalars, volume, cellFlag != 0).empty() ||
+    !Input::View(scalars, kind, volume, converted).empty() || !volume.Validate().empty())
+  {
+    return -1;
+  }
+  ov::TransferFunction tf;
+  const bool packed = kind != Input::Kind::Scalars;
+  if (!packed)
+  {
+    if (!Input::CheckTransferFunctions(property).empty())
+    {
+      return -1;
+    }
+    double range[2];
+    TableRange(property, scalars, range);
+    FillTables(property, range, this->TransferFunctionResolution, tf);
+  }
+  ov::Octree octree;
+  if (!BuildOctree(octree, volume, packed ? nullptr : &tf, this->NumberOfThreads, {}).empty())
+  {
+    return -1;
+  }
+  return vtkIdType(octree.NumberOfNonEmptyCells());
+}
+
+//------------------------------------------------------------------------------
+std::string vtkOctreeVolumeMapper::DescribeInputProblem(
+  vtkImageData* image, const char* arrayName, int association)
+{
+  if (!image || Input::HasNoExtentAtAll(image))
+  {
+    return std::string(); // "no data here": the client, a rank without a piece
+  }
+  const int* e = image->GetExtent();
+  if (e[0] > e[1] || e[2] > e[3] || e[4] > e[5])
+  {
+    return Input::CheckGeometry(image);
+  }
+  if (!arrayName || !arrayName[0])
+  {
+    return std::string();
+  }
+  vtkDataSetAttributes* data = association == vtkDataObject::FIELD_ASSOCIATION_CELLS
+    ? static_cast<vtkDataSetAttributes*>(image->GetCellData())
+    : static_cast<vtkDataSetAttributes*>(image->GetPointData());
+  vtkAbstractArray* array = data->GetAbstractArray(arrayName);
+  if (!array || vtkArrayDownCast<vtkDataArray>(array))
+  {
+    return std::string(); // absent (ParaView hides the volume then) or numeric: Render's job
+  }
+  return Input::DescribeMissingScalars(image,
+    association == vtkDataObject::FIELD_ASSOCIATION_CELLS ? VTK_SCALAR_MODE_USE_CELL_FIELD_DATA
+                                                          : VTK_SCALAR_MODE_USE_POINT_FIELD_DATA,
+    VTK_GET_ARRAY_BY_NAME, -1, arrayName);
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "SampleDistance: " << this->SampleDistance << "\n";
+  os << indent << "CompositingMode: "
+     << (this->CompositingMode == FrontToBack
+            ? "FrontToBack"
+            : (this->CompositingMode == BackToFront ? "BackToFront" : "FirstHit"))
+     << "\n";
+  os << indent << "EarlyTerminationOpacity: " << this->EarlyTerminationOpacity << "\n";
+  os << indent << "FirstHitOpacityThreshold: " << this->FirstHitOpacityThreshold << "\n";
+  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
+  os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
+  os << indent << "InteractiveImageSampleDistance: " << this->InteractiveImageSampleDistance
+     << "\n";
+  os << indent << "AutoAdjustImageSampleDistance: " << this->AutoAdjustImageSampleDistance << "\n";
+  os << indent << "UseOctree: " << this->UseOctree << "\n";
+  os << indent << "TransferFunctionResolution: " << this->TransferFunctionResolution << "\n";
+  os << indent << "SampleGridBounds: " << this->SampleGridBounds[0] << " "
+     << this->SampleGridBounds[1] << " " << this->SampleGridBounds[2] << " "
+     << this->SampleGridBounds[3] << " " << this->SampleGridBounds[4] << " "
+     << this->SampleGridBounds[5] << "\n";
+  os << indent << "NumberOfImageParts: " << this->NumberOfImageParts << "\n";
+  os << indent << "ImagePart: " << this->ImagePart << "\n";
+  os << indent << "ClearOtherImageParts: " << this->ClearOtherImageParts << "\n";
+  os << indent << "NumberOfOctreeBuilds: " << this->NumberOfOctreeBuilds << "\n";
+  os << indent << "NumberOfOctreeReclassifications: " << this->NumberOfOctreeReclassifications
+     << "\n";
+  for (int s = 0; s < NumberOfStages; ++s)
+  {
+    os << indent << "LastStageTime[" << GetStageName(s) << "]: " << this->Internals->StageTime[s]
+       << "\n";
+  }
+}
