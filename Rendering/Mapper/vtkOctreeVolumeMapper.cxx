@@ -40,6 +40,7 @@
 #include "ovRenderer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -372,6 +373,8 @@ public:
   ov::Octree Octree;
   bool OctreeValid = false;
   ov::TransferFunction OctreeTF; // the tables the octree was classified with
+  // VoxelsModified() extents not yet applied to the octree (input structured coordinates).
+  std::vector<std::array<int, 6>> PendingEdits;
 
   // The last cast image and what it depended on.
   ov::Image Image;
@@ -651,12 +654,23 @@ bool vtkOctreeVolumeMapper::UpdateVolumeView()
   key.Cells = cellFlag != 0;
   f.Packed = key.Kind != Input::Kind::Scalars;
   f.DataChanged = key != in.Data;
+  ov::Volume v = Input::Grid(f.Input, key.Cells, key.Kind);
+  if (f.DataChanged && !in.PendingEdits.empty() && in.OctreeValid &&
+    key.Scalars == in.Data.Scalars && key.Pointer == in.Data.Pointer && key.Kind == in.Data.Kind &&
+    key.Cells == in.Data.Cells && v.dims == in.Volume.dims && v.spacing == in.Volume.spacing &&
+    v.origin == in.Volume.origin && v.centering == in.Volume.centering)
+  {
+    // The same array, written in place, and only where VoxelsModified() said: its modification
+    // time moved with the edits. UpdateOctree applies them; the view stands.
+    in.Data = key;
+    f.DataChanged = false;
+  }
   if (!f.DataChanged)
   {
     return true;
   }
+  in.PendingEdits.clear(); // a new view and a new octree cover them
 
-  ov::Volume v = Input::Grid(f.Input, key.Cells, key.Kind);
   std::string bad = Input::CheckTupleCount(f.Scalars, v, key.Cells);
   if (bad.empty())
   {
@@ -731,13 +745,18 @@ bool vtkOctreeVolumeMapper::UpdateOctree()
     }
     ++this->NumberOfOctreeBuilds;
     in.OctreeValid = true;
+    in.PendingEdits.clear();
     if (!packed)
     {
       in.OctreeTF = in.TF;
     }
     this->UpdateProgress(1.0);
   }
-  else if (!packed && !in.TF.SameVisibility(in.OctreeTF))
+  else if (!in.PendingEdits.empty() && !this->ApplyVoxelEdits())
+  {
+    return this->UpdateOctree(); // too many edits: rebuilt instead
+  }
+  if (!packed && !in.TF.SameVisibility(in.OctreeTF))
   {
     // Where the opacity is zero changed: re-derive emptiness. (A change of colours or of
     // non-zero opacities leaves every cell's emptiness, hence the octree, as it is.)
@@ -745,6 +764,92 @@ bool vtkOctreeVolumeMapper::UpdateOctree()
     ++this->NumberOfOctreeReclassifications;
     in.OctreeTF = in.TF;
   }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeMapper::VoxelsModified(const int extent[6])
+{
+  if (extent[0] > extent[1] || extent[2] > extent[3] || extent[4] > extent[5])
+  {
+    return;
+  }
+  this->Internals->PendingEdits.push_back(
+    { { extent[0], extent[1], extent[2], extent[3], extent[4], extent[5] } });
+  this->Modified(); // the image depends on the voxels: cast again
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeMapper::VoxelsModified(
+  int imin, int imax, int jmin, int jmax, int kmin, int kmax)
+{
+  const int extent[6] = { imin, imax, jmin, jmax, kmin, kmax };
+  this->VoxelsModified(extent);
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeMapper::ApplyVoxelEdits()
+{
+  vtkInternals& in = *this->Internals;
+  vtkInternals::FrameState& f = in.Frame;
+  // The edits in kernel indices ((0,0,0) = the first point or cell of the input's extent),
+  // clipped to the volume.
+  const int* e = f.Input->GetExtent();
+  std::vector<std::array<std::int64_t, 6>> boxes;
+  double voxels = 0;
+  for (const std::array<int, 6>& edit : in.PendingEdits)
+  {
+    std::array<std::int64_t, 6> b;
+    bool empty = false;
+    for (int a = 0; a < 3; ++a)
+    {
+      b[2 * a] = std::max<std::int64_t>(std::int64_t(edit[2 * a]) - e[2 * a], 0);
+      b[2 * a + 1] =
+        std::min<std::int64_t>(std::int64_t(edit[2 * a + 1]) - e[2 * a], in.Volume.dims[a] - 1);
+      empty = empty || b[2 * a] > b[2 * a + 1];
+    }
+    if (!empty)
+    {
+      boxes.push_back(b);
+      voxels += double(b[1] - b[0] + 1) * double(b[3] - b[2] + 1) * double(b[5] - b[4] + 1);
+    }
+  }
+  in.PendingEdits.clear();
+  // An update costs about 100 times a voxel's share of a build (ovCoreBenchmark: 1.0-2.2 us
+  // against 11-13 ns per voxel), so beyond 1/64 of the voxels a rebuild is as fast.
+  if (voxels > double(in.Volume.NumberOfValues()) / 64)
+  {
+    if (!in.Converted.empty())
+    {
+      // Types the kernel reads through a double copy: the whole copy again.
+      Input::View(f.Scalars, in.Data.Kind, in.Volume, in.Converted);
+    }
+    in.OctreeValid = false;
+    return false;
+  }
+  const ov::TransferFunction* tf = in.Frame.Packed ? nullptr : &in.TF;
+  for (const auto& b : boxes)
+  {
+    for (std::int64_t k = b[4]; k <= b[5]; ++k)
+    {
+      for (std::int64_t j = b[2]; j <= b[3]; ++j)
+      {
+        for (std::int64_t i = b[0]; i <= b[1]; ++i)
+        {
+          if (!in.Converted.empty())
+          {
+            // Types the kernel reads through a double copy: refresh the copy first.
+            const std::size_t index = in.Volume.Index(i, j, k);
+            in.Converted[index] = f.Scalars->GetComponent(vtkIdType(index), 0);
+          }
+          in.Octree.UpdateVoxel(in.Volume, tf, i, j, k);
+        }
+      }
+    }
+  }
+  ++this->NumberOfOctreeUpdates;
+  this->NumberOfUpdatedVoxels += vtkIdType(voxels);
+  in.ImageValid = false;
   return true;
 }
 

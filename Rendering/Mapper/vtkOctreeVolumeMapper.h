@@ -211,6 +211,23 @@ public:
   vtkBooleanMacro(ClearOtherImageParts, bool);
   ///@}
 
+  ///@{
+  /**
+   * Tells the mapper that the application changed the input array's values inside `extent`
+   * (imin, imax, jmin, jmax, kmin, kmax in the input's structured coordinates, as
+   * vtkImageData::GetExtent: points for point data; for cell data the cells, each named by its
+   * lowest point), writing into the array's memory in place. The next frame updates the octree
+   * for those voxels (each re-classifies the octree cells that read it, O(octree levels)) instead
+   * of rebuilding it, and casts again; the image equals a rebuild's. Calling Modified() on the
+   * array as well is allowed (other consumers of the data need it). Edits that add up to more
+   * than 1/64 of the voxels before a frame rebuild instead (cheaper then). The array (pointer,
+   * type, length) and the image's geometry must stay as they were; if they changed, the mapper
+   * rebuilds. Parts of the extent outside the image are ignored.
+   */
+  void VoxelsModified(const int extent[6]);
+  void VoxelsModified(int imin, int imax, int jmin, int jmax, int kmin, int kmax);
+  ///@}
+
   void Render(vtkRenderer* ren, vtkVolume* vol) override;
   void ReleaseGraphicsResources(vtkWindow* window) override;
 
@@ -234,6 +251,15 @@ public:
    */
   vtkGetMacro(NumberOfOctreeBuilds, int);
   vtkGetMacro(NumberOfOctreeReclassifications, int);
+  ///@}
+
+  ///@{
+  /**
+   * Frames that updated the octree from VoxelsModified() edits instead of rebuilding it, and the
+   * voxels those frames updated, since this mapper was created.
+   */
+  vtkGetMacro(NumberOfOctreeUpdates, int);
+  vtkGetMacro(NumberOfUpdatedVoxels, vtkIdType);
   ///@}
 
   /**
@@ -307,6 +333,8 @@ protected:
   double LastCastTime = 0.0;
   int NumberOfOctreeBuilds = 0;
   int NumberOfOctreeReclassifications = 0;
+  int NumberOfOctreeUpdates = 0;
+  vtkIdType NumberOfUpdatedVoxels = 0;
 
   ///@{
   /**
@@ -322,6 +350,10 @@ protected:
   bool Cast();
   bool Draw();
   ///@}
+
+  /// UpdateOctree()'s part for VoxelsModified() edits: updates the octree voxel by voxel, or
+  /// (false) marks it for a rebuild when the edits are too many.
+  bool ApplyVoxelEdits();
 
   /// Reports `message` with vtkErrorMacro once per distinct problem (again only after a good
   /// frame or a change of the input).

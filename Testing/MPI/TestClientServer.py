@@ -15,16 +15,10 @@ try:
         Connect("localhost", int(sys.argv[3]))
         LoadPlugin(plugin, remote=True, ns=globals())
     LoadPlugin(plugin, remote=False, ns=globals())
-    v = CreateRenderView()
-    v.ViewSize = [300, 300]
-    v.OrientationAxesVisibility = 0
-    v.UseFXAA = 0
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Python"))
+    import ovtest
+    v = ovtest.new_view(300)
     v.RemoteRenderThreshold = 0  # render on the server
-    v.Background = [0.1, 0.1, 0.15]
-    try:
-        v.UseColorPaletteForBackground = 0
-    except AttributeError:
-        pass
     w = Wavelet()
     w.WholeExtent = [-20, 20, -20, 20, -12, 12]
     d = Show(w, v)

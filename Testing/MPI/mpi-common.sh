@@ -27,6 +27,9 @@ with_retries() {
     rc=0
     "$@" > "$prefix.attempt$attempt.log" 2>&1 || rc=$?
     grep -v '^\s*$' "$prefix.attempt$attempt.log" | grep -v '^ \|^\x1b\[0m$' | tail -4 || true
+    # OpenGL errors logged by any rank reach CTest's output (its FAIL_REGULAR_EXPRESSION fails
+    # the test on them), not only the log file.
+    grep -h "OpenGL errors detected\|Mesa: User error" "$prefix.attempt$attempt.log" || true
     [ "$rc" -eq 0 ] && return 0
     grep -m3 "ERR|\|Error\|Traceback" "$prefix.attempt$attempt.log" || true
     echo "RETRY: '$*' ended with status $rc (attempt $attempt of $attempts)"

@@ -14,6 +14,6 @@ for config in "1 1 np1k1 skew" "4 1 np4k1 skew" "4 2 np4k2 skew" "4 4 np4k4 skew
   "4 0 np4k0 skew" "3 1 np3k1 skew" "3 3 np3k3 skew" "1 1 np1even even" "4 0 np4k0even even"; do
   set -- $config
   with_retries 4 "$out/$3" own_xvfb timeout 150 mpirun -np "$1" --oversubscribe pvbatch \
-    --symmetric "$src/Testing/Python/TestReplicationGroupsRender.py" "$plugin" "$out" "$3" "$2" "$4"
+    --symmetric "$src/Testing/MPI/TestReplicationGroupsRender.py" "$plugin" "$out" "$3" "$2" "$4"
 done
-pvpython "$src/Testing/Python/TestReplicationGroupsCompare.py" "$out"
+pvpython "$src/Testing/MPI/TestReplicationGroupsCompare.py" "$out"

@@ -14,14 +14,14 @@ try:
     os.makedirs(out, exist_ok=True)
     LoadPlugin(plugin, remote=False, ns=globals())
 
-    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-    import ovimages
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Python"))
+    import ovtest
 
     def view():
-        return ovimages.new_view(320)
+        return ovtest.new_view(320)
 
     def camera(v, azimuth=35, elevation=25):
-        ovimages.frame(v, azimuth, elevation)
+        ovtest.frame(v, azimuth, elevation)
 
     wavelet = Wavelet()
     wavelet.WholeExtent = [-24, 24, -20, 20, -16, 16]

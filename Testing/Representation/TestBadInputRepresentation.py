@@ -12,8 +12,8 @@ import os
 import sys
 import traceback
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from ovimages import check, finish  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Python"))
+from ovtest import check, finish  # noqa: E402
 
 FRAMES = 3
 
@@ -40,27 +40,16 @@ out.GetPointData().AddArray(five)
 try:
     from paraview.simple import *  # noqa: F401,F403
     import numpy as np
-    import ovimages
-    from vtkmodules.vtkCommonCore import vtkCommand, vtkOutputWindow
+    import ovtest
 
     plugin, case, out = sys.argv[1:4]
     os.makedirs(out, exist_ok=True)
     LoadPlugin(plugin, remote=False, ns=globals())
 
-    errors, warnings = [], []
+    messages = ovtest.Messages()
+    errors, warnings = messages.errors, messages.warnings
 
-    def on_error(obj, event, text=None):
-        errors.append(text or "")
-    on_error.CallDataType = "string0"
-
-    def on_warning(obj, event, text=None):
-        warnings.append(text or "")
-    on_warning.CallDataType = "string0"
-    ow = vtkOutputWindow.GetInstance()
-    ow.AddObserver(vtkCommand.ErrorEvent, on_error)
-    ow.AddObserver(vtkCommand.WarningEvent, on_warning)
-
-    v = ovimages.new_view(160)
+    v = ovtest.new_view(160)
     src = Wavelet()
     src.WholeExtent = [-8, 8, -8, 8, -8, 8]
     pf = ProgrammableFilter(Input=src)
@@ -88,7 +77,7 @@ try:
         count[0] += 1
         path = os.path.join(out, "%s_%d.png" % (case, count[0]))
         SaveScreenshot(path, v)
-        return ovimages.read_png(path)
+        return ovtest.read_png(path)
 
     # Regions (rows from the bottom, columns): the volume spans x in [-8, 8] (columns about
     # 10..90), the sphere x in [11, 19] (about 105..145).
@@ -97,8 +86,8 @@ try:
 
     good = shot()
     check(not errors and not warnings, "the good frame printed %s" % (errors + warnings))
-    check(ovimages.visible(good[VOLUME]) > 0.5, "good volume not visible")
-    check(ovimages.visible(good[SPHERE]) > 0.9, "sphere not visible")
+    check(ovtest.visible(good[VOLUME]) > 0.5, "good volume not visible")
+    check(ovtest.visible(good[SPHERE]) > 0.9, "sphere not visible")
 
     saved_points = list(otf.Points)
     saved_rgb = list(lut.RGBPoints)
@@ -155,14 +144,14 @@ try:
     check(len(errors) == 1, "%d errors instead of one" % len(errors))
     check(not [e for e in errors if expected not in e], "expected %r in every error" % expected)
     check(not warnings, "warnings: %s" % warnings)
-    check(ovimages.visible(bad[VOLUME]) < 0.01, "the volume drew something")
-    check(ovimages.rmse(bad[SPHERE], good[SPHERE]) < 1.0, "the sphere changed")
+    check(ovtest.visible(bad[VOLUME]) < 0.01, "the volume drew something")
+    check(ovtest.rmse(bad[SPHERE], good[SPHERE]) < 1.0, "the sphere changed")
 
     restore()
     del errors[:], warnings[:]
     again = shot()
     check(not errors and not warnings, "good input again printed %s" % (errors + warnings))
-    e = ovimages.rmse(again, good)
+    e = ovtest.rmse(again, good)
     print("%s: good input again, RMSE %.3f against the first frame" % (case, e))
     check(e < 0.5, "the volume does not come back (RMSE %.3f)" % e)
 except Exception:

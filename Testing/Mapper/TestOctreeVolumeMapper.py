@@ -20,21 +20,19 @@ parser.add_argument("--out", required=True)
 parser.add_argument("--update-baselines", action="store_true")
 args = parser.parse_args()
 sys.path.insert(0, args.python_dir)
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Python"))
 
 import numpy as np  # noqa: E402
-from ovimages import check, finish, read_png  # noqa: E402
+import ovtest  # noqa: E402
+from ovtest import (blobs, capture, check, finish, image_from, rmse, save_png,  # noqa: E402
+                    scalar_property, standard_view, visible, wavelet)
 from octreevolume.OctreeVolumeRendering import vtkOctreeVolumeMapper  # noqa: E402
-from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy  # noqa: E402
-from vtkmodules.vtkCommonCore import VTK_FLOAT, vtkCommand  # noqa: E402,F401
+from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
+from vtkmodules.vtkCommonCore import vtkCommand  # noqa: E402
 from vtkmodules.vtkCommonDataModel import (  # noqa: E402
     vtkImageData, vtkPiecewiseFunction, vtkPlane, vtkPlaneCollection)
 from vtkmodules.vtkFiltersSources import vtkSphereSource  # noqa: E402
-from vtkmodules.vtkImagingCore import vtkRTAnalyticSource  # noqa: E402
-from vtkmodules.vtkIOImage import vtkPNGReader, vtkPNGWriter  # noqa: E402
-from vtkmodules.vtkRenderingCore import (  # noqa: E402
-    vtkActor, vtkColorTransferFunction, vtkPolyDataMapper, vtkRenderer, vtkRenderWindow,
-    vtkVolume, vtkVolumeProperty, vtkWindowToImageFilter)
+from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper, vtkVolumeProperty  # noqa: E402
 import vtkmodules.vtkRenderingOpenGL2  # noqa: E402,F401
 import vtkmodules.vtkRenderingVolumeOpenGL2  # noqa: E402,F401
 from vtkmodules.vtkRenderingVolume import vtkFixedPointVolumeRayCastMapper  # noqa: E402
@@ -43,142 +41,23 @@ from vtkmodules.vtkRenderingVolumeOpenGL2 import vtkOpenGLGPUVolumeRayCastMapper
 SIZE = 256
 
 
-
-# ------------------------------------------------------------------ scenes
-def wavelet(n=48):
-    src = vtkRTAnalyticSource()
-    h = n // 2
-    src.SetWholeExtent(-h + 1, h, -h + 1, h, -h + 1, h)
-    src.Update()
-    return src.GetOutput()
-
-
-def image_from(values, spacing=(1, 1, 1), origin=(0, 0, 0), cells=False, name="values"):
-    """vtkImageData whose point (or cell) data is `values` (numpy, indexed [z, y, x, ...])."""
-    img = vtkImageData()
-    shape = values.shape[:3]
-    dims = (shape[2], shape[1], shape[0])
-    img.SetDimensions(*[d + 1 for d in dims] if cells else dims)
-    img.SetSpacing(*spacing)
-    img.SetOrigin(*origin)
-    comps = values.shape[3] if values.ndim == 4 else 1
-    flat = np.ascontiguousarray(values).reshape(-1, comps) if comps > 1 else \
-        np.ascontiguousarray(values).reshape(-1)
-    arr = numpy_to_vtk(flat, deep=1)
-    arr.SetName(name)
-    data = img.GetCellData() if cells else img.GetPointData()
-    data.SetScalars(arr)
-    return img
-
-
-def blobs(n=40, seed=3):
-    rng = np.random.default_rng(seed)
-    z, y, x = np.mgrid[0:n, 0:n, 0:n].astype(np.float64)
-    v = np.zeros((n, n, n))
-    for _ in range(5):
-        c = rng.uniform(0.25 * n, 0.75 * n, 3)
-        r = rng.uniform(0.08, 0.16) * n
-        v = np.maximum(v, np.exp(-((x - c[0]) ** 2 + (y - c[1]) ** 2 + (z - c[2]) ** 2) / r ** 2))
-    return v
-
-
-def scalar_property(lo, hi, opacity=0.3, threshold=0.35, shade=False):
-    ctf = vtkColorTransferFunction()
-    ctf.AddRGBPoint(lo, 0.1, 0.2, 0.9)
-    ctf.AddRGBPoint(lo + 0.5 * (hi - lo), 0.3, 0.9, 0.4)
-    ctf.AddRGBPoint(hi, 1.0, 0.3, 0.1)
-    otf = vtkPiecewiseFunction()
-    otf.AddPoint(lo, 0.0)
-    otf.AddPoint(lo + threshold * (hi - lo), 0.0)
-    otf.AddPoint(hi, opacity)
-    p = vtkVolumeProperty()
-    p.SetColor(ctf)
-    p.SetScalarOpacity(otf)
-    p.SetInterpolationTypeToLinear()
-    if shade:
-        p.ShadeOn()
-        p.SetAmbient(0.2)
-        p.SetDiffuse(0.8)
-        p.SetSpecular(0.3)
-        p.SetSpecularPower(20)
-    return p
-
-
-def make_window(mapper_or_volumes, prop=None, data=None, background=(0.1, 0.1, 0.15)):
-    ren = vtkRenderer()
-    ren.SetBackground(*background)
-    rw = vtkRenderWindow()
-    rw.SetSize(SIZE, SIZE)
-    rw.SetMultiSamples(0)
-    rw.SetOffScreenRendering(1)
-    rw.AddRenderer(ren)
-    return ren, rw
+def make_window(_=None):
+    return ovtest.render_window(SIZE)
 
 
 def volume_for(data, prop, mapper=None):
     mapper = mapper or vtkOctreeVolumeMapper()
-    mapper.SetInputData(data)
-    vol = vtkVolume()
-    vol.SetMapper(mapper)
-    vol.SetProperty(prop)
-    return vol, mapper
-
-
-def capture(rw):
-    rw.Render()
-    w2i = vtkWindowToImageFilter()
-    w2i.SetInput(rw)
-    w2i.SetInputBufferTypeToRGB()
-    w2i.ReadFrontBufferOff()
-    w2i.Update()
-    img = w2i.GetOutput()
-    dims = img.GetDimensions()
-    arr = vtk_to_numpy(img.GetPointData().GetScalars()).reshape(dims[1], dims[0], 3)
-    return arr, w2i
-
-
-def save_png(w2i, path):
-    writer = vtkPNGWriter()
-    writer.SetFileName(path)
-    writer.SetInputConnection(w2i.GetOutputPort())
-    writer.Write()
+    return ovtest.volume_of(data, prop, mapper), mapper
 
 
 def compare_baseline(name, arr, w2i, max_rmse=1.0, max_bad_fraction=0.002):
-    """Against the stored baseline: RMSE (8-bit units) and the share of pixels off by > 16."""
+    """Saves <out>/<name>.png and compares it with <baselines>/<name>.png."""
     os.makedirs(args.out, exist_ok=True)
     out = os.path.join(args.out, name + ".png")
     save_png(w2i, out)
-    base = os.path.join(args.baselines, name + ".png")
-    if args.update_baselines:
-        save_png(w2i, base)
-        print("baseline written:", base)
-        return
-    if not os.path.exists(base):
-        check(False, "missing baseline " + base)
-        return
-    ref = read_png(base).astype(np.float64)
-    diff = np.abs(arr.astype(np.float64) - ref)
-    rmse = math.sqrt(float(np.mean(diff ** 2)))
-    bad = float(np.mean(diff.max(axis=2) > 16))
-    print("%s: RMSE %.3f, pixels off by >16: %.4f%%" % (name, rmse, 100 * bad))
-    check(rmse <= max_rmse and bad <= max_bad_fraction,
-          "%s differs from its baseline (RMSE %.3f, bad %.4f)" % (name, rmse, bad))
-
-
-def visible(arr, background=(0.1, 0.1, 0.15)):
-    bg = np.array(background) * 255
-    return float(np.mean(np.abs(arr.astype(np.float64) - bg).max(axis=2) > 8))
-
-
-def standard_view(ren, azimuth=30, elevation=20, zoom=1.0):
-    ren.ResetCamera()
-    cam = ren.GetActiveCamera()
-    cam.Azimuth(azimuth)
-    cam.Elevation(elevation)
-    cam.OrthogonalizeViewUp()
-    cam.Zoom(zoom)
-    ren.ResetCameraClippingRange()
+    err = ovtest.compare_baseline(out, os.path.join(args.baselines, name + ".png"),
+                                  args.update_baselines, max_rmse, max_bad_fraction)
+    check(err is None, err)
 
 
 def render_case(data, prop, configure=None, view=None, extra=None):
@@ -430,10 +309,6 @@ def case_octree_off_identical():
             check(np.array_equal(a, b), "%s mode %d: octree on and off differ" % (name, mode))
 
 
-def rmse(a, b):
-    return math.sqrt(float(np.mean((a.astype(np.float64) - b.astype(np.float64)) ** 2)))
-
-
 def case_peers():
     """A smooth scene against VTK's fixed-point and GPU mappers: close, within measured bounds."""
     data = wavelet(64)
@@ -627,6 +502,134 @@ def case_pack_voxel_colors():
     compare_baseline("pack_voxel_colors", packed_img, w2i)
 
 
+def case_contexts():
+    """OpenGL objects belong to the window they were made in: one mapper drawn in window A, then
+    in window B, then in A again (A's objects released in A's context, new ones made), then A
+    destroyed while the mapper lives on in B. Every frame equals the first, and no OpenGL error
+    is logged (CTest also fails on one in the output)."""
+    messages = ovtest.Messages()
+    data = wavelet()
+    prop = scalar_property(37, 277, opacity=0.3)
+    mapper = vtkOctreeVolumeMapper()
+    vol = ovtest.volume_of(data, prop, mapper)
+    windows = []
+    for _ in range(2):
+        ren, rw = make_window(None)
+        ren.AddVolume(vol)
+        standard_view(ren)
+        windows.append((ren, rw))
+    reference, _ = capture(windows[0][1])
+    reference = reference.copy()
+    check(visible(reference) > 0.2, "contexts: volume not visible")
+    for step, w in enumerate((1, 0, 1, 0, 1)):
+        arr, _ = capture(windows[w][1])
+        check(np.array_equal(arr, reference), "contexts: frame %d (window %s) differs, RMSE %.3f"
+              % (step, "AB"[w], rmse(arr, reference)))
+    # Window A goes (its renderer releases the volume's resources there); B draws on.
+    windows[0][0].RemoveVolume(vol)
+    windows[0][1].Finalize()
+    del windows[0]
+    arr, _ = capture(windows[0][1])
+    check(np.array_equal(arr, reference), "contexts: frame after A was destroyed differs")
+    # A cached frame after the objects were released with their window redraws from the image.
+    windows[0][1].Render()
+    windows[0][1].Render()
+    check(mapper.GetLastFrameWasCached(), "contexts: unchanged frame recast")
+    mapper.ReleaseGraphicsResources(windows[0][1])
+    arr, _ = capture(windows[0][1])
+    check(np.array_equal(arr, reference), "contexts: frame after ReleaseGraphicsResources differs")
+    check(not messages.gl_errors(), "contexts: OpenGL errors %s" % messages.gl_errors())
+
+
+def case_nonempty_cells():
+    """CountNonEmptyCells (the automatic replication layout's cost) is the octree's own count:
+    packed RGBA cells with alpha > 0 exactly; scalar point data between the exact count of cells
+    whose corners reach the visible range and that count with the range widened by one table
+    entry (the octree's test is conservative by up to one entry); -1 for what cannot render."""
+    n = 24
+    v = blobs(n, seed=11)
+    rgba = np.zeros((n, n, n, 4), np.uint8)
+    rgba[..., 0] = 200
+    rgba[..., 3] = np.where(v > 0.5, 90, 0)
+    direct = vtkVolumeProperty()
+    direct.IndependentComponentsOff()
+    m = vtkOctreeVolumeMapper()
+    count = m.CountNonEmptyCells(image_from(rgba, cells=True), direct)
+    print("packed: %d non-empty cells, %d voxels with alpha > 0" % (count, int(np.sum(v > 0.5))))
+    check(count == int(np.sum(v > 0.5)), "packed: %d non-empty cells, expected %d"
+          % (count, int(np.sum(v > 0.5))))
+    prop = scalar_property(0, 1, opacity=0.5, threshold=0.4)  # opacity > 0 above 0.4
+    resolution = m.GetTransferFunctionResolution()
+    corners = np.stack([v[a:n - 1 + a, b:n - 1 + b, c:n - 1 + c]
+                        for a in (0, 1) for b in (0, 1) for c in (0, 1)])
+    exact = int(np.sum(corners.max(axis=0) > 0.4))
+    widened = int(np.sum(corners.max(axis=0) > 0.4 - 1.0 / (resolution - 1)))
+    count = m.CountNonEmptyCells(image_from(v.astype(np.float32)), prop)
+    print("scalars: %d non-empty cells, exact %d, widened by one entry %d" % (count, exact, widened))
+    check(exact <= count <= widened, "scalars: %d non-empty cells outside [%d, %d]"
+          % (count, exact, widened))
+    check(m.CountNonEmptyCells(ovtest.image_from(np.ones((4, 4, 4, 5), np.float32)), prop) == -1,
+          "an array of 5 components must count -1")
+    check(m.GetNumberOfOctreeBuilds() == 0, "counting must leave the mapper's own octree alone")
+
+
+def case_voxel_edits():
+    """VoxelsModified(): values written into the array in place render exactly like a fresh mapper
+    on the edited data, with the octree updated instead of rebuilt: point data, cell data and a
+    type read through a double copy, with and without Modified() on the array; an edit of more
+    than 1/64 of the voxels rebuilds."""
+    n = 32
+    for tag, dtype, cells, modified in (("uint8 points", np.uint8, False, False),
+                                        ("float32 cells", np.float32, True, True),
+                                        ("uint32 points (double copy)", np.uint32, False, True)):
+        data = image_from((blobs(n, seed=2) * 200).astype(dtype), cells=cells)
+        prop = scalar_property(0, 200, 0.5, threshold=0.3)
+        ren, rw = make_window(None)
+        vol, m = volume_for(data, prop)
+        ren.AddVolume(vol)
+        standard_view(ren)
+        before, _ = capture(rw)
+        before = before.copy()
+        array = (data.GetCellData() if cells else data.GetPointData()).GetScalars()
+        voxels = vtk_to_numpy(array).reshape(n, n, n)  # the array's own memory, [z, y, x]
+        voxels[4:7, 22:27, 3:7] = 190       # a bright box where there was nothing
+        voxels[14:18, 14:18, 14:18] = 0     # part of a blob cleared
+        m.VoxelsModified(3, 6, 22, 26, 4, 6)
+        m.VoxelsModified(14, 17, 14, 17, 14, 17)
+        if modified:
+            array.Modified()
+        edited, _ = capture(rw)
+        edited = edited.copy()
+        check(m.GetNumberOfOctreeBuilds() == 1 and m.GetNumberOfOctreeUpdates() == 1 and
+              m.GetNumberOfUpdatedVoxels() == 4 * 5 * 3 + 4 ** 3,
+              "%s: builds %d, updates %d, voxels %d" % (tag, m.GetNumberOfOctreeBuilds(),
+                                                       m.GetNumberOfOctreeUpdates(),
+                                                       m.GetNumberOfUpdatedVoxels()))
+        copy = vtkImageData()
+        copy.DeepCopy(data)
+        fresh_ren, fresh_rw = make_window(None)
+        fresh_ren.AddVolume(volume_for(copy, prop)[0])
+        fresh_ren.SetActiveCamera(ren.GetActiveCamera())
+        fresh, _ = capture(fresh_rw)
+        print("%s: edit changed the picture by RMSE %.2f; against a rebuild %.4f"
+              % (tag, rmse(edited, before), rmse(edited, fresh)))
+        check(rmse(edited, before) > 1.0, "%s: the edit does not show" % tag)
+        check(np.array_equal(edited, fresh), "%s: the edited volume differs from a rebuild" % tag)
+    # Most of the volume at once: rebuilt, and still right.
+    voxels[:, :, :] = np.flip(voxels, axis=0).copy()
+    m.VoxelsModified(0, n - 1, 0, n - 1, 0, n - 1)
+    flipped, _ = capture(rw)
+    copy = vtkImageData()
+    copy.DeepCopy(data)
+    fresh_ren, fresh_rw = make_window(None)
+    fresh_ren.AddVolume(volume_for(copy, prop)[0])
+    fresh_ren.SetActiveCamera(ren.GetActiveCamera())
+    fresh, _ = capture(fresh_rw)
+    check(m.GetNumberOfOctreeBuilds() == 2 and m.GetNumberOfOctreeUpdates() == 1,
+          "a whole-volume edit must rebuild (builds %d)" % m.GetNumberOfOctreeBuilds())
+    check(np.array_equal(flipped, fresh), "the rebuilt volume differs from a fresh mapper's")
+
+
 CASES = {
     "modes": case_modes,
     "input_kinds": case_input_kinds,
@@ -641,6 +644,9 @@ CASES = {
     "depth": case_depth,
     "depth_peeling": case_depth_peeling,
     "pack_voxel_colors": case_pack_voxel_colors,
+    "contexts": case_contexts,
+    "nonempty_cells": case_nonempty_cells,
+    "voxel_edits": case_voxel_edits,
 }
 
 os.makedirs(args.out, exist_ok=True)

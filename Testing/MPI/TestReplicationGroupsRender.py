@@ -30,9 +30,10 @@ try:
     # The plugin's wrapped classes, so the representation shows its own methods.
     sys.path.insert(0, os.path.join(os.path.dirname(plugin), "python"))
     import octreevolume.OctreeVolumeRendering  # noqa: F401
+    import octreevolume.OctreeVolumeRenderingParaView  # noqa: F401
 
-    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-    import ovimages
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Python"))
+    import ovtest
 
     wavelet = Wavelet()
     wavelet.WholeExtent = [-24, 24, -20, 20, -16, 16]
@@ -40,7 +41,7 @@ try:
     skew.ResultArrayName = "skew"
     skew.Function = "RTData*(coordsX>0)*(coordsY>0)*(coordsZ>0)" if scene == "skew" else "RTData"
 
-    v = ovimages.new_view(300)
+    v = ovtest.new_view(300)
     d = Show(skew, v)
     d.SetRepresentationType("Octree Volume")
     ColorBy(d, ("POINTS", "skew"))
@@ -72,7 +73,7 @@ try:
             otf.Points = [0, 0, 0.5, 0, 37, 0, 0.5, 0, 277, 0.5, 0.5, 0]
         for camera in ("perspective", "parallel"):
             v.CameraParallelProjection = 1 if camera == "parallel" else 0
-            ovimages.frame(v, 35, 25)
+            ovtest.frame(v, 35, 25)
             Render(v)
             SaveScreenshot(os.path.join(out, "%s_%s_%s.png" % (tag, mode.replace(" ", ""), camera)),
                            v)

@@ -25,13 +25,13 @@ parser.add_argument("--python-dir", required=True)
 parser.add_argument("--no-alloc", action="store_true")
 args = parser.parse_args()
 sys.path.insert(0, args.python_dir)
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from ovimages import check, finish  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Python"))
+from ovtest import Messages, check, finish, rmse  # noqa: E402
 
 import numpy as np  # noqa: E402
 from octreevolume.OctreeVolumeRendering import vtkOctreeVolumeMapper  # noqa: E402
 from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy  # noqa: E402
-from vtkmodules.vtkCommonCore import vtkCommand, vtkOutputWindow, vtkStringArray  # noqa: E402
+from vtkmodules.vtkCommonCore import vtkStringArray  # noqa: E402
 from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction  # noqa: E402
 from vtkmodules.vtkFiltersSources import vtkSphereSource  # noqa: E402
 from vtkmodules.vtkImagingCore import vtkRTAnalyticSource  # noqa: E402
@@ -48,28 +48,6 @@ MAX_FRAME_SECONDS = 10.0
 
 
 # ------------------------------------------------------------------ messages
-class Messages:
-    """Every error and warning that reaches VTK's output window (they are still printed)."""
-
-    def __init__(self):
-        self.errors, self.warnings = [], []
-        ow = vtkOutputWindow.GetInstance()
-        ow.AddObserver(vtkCommand.ErrorEvent, self._error)
-        ow.AddObserver(vtkCommand.WarningEvent, self._warning)
-
-    def _error(self, obj, event, text=None):
-        self.errors.append(text or "")
-    _error.CallDataType = "string0"
-
-    def _warning(self, obj, event, text=None):
-        self.warnings.append(text or "")
-    _warning.CallDataType = "string0"
-
-    def clear(self):
-        del self.errors[:]
-        del self.warnings[:]
-
-
 messages = Messages()
 
 
@@ -176,10 +154,6 @@ OTHER = (slice(125, 155), slice(125, 155))
 def visible(patch):
     bg = np.array(BACKGROUND) * 255
     return float(np.mean(np.abs(patch - bg).max(axis=2) > 8))
-
-
-def rmse(a, b):
-    return math.sqrt(float(np.mean((a - b) ** 2)))
 
 
 # ------------------------------------------------------------------ bad inputs

@@ -11,6 +11,6 @@ mkdir -p "$out"
 # hence the time limit; a normal run takes seconds.
 for n in 1 2 3 4; do
   with_retries 3 "$out/np$n" own_xvfb timeout 90 mpirun -np "$n" --oversubscribe pvbatch \
-    "$src/Testing/Python/TestParallelRender.py" "$plugin" "$out" "np$n"
+    "$src/Testing/MPI/TestParallelRender.py" "$plugin" "$out" "np$n"
 done
-pvpython "$src/Testing/Python/TestParallelCompare.py" "$out" np1 np2 np3 np4
+pvpython "$src/Testing/MPI/TestParallelCompare.py" "$out" np1 np2 np3 np4

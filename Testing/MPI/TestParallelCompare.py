@@ -17,8 +17,8 @@ import os
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from ovimages import read_png as read  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Python"))
+from ovtest import read_png as read  # noqa: E402
 
 
 out, ref, tags = sys.argv[1], sys.argv[2], sys.argv[3:]

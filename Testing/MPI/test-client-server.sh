@@ -14,7 +14,7 @@ src="$2"
 out="$3"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1
 mkdir -p "$out"
-client="$src/Testing/Python/TestClientServer.py"
+client="$src/Testing/MPI/TestClientServer.py"
 timeout 120 pvpython "$client" "$plugin" "$out/builtin.png"
 
 run_server() { # <ranks> <tag> [ReplicationGroupSize]
@@ -39,6 +39,8 @@ run_server() { # <ranks> <tag> [ReplicationGroupSize]
   for _ in $(seq 1 50); do kill -0 "$pid" 2> /dev/null || break; sleep 0.2; done
   kill "$pid" 2> /dev/null || true
   wait "$pid" 2> /dev/null || true
+  # The server's OpenGL errors reach CTest's output (its FAIL_REGULAR_EXPRESSION fails on them).
+  grep -h "OpenGL errors detected\|Mesa: User error" "$log" || true
   return "$rc"
 }
 
@@ -53,7 +55,7 @@ pvpython - "$out" "$src/Testing/Python" << 'PY'
 import sys
 import numpy as np
 sys.path.insert(0, sys.argv[2])
-from ovimages import read_png as read
+from ovtest import read_png as read
 out = sys.argv[1]
 ref = read(out + "/builtin.png")
 visible = float(np.mean(np.abs(ref - np.array([25, 25, 38])).max(axis=2) > 8))

@@ -11,7 +11,7 @@ scratch="$3"
 rm -rf "$scratch"
 mkdir -p "$scratch"
 export HOME="$scratch" XDG_CONFIG_HOME="$scratch/config"
-OCTREEVOLUME_PLUGIN="$plugin" timeout 120 paraview "--script=$src/Testing/Python/TestAutoLoadSet.py" --exit
+OCTREEVOLUME_PLUGIN="$plugin" timeout 120 paraview "--script=$src/Testing/GUI/TestAutoLoadSet.py" --exit
 ini="$(find "$XDG_CONFIG_HOME" -name 'ParaView*.ini' | head -1)"
 [ -n "$ini" ] || { echo "no settings file written under $XDG_CONFIG_HOME"; exit 1; }
 if ! grep -q 'OctreeVolume[^>]*auto_load=\\"1\\"\|OctreeVolume[^>]*auto_load="1"' "$ini"; then
@@ -20,5 +20,5 @@ if ! grep -q 'OctreeVolume[^>]*auto_load=\\"1\\"\|OctreeVolume[^>]*auto_load="1"
   exit 1
 fi
 echo "settings: OctreeVolume marked auto_load=1 in $ini"
-timeout 120 paraview "--script=$src/Testing/Python/TestPluginLoaded.py" --exit
+timeout 120 paraview "--script=$src/Testing/Representation/TestPluginLoaded.py" --exit
 echo "second session: OctreeVolume loaded at start-up"

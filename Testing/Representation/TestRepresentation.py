@@ -7,32 +7,32 @@ import os
 import sys
 import traceback
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from ovimages import check, finish  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Python"))
+from ovtest import check, finish  # noqa: E402
 
 
 
 
 try:
     from paraview.simple import *  # noqa: F401,F403
-    import ovimages
+    import ovtest
 
     plugin, case, baselines, out = sys.argv[1:5]
     update = "--update" in sys.argv
     os.makedirs(out, exist_ok=True)
     LoadPlugin(plugin, remote=False, ns=globals())
 
-    new_view = ovimages.new_view
-    frame = ovimages.frame
+    new_view = ovtest.new_view
+    frame = ovtest.frame
 
     def shot(v, name, baseline=True):
         Render(v)
         path = os.path.join(out, name + ".png")
         SaveScreenshot(path, v)
         if baseline:
-            err = ovimages.compare_baseline(path, os.path.join(baselines, "pv_" + name + ".png"), update)
+            err = ovtest.compare_baseline(path, os.path.join(baselines, "pv_" + name + ".png"), update)
             check(err is None, err)
-        return ovimages.read_png(path)
+        return ovtest.read_png(path)
 
     def wavelet_tf():
         lut = GetColorTransferFunction("RTData")
@@ -56,7 +56,7 @@ try:
             if mode == "First Hit":
                 d.FirstHitOpacityThreshold = 0.1
             arr = shot(v, "mode_" + mode.replace(" ", "_").lower())
-            check(ovimages.visible(arr) > 0.2, mode + ": volume not visible")
+            check(ovtest.visible(arr) > 0.2, mode + ": volume not visible")
 
     elif case == "switching":
         # From Outline on fresh data, as the GUI's combo box does: the volume shows at once.
@@ -67,7 +67,7 @@ try:
         d.SetRepresentationType("Octree Volume")
         frame(v)
         arr = shot(v, "fallback")
-        check(ovimages.visible(arr) > 0.2, "switching from Outline shows nothing")
+        check(ovtest.visible(arr) > 0.2, "switching from Outline shows nothing")
         # "Volume" -> "Octree Volume" keeps the user's transfer function (shared properties).
         v2 = new_view()
         d2 = Show(Wavelet(), v2)
@@ -82,11 +82,11 @@ try:
               "transfer functions lost when switching")
         check(abs(d2.ScalarOpacityUnitDistance - 2.5) < 1e-12, "unit distance lost")
         arr = shot(v2, "switched_from_volume")
-        check(ovimages.visible(arr) > 0.2, "switched volume not visible")
+        check(ovtest.visible(arr) > 0.2, "switched volume not visible")
         # Same picture as "Volume" draws (ParaView's own mapper on Mesa), within measured bounds.
         d2.SetRepresentationType("Volume")
         ref = shot(v2, "reference_volume", baseline=False)
-        e = ovimages.rmse(arr, ref)
+        e = ovtest.rmse(arr, ref)
         print("RMSE Octree Volume vs Volume: %.2f" % e)
         check(e < 3.0, "Octree Volume and Volume differ by RMSE %.2f" % e)
 
@@ -110,9 +110,9 @@ try:
         pd.MapScalars = 0
         pd.ScalarOpacityUnitDistance = d.ScalarOpacityUnitDistance
         arr = shot(v, "packed_rgba")
-        e = ovimages.rmse(arr, scalar)
+        e = ovtest.rmse(arr, scalar)
         print("RMSE packed vs scalar: %.2f" % e)
-        check(ovimages.visible(arr) > 0.2 and e < 1.5, "packed voxels render differently (RMSE %.2f)" % e)
+        check(ovtest.visible(arr) > 0.2 and e < 1.5, "packed voxels render differently (RMSE %.2f)" % e)
         # The same colours as four unsigned char components (VTK's direct RGBA convention).
         Hide(packed, v)
         split = ProgrammableFilter(Input=packed)
@@ -130,8 +130,8 @@ try:
         sd.MapScalars = 0
         sd.ScalarOpacityUnitDistance = d.ScalarOpacityUnitDistance
         uchar = shot(v, "uchar_rgba", baseline=False)
-        check(ovimages.rmse(uchar, arr) == 0.0,
-              "4 x uchar RGBA renders differently from packed RGBA (RMSE %.3f)" % ovimages.rmse(uchar, arr))
+        check(ovtest.rmse(uchar, arr) == 0.0,
+              "4 x uchar RGBA renders differently from packed RGBA (RMSE %.3f)" % ovtest.rmse(uchar, arr))
 
     elif case == "bad_state":
         # Nonsense values from a script or a state file are clamped; nothing hangs or crashes.
@@ -147,12 +147,12 @@ try:
         for value in (0.0, -5.0, float("nan"), 1e30):
             d.SampleDistance = value
             arr = shot(v, "bad_%s" % str(value).replace(".", "_"), baseline=False)
-            check(ovimages.visible(arr) > 0.2, "SampleDistance %r: nothing drawn" % value)
+            check(ovtest.visible(arr) > 0.2, "SampleDistance %r: nothing drawn" % value)
         for prop, value in (("EarlyTerminationOpacity", float("nan")), ("EarlyTerminationOpacity", -3.0),
                             ("FirstHitOpacityThreshold", 7.0), ("NumberOfThreads", -4)):
             setattr(d, prop, value)
             arr = shot(v, "bad_%s" % prop, baseline=False)
-            check(ovimages.visible(arr) > 0.2, "%s = %r: nothing drawn" % (prop, value))
+            check(ovtest.visible(arr) > 0.2, "%s = %r: nothing drawn" % (prop, value))
         # The same through a saved state file.
         d.SampleDistance = -1.0
         d.EarlyTerminationOpacity = 0.99
@@ -166,7 +166,7 @@ try:
         Render(v)
         path = os.path.join(out, "bad_state_file.png")
         SaveScreenshot(path, v)
-        check(ovimages.visible(ovimages.read_png(path)) > 0.2, "state file with SampleDistance -1")
+        check(ovtest.visible(ovtest.read_png(path)) > 0.2, "state file with SampleDistance -1")
 
     elif case == "empty":
         # An empty image and an image without arrays render nothing, silently.
@@ -183,6 +183,7 @@ try:
         print("rendered empty inputs")
     else:
         raise RuntimeError("unknown case " + case)
+    ovtest.close_views()
 except Exception:
     os.write(2, traceback.format_exc().encode())
     os._exit(1)

@@ -13,7 +13,7 @@ import traceback
 try:
     from paraview.simple import *  # noqa: F401,F403
     sys.path.insert(0, os.path.dirname(os.environ["OCTREEVOLUME_TEST_DIR"] + "/x"))
-    import ovimages
+    import ovtest
     LoadPlugin(os.environ["OCTREEVOLUME_PLUGIN"], remote=False, ns=globals())
     src = Wavelet()
     v = GetActiveViewOrCreate("RenderView")
@@ -32,8 +32,8 @@ try:
     Render(v)
     out = os.environ["OCTREEVOLUME_GUI_OUT"]
     SaveScreenshot(out, v, ImageResolution=[400, 400])
-    arr = ovimages.read_png(out)
-    share = ovimages.visible(arr, background=tuple(int(255 * c) for c in v.Background), level=12)
+    arr = ovtest.read_png(out)
+    share = ovtest.visible(arr, background=tuple(int(255 * c) for c in v.Background), level=12)
     ok = "Octree Volume" in available and share > 0.15 and colored
     os.write(2, ("GUI: representation types %s; coloured by %s; %.1f %% of the screenshot shows "
                  "the volume\n" % (available, list(d.ColorArrayName), 100 * share)).encode())

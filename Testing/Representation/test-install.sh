@@ -10,7 +10,7 @@ cmake --install "$build" --prefix "$prefix" > /dev/null
 plugin="$(find "$prefix" -name OctreeVolume.so | head -1)"
 pydir="$(dirname "$plugin")/python"
 test -f "$plugin" || { echo "no OctreeVolume.so installed"; exit 1; }
-pvpython "$src/Testing/Python/TestLoadPlugin.py" "$plugin"
+pvpython "$src/Testing/Representation/TestLoadPlugin.py" "$plugin"
 PYTHONPATH="$pydir" pvpython -c "
 from octreevolume.OctreeVolumeRendering import vtkOctreeVolumeMapper
 m = vtkOctreeVolumeMapper()

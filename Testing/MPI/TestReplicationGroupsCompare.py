@@ -15,8 +15,8 @@ import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from ovimages import read_png, visible  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Python"))
+from ovtest import read_png, visible  # noqa: E402
 
 out = sys.argv[1]
 # (tag, 1-rank reference, label)

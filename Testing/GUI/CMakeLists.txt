@@ -1,0 +1,22 @@
+# GUI layer: the paraview executable itself, under Xvfb.
+
+# A script inside the GUI switches a dataset to "Octree Volume" and checks the screenshot.
+add_test(NAME TestGUI
+  COMMAND "${OCTREEVOLUME_PARAVIEW}" --dr "--script=${CMAKE_CURRENT_SOURCE_DIR}/TestGUI.py" --exit)
+set_tests_properties(TestGUI PROPERTIES LABELS "paraview;gui" TIMEOUT 300
+  ENVIRONMENT "OCTREEVOLUME_TEST_DIR=${PROJECT_SOURCE_DIR}/Testing/Python;OCTREEVOLUME_PLUGIN=${OCTREEVOLUME_PLUGIN};OCTREEVOLUME_GUI_OUT=${OCTREEVOLUME_TEST_OUTPUT}/gui.png")
+
+# Loading without LoadPlugin(): --plugins= with --plugin-search-paths=.
+add_test(NAME TestGUIPluginsOption
+  COMMAND "${OCTREEVOLUME_PARAVIEW}" "--plugin-search-paths=${OCTREEVOLUME_PLUGIN_DIR}"
+          --plugins=OctreeVolume --dr
+          "--script=${PROJECT_SOURCE_DIR}/Testing/Representation/TestPluginLoaded.py")
+set_tests_properties(TestGUIPluginsOption PROPERTIES LABELS "paraview;gui" TIMEOUT 120)
+
+# The Plugin Manager's Auto Load box, across two GUI sessions sharing fresh settings.
+add_test(NAME TestPluginManagerAutoLoad
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/test-autoload.sh" "${OCTREEVOLUME_PLUGIN}"
+          "${PROJECT_SOURCE_DIR}" "${OCTREEVOLUME_TEST_OUTPUT}/autoload")
+set_tests_properties(TestPluginManagerAutoLoad PROPERTIES LABELS "paraview;gui" TIMEOUT 300)
+
+octreevolume_rendering_test(TestGUI TestGUIPluginsOption TestPluginManagerAutoLoad)
