@@ -48,6 +48,10 @@ set_tests_properties(BenchmarkCoreQuick PROPERTIES LABELS benchmark)
 
 # Sources follow .clang-format (ParaView's style).
 find_program(OCTREEVOLUME_CLANG_FORMAT NAMES clang-format clang-format-14)
+if (NOT OCTREEVOLUME_CLANG_FORMAT AND OCTREEVOLUME_WITH_PARAVIEW)
+  # The full test build (Testing/Scripts/test.sh) must not lose the style check silently.
+  message(FATAL_ERROR "clang-format not found: install clang-format")
+endif ()
 if (OCTREEVOLUME_CLANG_FORMAT)
   file(GLOB_RECURSE _ov_sources
     "${PROJECT_SOURCE_DIR}/Rendering/*.h" "${PROJECT_SOURCE_DIR}/Rendering/*.cxx"

@@ -64,25 +64,27 @@ set_tests_properties(TestMapperModuleWithoutParaView PROPERTIES LABELS "mapper;c
 # fails on leaks allocated by our libraries): every bad-input case in one process (all but
 # alloc_failure, whose RLIMIT_AS LSan's allocator does not survive) and two mapper cases. Slow
 # (full unwinding): labels stress and leaks.
-find_program(OCTREEVOLUME_PYTHON3 python3)
+# Required, not optional: a machine without them would silently drop the leak check.
+find_program(OCTREEVOLUME_PYTHON3 python3 REQUIRED)
 set(_lsan "/usr/lib/x86_64-linux-gnu/liblsan.so.0")
-if (OCTREEVOLUME_PYTHON3 AND EXISTS "${_lsan}")
-  set(_check_leaks "${OCTREEVOLUME_PYTHON3}" "${PROJECT_SOURCE_DIR}/Testing/Scripts/check-leaks.py"
-    --lsan "${_lsan}" --timeout 500)
-  add_test(NAME TestLeaks.bad_input
-    COMMAND ${_check_leaks} --log-dir "${OCTREEVOLUME_TEST_OUTPUT}/leaks/bad_input" --
-            "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBadInput.py"
-            --case all --no-alloc --python-dir "${OCTREEVOLUME_PYTHON_DIR}")
-  set(_leak_tests TestLeaks.bad_input)
-  foreach (_case IN ITEMS modes caching)
-    add_test(NAME TestLeaks.mapper_${_case}
-      COMMAND ${_check_leaks} --log-dir "${OCTREEVOLUME_TEST_OUTPUT}/leaks/mapper_${_case}" --
-              "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestOctreeVolumeMapper.py"
-              --case ${_case} --python-dir "${OCTREEVOLUME_PYTHON_DIR}"
-              --baselines "${OCTREEVOLUME_BASELINES}"
-              --out "${OCTREEVOLUME_TEST_OUTPUT}/leaks/mapper_${_case}")
-    list(APPEND _leak_tests TestLeaks.mapper_${_case})
-  endforeach ()
-  set_tests_properties(${_leak_tests} PROPERTIES LABELS "stress;leaks" TIMEOUT 600)
-  octreevolume_rendering_test(${_leak_tests})
+if (NOT EXISTS "${_lsan}")
+  message(FATAL_ERROR "${_lsan} not found: install liblsan0 (Testing/Scripts/install-dependencies.sh)")
 endif ()
+set(_check_leaks "${OCTREEVOLUME_PYTHON3}" "${PROJECT_SOURCE_DIR}/Testing/Scripts/check-leaks.py"
+  --lsan "${_lsan}" --timeout 500)
+add_test(NAME TestLeaks.bad_input
+  COMMAND ${_check_leaks} --log-dir "${OCTREEVOLUME_TEST_OUTPUT}/leaks/bad_input" --
+          "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBadInput.py"
+          --case all --no-alloc --python-dir "${OCTREEVOLUME_PYTHON_DIR}")
+set(_leak_tests TestLeaks.bad_input)
+foreach (_case IN ITEMS modes caching)
+  add_test(NAME TestLeaks.mapper_${_case}
+    COMMAND ${_check_leaks} --log-dir "${OCTREEVOLUME_TEST_OUTPUT}/leaks/mapper_${_case}" --
+            "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestOctreeVolumeMapper.py"
+            --case ${_case} --python-dir "${OCTREEVOLUME_PYTHON_DIR}"
+            --baselines "${OCTREEVOLUME_BASELINES}"
+            --out "${OCTREEVOLUME_TEST_OUTPUT}/leaks/mapper_${_case}")
+  list(APPEND _leak_tests TestLeaks.mapper_${_case})
+endforeach ()
+set_tests_properties(${_leak_tests} PROPERTIES LABELS "stress;leaks" TIMEOUT 600)
+octreevolume_rendering_test(${_leak_tests})

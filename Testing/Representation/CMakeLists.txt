@@ -64,23 +64,36 @@ add_test(NAME TestInstall
           "${PROJECT_SOURCE_DIR}")
 set_tests_properties(TestInstall PROPERTIES LABELS paraview TIMEOUT 300)
 
+# The README's first command (Testing/Scripts/demo.sh) minus install and build: the T1 MRI in
+# pvbatch as "Octree Volume" and as "Volume"; --check fails on a blank image, a missing figure,
+# or images that disagree.
+find_program(OCTREEVOLUME_PVBATCH pvbatch REQUIRED)
+add_test(NAME TestDemo
+  COMMAND "${OCTREEVOLUME_PVBATCH}" "${PROJECT_SOURCE_DIR}/Testing/Scripts/demo.py"
+          --plugin "${OCTREEVOLUME_PLUGIN}" --size 300 240 --frames 2 --check
+          --out "${OCTREEVOLUME_TEST_OUTPUT}/demo")
+set_tests_properties(TestDemo PROPERTIES LABELS paraview TIMEOUT 300)
+octreevolume_rendering_test(TestDemo)
+
 # Leaks of the representation, good and bad input (see Testing/Mapper/CMakeLists.txt).
-find_program(OCTREEVOLUME_PYTHON3 python3)
+# Required, not optional: a machine without them would silently drop the leak check.
+find_program(OCTREEVOLUME_PYTHON3 python3 REQUIRED)
 set(_lsan "/usr/lib/x86_64-linux-gnu/liblsan.so.0")
-if (OCTREEVOLUME_PYTHON3 AND EXISTS "${_lsan}")
-  set(_check_leaks "${OCTREEVOLUME_PYTHON3}" "${PROJECT_SOURCE_DIR}/Testing/Scripts/check-leaks.py"
-    --lsan "${_lsan}" --timeout 500)
-  add_test(NAME TestLeaks.representation_modes
-    COMMAND ${_check_leaks} --log-dir "${OCTREEVOLUME_TEST_OUTPUT}/leaks/representation_modes" --
-            "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestRepresentation.py"
-            "${OCTREEVOLUME_PLUGIN}" modes "${OCTREEVOLUME_BASELINES}"
-            "${OCTREEVOLUME_TEST_OUTPUT}/leaks/representation_modes")
-  add_test(NAME TestLeaks.representation_bad_input
-    COMMAND ${_check_leaks} --log-dir "${OCTREEVOLUME_TEST_OUTPUT}/leaks/representation_bad_input" --
-            "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBadInputRepresentation.py"
-            "${OCTREEVOLUME_PLUGIN}" components5
-            "${OCTREEVOLUME_TEST_OUTPUT}/leaks/representation_bad_input")
-  set_tests_properties(TestLeaks.representation_modes TestLeaks.representation_bad_input
-    PROPERTIES LABELS "stress;leaks" TIMEOUT 600)
-  octreevolume_rendering_test(TestLeaks.representation_modes TestLeaks.representation_bad_input)
+if (NOT EXISTS "${_lsan}")
+  message(FATAL_ERROR "${_lsan} not found: install liblsan0 (Testing/Scripts/install-dependencies.sh)")
 endif ()
+set(_check_leaks "${OCTREEVOLUME_PYTHON3}" "${PROJECT_SOURCE_DIR}/Testing/Scripts/check-leaks.py"
+  --lsan "${_lsan}" --timeout 500)
+add_test(NAME TestLeaks.representation_modes
+  COMMAND ${_check_leaks} --log-dir "${OCTREEVOLUME_TEST_OUTPUT}/leaks/representation_modes" --
+          "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestRepresentation.py"
+          "${OCTREEVOLUME_PLUGIN}" modes "${OCTREEVOLUME_BASELINES}"
+          "${OCTREEVOLUME_TEST_OUTPUT}/leaks/representation_modes")
+add_test(NAME TestLeaks.representation_bad_input
+  COMMAND ${_check_leaks} --log-dir "${OCTREEVOLUME_TEST_OUTPUT}/leaks/representation_bad_input" --
+          "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBadInputRepresentation.py"
+          "${OCTREEVOLUME_PLUGIN}" components5
+          "${OCTREEVOLUME_TEST_OUTPUT}/leaks/representation_bad_input")
+set_tests_properties(TestLeaks.representation_modes TestLeaks.representation_bad_input
+  PROPERTIES LABELS "stress;leaks" TIMEOUT 600)
+octreevolume_rendering_test(TestLeaks.representation_modes TestLeaks.representation_bad_input)
