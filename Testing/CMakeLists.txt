@@ -86,6 +86,17 @@ set(OCTREEVOLUME_TEST_OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/Output")
 # Testing/Mapper/TestOpenGLErrorCheck.cmake proves that a deliberate error matches.
 set(OCTREEVOLUME_GL_ERROR_REGEX "OpenGL errors detected" "Mesa: User error")
 
+# The leak check (Testing/Scripts/check-leaks.py preloads LeakSanitizer into pvpython and fails
+# on leaks allocated by our libraries): ${OCTREEVOLUME_CHECK_LEAKS} --log-dir DIR -- COMMAND...
+# Required, not optional: a machine without it would silently drop the leak tests.
+find_program(OCTREEVOLUME_PYTHON3 python3 REQUIRED)
+set(_lsan "/usr/lib/x86_64-linux-gnu/liblsan.so.0")
+if (NOT EXISTS "${_lsan}")
+  message(FATAL_ERROR "${_lsan} not found: install liblsan0 (Testing/Scripts/install-dependencies.sh)")
+endif ()
+set(OCTREEVOLUME_CHECK_LEAKS "${OCTREEVOLUME_PYTHON3}"
+  "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/check-leaks.py" --lsan "${_lsan}" --timeout 500)
+
 # octreevolume_rendering_test(<test>...): the tests fail on any OpenGL error logged.
 function (octreevolume_rendering_test)
   foreach (_test IN LISTS ARGN)

@@ -30,60 +30,23 @@ args = parser.parse_args()
 if args.quick:
     args.sizes, args.image, args.edits, args.radius = [48], 64, 2, 3
 sys.path.insert(0, args.python_dir)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Python"))
 
 import numpy as np  # noqa: E402
+import ovtest  # noqa: E402
 from octreevolume.OctreeVolumeRendering import vtkOctreeVolumeMapper  # noqa: E402
-from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy  # noqa: E402
-from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction  # noqa: E402
-from vtkmodules.vtkRenderingCore import (  # noqa: E402
-    vtkColorTransferFunction, vtkRenderer, vtkRenderWindow, vtkVolume, vtkVolumeProperty)
-import vtkmodules.vtkRenderingOpenGL2  # noqa: E402,F401
-
-
-def field(n):
-    """A smooth uint8 field, built slab by slab (numpy temporaries stay small at 512^3)."""
-    v = np.empty((n, n, n), np.uint8)
-    x = np.linspace(-1, 1, n, dtype=np.float32)
-    for k in range(n):
-        r = np.sqrt(x[None, :] ** 2 + x[:, None] ** 2 + x[k] ** 2)
-        f = 0.5 + 0.5 * np.sin(9 * r) * np.cos(5 * x[None, :])
-        v[k] = (255 * np.clip(f * (r < 1), 0, 1)).astype(np.uint8)
-    return v
+from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
 
 
 def run(n):
-    values = field(n)
-    image = vtkImageData()
-    image.SetDimensions(n, n, n)
-    array = numpy_to_vtk(values.reshape(-1), deep=1)
-    array.SetName("values")
-    image.GetPointData().SetScalars(array)
+    image = ovtest.image_from(ovtest.ripple_field(n))
+    array = image.GetPointData().GetScalars()
     voxels = vtk_to_numpy(array).reshape(n, n, n)  # the array's own memory, [z, y, x]
-    del values
-
-    ctf = vtkColorTransferFunction()
-    ctf.AddRGBPoint(0, 0.1, 0.2, 0.9)
-    ctf.AddRGBPoint(255, 1.0, 0.5, 0.1)
-    otf = vtkPiecewiseFunction()
-    otf.AddPoint(0, 0.0)
-    otf.AddPoint(150, 0.0)
-    otf.AddPoint(255, 0.3)
-    prop = vtkVolumeProperty()
-    prop.SetColor(ctf)
-    prop.SetScalarOpacity(otf)
-    prop.SetInterpolationTypeToLinear()
-    ren = vtkRenderer()
-    rw = vtkRenderWindow()
-    rw.SetSize(args.image, args.image)
-    rw.SetOffScreenRendering(1)
-    rw.AddRenderer(ren)
+    ren, rw = ovtest.render_window(args.image)
     rw.Render()  # the context exists before the first frame
+    prop = ovtest.scalar_property(0, 255, opacity=0.3, threshold=150 / 255)
     mapper = vtkOctreeVolumeMapper()
-    mapper.SetInputData(image)
-    volume = vtkVolume()
-    volume.SetMapper(mapper)
-    volume.SetProperty(prop)
-    ren.AddVolume(volume)
+    ren.AddVolume(ovtest.volume_of(image, prop, mapper))
     ren.ResetCamera()
     ren.GetActiveCamera().Azimuth(20)
     ren.GetActiveCamera().Elevation(15)

@@ -23,52 +23,19 @@ args = parser.parse_args()
 if args.quick:
     args.size, args.image = 48, 64
 sys.path.insert(0, args.python_dir)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Python"))
 
-import numpy as np  # noqa: E402
+import ovtest  # noqa: E402
 from octreevolume.OctreeVolumeRendering import vtkOctreeVolumeMapper  # noqa: E402
-from vtkmodules.util.numpy_support import numpy_to_vtk  # noqa: E402
-from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction  # noqa: E402
-from vtkmodules.vtkRenderingCore import (  # noqa: E402
-    vtkColorTransferFunction, vtkRenderer, vtkRenderWindow, vtkVolume, vtkVolumeProperty)
-import vtkmodules.vtkRenderingOpenGL2  # noqa: E402,F401
 
 n = args.size
-values = np.empty((n, n, n), np.uint8)
-x = np.linspace(-1, 1, n, dtype=np.float32)
-for k in range(n):
-    r = np.sqrt(x[None, :] ** 2 + x[:, None] ** 2 + x[k] ** 2)
-    f = 0.5 + 0.5 * np.sin(9 * r) * np.cos(5 * x[None, :])
-    values[k] = (255 * np.clip(f * (r < 1), 0, 1)).astype(np.uint8)
-image = vtkImageData()
-image.SetDimensions(n, n, n)
-array = numpy_to_vtk(values.reshape(-1), deep=0)  # values stays alive: no copy
-array.SetName("values")
-image.GetPointData().SetScalars(array)
-
-ren = vtkRenderer()
-rw = vtkRenderWindow()
-rw.SetSize(args.image, args.image)
-rw.SetOffScreenRendering(1)
-rw.AddRenderer(ren)
+image = ovtest.image_from(ovtest.ripple_field(n))
+ren, rw = ovtest.render_window(args.image)
 rw.Render()  # the context exists before the first frame
-ctf = vtkColorTransferFunction()
-ctf.AddRGBPoint(0, 0, 0, 1)
-ctf.AddRGBPoint(128, 0.2, 0.9, 0.3)
-ctf.AddRGBPoint(255, 1, 0.5, 0)
-otf = vtkPiecewiseFunction()
-otf.AddPoint(0, 0)
-otf.AddPoint(150, 0)
-otf.AddPoint(255, 0.3)
-prop = vtkVolumeProperty()
-prop.SetColor(ctf)
-prop.SetScalarOpacity(otf)
-prop.SetInterpolationTypeToLinear()
+prop = ovtest.scalar_property(0, 255, opacity=0.3, threshold=150 / 255)
+ctf, otf = prop.GetRGBTransferFunction(), prop.GetScalarOpacity()
 mapper = vtkOctreeVolumeMapper()
-mapper.SetInputData(image)
-volume = vtkVolume()
-volume.SetMapper(mapper)
-volume.SetProperty(prop)
-ren.AddVolume(volume)
+ren.AddVolume(ovtest.volume_of(image, prop, mapper))
 ren.ResetCamera()
 ren.GetActiveCamera().Azimuth(20)
 ren.GetActiveCamera().Elevation(15)
@@ -102,8 +69,9 @@ for i in range(3):
 for i in range(3):
     ren.GetActiveCamera().Azimuth(7)
     ren.ResetCameraClippingRange()
-    otf.RemovePoint(150 + 5 * i)
-    otf.AddPoint(150 + 5 * (i + 1), 0.0)  # opacity starts elsewhere: the octree is re-derived
+    otf.RemoveAllPoints()  # opacity starts elsewhere: the octree is re-derived
+    for point in ((0, 0.0), (150 + 5 * (i + 1), 0.0), (255, 0.3)):
+        otf.AddPoint(*point)
     frame("opacity edit")
 for i in range(2):
     ren.GetActiveCamera().Azimuth(7)

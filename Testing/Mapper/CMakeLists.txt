@@ -31,11 +31,14 @@ endforeach ()
 
 # The OpenGL error check itself: a script that provokes one GL error must produce output that
 # OCTREEVOLUME_GL_ERROR_REGEX matches, or every rendering test's check would be blind.
+# (The patterns reach it in a file: on its command line they would appear in CTest's log.)
+file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/gl-error-patterns.cmake"
+  "set(REGEX \"${OCTREEVOLUME_GL_ERROR_REGEX}\")\n")
 add_test(NAME TestOpenGLErrorCheck
   COMMAND "${CMAKE_COMMAND}"
           "-DPVPYTHON=${OCTREEVOLUME_PVPYTHON}"
           "-DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/TestOpenGLErrorCheck.py"
-          "-DREGEX=${OCTREEVOLUME_GL_ERROR_REGEX}"
+          "-DPATTERNS=${CMAKE_CURRENT_BINARY_DIR}/gl-error-patterns.cmake"
           -P "${CMAKE_CURRENT_SOURCE_DIR}/TestOpenGLErrorCheck.cmake")
 set_tests_properties(TestOpenGLErrorCheck PROPERTIES LABELS "mapper" TIMEOUT 120
   ENVIRONMENT "MESA_DEBUG=1")
@@ -64,22 +67,14 @@ set_tests_properties(TestMapperModuleWithoutParaView PROPERTIES LABELS "mapper;c
 # fails on leaks allocated by our libraries): every bad-input case in one process (all but
 # alloc_failure, whose RLIMIT_AS LSan's allocator does not survive) and two mapper cases. Slow
 # (full unwinding): labels stress and leaks.
-# Required, not optional: a machine without them would silently drop the leak check.
-find_program(OCTREEVOLUME_PYTHON3 python3 REQUIRED)
-set(_lsan "/usr/lib/x86_64-linux-gnu/liblsan.so.0")
-if (NOT EXISTS "${_lsan}")
-  message(FATAL_ERROR "${_lsan} not found: install liblsan0 (Testing/Scripts/install-dependencies.sh)")
-endif ()
-set(_check_leaks "${OCTREEVOLUME_PYTHON3}" "${PROJECT_SOURCE_DIR}/Testing/Scripts/check-leaks.py"
-  --lsan "${_lsan}" --timeout 500)
 add_test(NAME TestLeaks.bad_input
-  COMMAND ${_check_leaks} --log-dir "${OCTREEVOLUME_TEST_OUTPUT}/leaks/bad_input" --
+  COMMAND ${OCTREEVOLUME_CHECK_LEAKS} --log-dir "${OCTREEVOLUME_TEST_OUTPUT}/leaks/bad_input" --
           "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBadInput.py"
           --case all --no-alloc --python-dir "${OCTREEVOLUME_PYTHON_DIR}")
 set(_leak_tests TestLeaks.bad_input)
 foreach (_case IN ITEMS modes caching)
   add_test(NAME TestLeaks.mapper_${_case}
-    COMMAND ${_check_leaks} --log-dir "${OCTREEVOLUME_TEST_OUTPUT}/leaks/mapper_${_case}" --
+    COMMAND ${OCTREEVOLUME_CHECK_LEAKS} --log-dir "${OCTREEVOLUME_TEST_OUTPUT}/leaks/mapper_${_case}" --
             "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestOctreeVolumeMapper.py"
             --case ${_case} --python-dir "${OCTREEVOLUME_PYTHON_DIR}"
             --baselines "${OCTREEVOLUME_BASELINES}"

@@ -50,6 +50,16 @@ def volume_for(data, prop, mapper=None):
     return ovtest.volume_of(data, prop, mapper), mapper
 
 
+def fresh_frame(data, prop, camera):
+    """What a new mapper, in a new window, draws of a copy of `data` from `camera`."""
+    copy = vtkImageData()
+    copy.DeepCopy(data)
+    ren, rw = make_window(None)
+    ren.AddVolume(volume_for(copy, prop)[0])
+    ren.SetActiveCamera(camera)
+    return capture(rw)[0]
+
+
 def compare_baseline(name, arr, w2i, max_rmse=1.0, max_bad_fraction=0.002):
     """Saves <out>/<name>.png and compares it with <baselines>/<name>.png."""
     os.makedirs(args.out, exist_ok=True)
@@ -365,10 +375,7 @@ def case_caching():
           m.GetNumberOfOctreeReclassifications() == 0,
           "colour / non-zero opacity edit keeps the octree (builds %d, re-derivations %d)"
           % (m.GetNumberOfOctreeBuilds(), m.GetNumberOfOctreeReclassifications()))
-    fresh_ren, fresh_rw = make_window(None)
-    fresh_ren.AddVolume(volume_for(data, prop)[0])
-    fresh_ren.SetActiveCamera(ren.GetActiveCamera())
-    fresh, _ = capture(fresh_rw)
+    fresh = fresh_frame(data, prop, ren.GetActiveCamera())
     check(np.array_equal(edited, fresh), "kept octree: the picture differs from a fresh mapper's")
     # Opacity that becomes non-zero where it was zero: re-derived, not rebuilt.
     prop.GetScalarOpacity().AddPoint(80, 0.2)
@@ -605,12 +612,7 @@ def case_voxel_edits():
               "%s: builds %d, updates %d, voxels %d" % (tag, m.GetNumberOfOctreeBuilds(),
                                                        m.GetNumberOfOctreeUpdates(),
                                                        m.GetNumberOfUpdatedVoxels()))
-        copy = vtkImageData()
-        copy.DeepCopy(data)
-        fresh_ren, fresh_rw = make_window(None)
-        fresh_ren.AddVolume(volume_for(copy, prop)[0])
-        fresh_ren.SetActiveCamera(ren.GetActiveCamera())
-        fresh, _ = capture(fresh_rw)
+        fresh = fresh_frame(data, prop, ren.GetActiveCamera())
         print("%s: edit changed the picture by RMSE %.2f; against a rebuild %.4f"
               % (tag, rmse(edited, before), rmse(edited, fresh)))
         check(rmse(edited, before) > 1.0, "%s: the edit does not show" % tag)
@@ -619,12 +621,7 @@ def case_voxel_edits():
     voxels[:, :, :] = np.flip(voxels, axis=0).copy()
     m.VoxelsModified(0, n - 1, 0, n - 1, 0, n - 1)
     flipped, _ = capture(rw)
-    copy = vtkImageData()
-    copy.DeepCopy(data)
-    fresh_ren, fresh_rw = make_window(None)
-    fresh_ren.AddVolume(volume_for(copy, prop)[0])
-    fresh_ren.SetActiveCamera(ren.GetActiveCamera())
-    fresh, _ = capture(fresh_rw)
+    fresh = fresh_frame(data, prop, ren.GetActiveCamera())
     check(m.GetNumberOfOctreeBuilds() == 2 and m.GetNumberOfOctreeUpdates() == 1,
           "a whole-volume edit must rebuild (builds %d)" % m.GetNumberOfOctreeBuilds())
     check(np.array_equal(flipped, fresh), "the rebuilt volume differs from a fresh mapper's")

@@ -157,6 +157,18 @@ def blobs(n=40, seed=3):
     return v
 
 
+def ripple_field(n):
+    """A smooth uint8 field on an n^3 grid (numpy, [z, y, x]): ripples inside a ball, zero
+    outside; about half of it lies below 150. Built slab by slab (small temporaries at 512^3)."""
+    v = np.empty((n, n, n), np.uint8)
+    x = np.linspace(-1, 1, n, dtype=np.float32)
+    for k in range(n):
+        r = np.sqrt(x[None, :] ** 2 + x[:, None] ** 2 + x[k] ** 2)
+        f = 0.5 + 0.5 * np.sin(9 * r) * np.cos(5 * x[None, :])
+        v[k] = (255 * np.clip(f * (r < 1), 0, 1)).astype(np.uint8)
+    return v
+
+
 def scalar_property(lo, hi, opacity=0.3, threshold=0.35, shade=False):
     """A vtkVolumeProperty: blue-green-orange over [lo, hi], transparent below `threshold` of the
     range, then a ramp to `opacity`."""

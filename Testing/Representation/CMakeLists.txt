@@ -76,21 +76,13 @@ set_tests_properties(TestDemo PROPERTIES LABELS paraview TIMEOUT 300)
 octreevolume_rendering_test(TestDemo)
 
 # Leaks of the representation, good and bad input (see Testing/Mapper/CMakeLists.txt).
-# Required, not optional: a machine without them would silently drop the leak check.
-find_program(OCTREEVOLUME_PYTHON3 python3 REQUIRED)
-set(_lsan "/usr/lib/x86_64-linux-gnu/liblsan.so.0")
-if (NOT EXISTS "${_lsan}")
-  message(FATAL_ERROR "${_lsan} not found: install liblsan0 (Testing/Scripts/install-dependencies.sh)")
-endif ()
-set(_check_leaks "${OCTREEVOLUME_PYTHON3}" "${PROJECT_SOURCE_DIR}/Testing/Scripts/check-leaks.py"
-  --lsan "${_lsan}" --timeout 500)
 add_test(NAME TestLeaks.representation_modes
-  COMMAND ${_check_leaks} --log-dir "${OCTREEVOLUME_TEST_OUTPUT}/leaks/representation_modes" --
+  COMMAND ${OCTREEVOLUME_CHECK_LEAKS} --log-dir "${OCTREEVOLUME_TEST_OUTPUT}/leaks/representation_modes" --
           "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestRepresentation.py"
           "${OCTREEVOLUME_PLUGIN}" modes "${OCTREEVOLUME_BASELINES}"
           "${OCTREEVOLUME_TEST_OUTPUT}/leaks/representation_modes")
 add_test(NAME TestLeaks.representation_bad_input
-  COMMAND ${_check_leaks} --log-dir "${OCTREEVOLUME_TEST_OUTPUT}/leaks/representation_bad_input" --
+  COMMAND ${OCTREEVOLUME_CHECK_LEAKS} --log-dir "${OCTREEVOLUME_TEST_OUTPUT}/leaks/representation_bad_input" --
           "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestBadInputRepresentation.py"
           "${OCTREEVOLUME_PLUGIN}" components5
           "${OCTREEVOLUME_TEST_OUTPUT}/leaks/representation_bad_input")
