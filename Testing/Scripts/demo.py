@@ -53,7 +53,7 @@ if not os.path.exists(args.file):
 LoadPlugin(args.plugin, remote=False, ns=globals())
 # The tests' helpers (a view with a fixed background and no FXAA, PNG reading).
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Python"))
-import ovimages  # noqa: E402
+import ovtest  # noqa: E402
 os.makedirs(args.out, exist_ok=True)
 
 
@@ -128,7 +128,7 @@ def place_camera(v):
 
 
 def measure(representation, png):
-    v = ovimages.new_view(args.size)
+    v = ovtest.new_view(args.size)
     Render(v)  # the empty view's own first frame (window, context) is not the volume's
     t0 = time.perf_counter()
     d = Show(source, v)
@@ -168,14 +168,14 @@ print('"Octree Volume" vs "Volume": first frame %.1fx, still frame %.1fx faster 
 
 
 if args.check:
-    ours, theirs = ovimages.read_png(rows[0][3]), ovimages.read_png(rows[1][3])
+    ours, theirs = ovtest.read_png(rows[0][3]), ovtest.read_png(rows[1][3])
     failed = []
     for name, img in (("Octree Volume", ours), ("Volume", theirs)):
-        share = ovimages.visible(img)
+        share = ovtest.visible(img)
         print("check: %s covers %.1f %% of the image" % (name, 100 * share))
         if share < 0.05:
             failed.append("%s image is (nearly) blank" % name)
-    rmse = ovimages.rmse(ours, theirs)
+    rmse = ovtest.rmse(ours, theirs)
     print("check: RMSE between the two images %.2f/255" % rmse)
     # The two differ by the peers' own sampling error (the GPU mapper's is ~1/255 here).
     if rmse > 6:
