@@ -2,6 +2,7 @@
 # representation, the tests and benchmarks) links this one static library.
 set(_ov_core_sources
   ovCamera.cxx
+  ovFastPath.cxx
   ovOctree.cxx
   ovRay.cxx
   ovRenderer.cxx
@@ -9,15 +10,18 @@ set(_ov_core_sources
   ovTraversal.cxx
   ovVolume.cxx)
 set(_ov_core_headers
+  ovBlend.inl
   ovCamera.h
   ovClassify.h
   ovCompositors.h
+  ovFastPath.h
   ovOctree.h
   ovParallel.h
   ovRay.h
   ovRenderFrame.h
   ovRenderer.h
   ovSampling.h
+  ovTiles.h
   ovTransferFunction.h
   ovTraversal.h
   ovVolume.h
@@ -33,6 +37,10 @@ if (NOT TARGET OpenMP::OpenMP_CXX)
   find_package(OpenMP REQUIRED COMPONENTS CXX)
 endif ()
 target_link_libraries(OctreeVolumeCore PUBLIC OpenMP::OpenMP_CXX)
+# Highway (Debian: libhwy-dev): the SIMD sampling path, compiled per target and dispatched at run
+# time (ovFastPath.cxx), so the library runs on any x86-64 and uses AVX-512 where it exists.
+find_package(hwy REQUIRED)
+target_link_libraries(OctreeVolumeCore PRIVATE hwy::hwy)
 if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(OctreeVolumeCore PRIVATE -Wall -Wextra)
 endif ()

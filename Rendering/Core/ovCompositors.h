@@ -13,7 +13,8 @@
  * and implements
  * - bool Add(rgb, alpha, tFront): blend a contribution of colour rgb (not premultiplied) and
  *   opacity alpha whose front is at ray distance tFront; true when the ray is done;
- * - bool Done(): the ray needs nothing more.
+ * - bool Done(): the ray needs nothing more;
+ * - bool NeedsDepth(): the next Add uses tFront (else a caller may pass anything).
  * The accumulated premultiplied colour, opacity and depth point are in `acc`.
  */
 #pragma once
@@ -43,6 +44,11 @@ struct Accum
   bool done = false;
 };
 
+// The blending rules, each written once (BlendFrontToBack, BlendBackToFront): for one ray here
+// (R = double), and included again by the SIMD path inside its per-target namespace, where R is
+// a vector of a ray packet's lanes (ovFastPath.cxx).
+#include "ovBlend.inl"
+
 /// Front to back with early termination at RenderSettings::earlyTerminationOpacity.
 struct FrontToBack
 {
@@ -55,15 +61,11 @@ struct FrontToBack
   {
   }
   bool Done() const { return this->acc.done; }
+  bool NeedsDepth() const { return this->acc.t != this->acc.t; }
 
   OV_HOT bool Add(const float rgb[3], AccumReal a, double tFront)
   {
-    const AccumReal w = (1 - this->acc.alpha) * a;
-    for (int q = 0; q < 3; ++q)
-    {
-      this->acc.c[q] += w * rgb[q];
-    }
-    this->acc.alpha += w;
+    BlendFrontToBack(this->acc.c, this->acc.alpha, rgb, a, AccumReal(1));
     if (this->acc.t != this->acc.t)
     {
       this->acc.t = tFront;
@@ -88,14 +90,11 @@ struct BackToFront
 
   explicit BackToFront(const Frame&) {}
   bool Done() const { return false; }
+  bool NeedsDepth() const { return true; }
 
   OV_HOT bool Add(const float rgb[3], AccumReal a, double tFront)
   {
-    for (int q = 0; q < 3; ++q)
-    {
-      this->acc.c[q] = a * rgb[q] + (1 - a) * this->acc.c[q];
-    }
-    this->acc.alpha = a + (1 - a) * this->acc.alpha;
+    BlendBackToFront(this->acc.c, this->acc.alpha, rgb, a, AccumReal(1));
     this->acc.t = tFront;
     return false;
   }
@@ -120,6 +119,7 @@ struct FirstHit
   {
   }
   bool Done() const { return this->acc.done; }
+  bool NeedsDepth() const { return true; }
 
   OV_HOT bool Add(const float rgb[3], float opacity, double tFront)
   {

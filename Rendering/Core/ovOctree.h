@@ -93,6 +93,15 @@ public:
 
   std::uint64_t NumberOfNonEmptyCells() const;
 
+  /// The range of the finite values of the scalar volume it was built for (false when not built
+  /// or packed RGBA). A volume without finite values gives [0, 0].
+  bool ValueRange(double& lo, double& hi) const
+  {
+    lo = this->ValueMin;
+    hi = this->ValueMax;
+    return this->IsBuilt() && !this->Packed;
+  }
+
   /// Bytes held by the pyramid (all levels and value ranges).
   std::size_t MemoryBytes() const;
 

@@ -27,6 +27,16 @@
 namespace ov
 {
 
+/// The SIMD path's per-frame tables (ovFastPath.cxx): the step table in single precision, one
+/// array per channel (A: opacity of a whole step, O: opacity per unit distance), each holding the
+/// pair (entry i, entry i + 1) at [2i], [2i + 1] so that one 64-bit load reads both.
+struct FastTables
+{
+  std::vector<float> R, G, B, A, O;
+  float Min = 0, Scale = 0, Last = 0;
+  int LastPair = 0;
+};
+
 struct Frame
 {
   const Volume* Vol = nullptr;
@@ -61,6 +71,9 @@ struct Frame
   std::vector<float> GradientTable;
   double GradientScale = 0;
   double FlatGradient = 0;
+  // The SIMD single-precision path (Settings.precision Auto and FastPathApplies).
+  bool UseFast = false;
+  FastTables Fast;
 };
 
 /// A ray in grid coordinates, clipped to the box and re-based to its entry point.

@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "ovRenderer.h"
 
+#include "ovFastPath.h"
 #include "ovParallel.h"
 #include "ovRenderFrame.h"
+#include "ovTiles.h"
 #include "ovVoxels.h"
 #include "ovWalker.h"
 
@@ -16,322 +18,6 @@ namespace ov
 
 namespace
 {
-
-// Window depth of the world point at distance t from `from` along `dir`.
-inline float WindowDepth(const Frame& f, const Vec3& from, const Vec3& dir, double t)
-{
-  const Vec3 p{ from[0] + t * dir[0], from[1] + t * dir[1], from[2] + t * dir[2] };
-  Vec3 ndc;
-  if (!TransformPoint(f.ViewProj, p, 1.0, ndc))
-  {
-    return 1.f;
-  }
-  return float(std::clamp(0.5 * ndc[2] + 0.5, 0.0, 1.0));
-}
-
-// The stretches of [0, len] that clip planes and cropping leave; returns how many (<= 7).
-int RayIntervals(const Frame& f, const GridRay& r, std::array<std::array<double, 2>, 8>& out)
-{
-  double a = 0, b = r.length;
-  for (const auto& p : f.GridPlanes)
-  {
-    const double s0 = p.normal[0] * r.o[0] + p.normal[1] * r.o[1] + p.normal[2] * r.o[2] + p.offset;
-    const double s1 = p.normal[0] * r.d[0] + p.normal[1] * r.d[1] + p.normal[2] * r.d[2];
-    if (s1 == 0)
-    {
-      if (s0 < 0)
-      {
-        return 0;
-      }
-      continue;
-    }
-    const double t = -s0 / s1;
-    if (s1 > 0)
-    {
-      a = std::max(a, t);
-    }
-    else
-    {
-      b = std::min(b, t);
-    }
-  }
-  if (!(b > a))
-  {
-    return 0;
-  }
-  if (!f.Settings.cropping.enabled)
-  {
-    out[0] = { a, b };
-    return 1;
-  }
-  // Break at every cropping plane the ray crosses, keep the pieces whose region is flagged.
-  double cuts[8];
-  int n = 0;
-  cuts[n++] = a;
-  for (int q = 0; q < 6; ++q)
-  {
-    const int axis = q / 2;
-    if (r.d[axis] != 0)
-    {
-      const double t = (f.GridCrop[q] - r.o[axis]) / r.d[axis];
-      if (t > a && t < b)
-      {
-        cuts[n++] = t;
-      }
-    }
-  }
-  cuts[n++] = b;
-  for (int q = 1; q < n; ++q) // insertion sort of at most 8 values
-  {
-    for (int j = q; j > 0 && cuts[j] < cuts[j - 1]; --j)
-    {
-      std::swap(cuts[j], cuts[j - 1]);
-    }
-  }
-  int count = 0;
-  for (int q = 0; q + 1 < n; ++q)
-  {
-    if (!(cuts[q + 1] > cuts[q]))
-    {
-      continue;
-    }
-    const double mid = 0.5 * (cuts[q] + cuts[q + 1]);
-    int region = 0, scale = 1;
-    for (int axis = 0; axis < 3; ++axis, scale *= 3)
-    {
-      const double x = r.o[axis] + mid * r.d[axis];
-      const int i = x < f.GridCrop[2 * axis] ? 0 : (x <= f.GridCrop[2 * axis + 1] ? 1 : 2);
-      region += i * scale;
-    }
-    if (!((f.Settings.cropping.flags >> region) & 1))
-    {
-      continue;
-    }
-    if (count > 0 && out[count - 1][1] == cuts[q])
-    {
-      out[count - 1][1] = cuts[q + 1];
-    }
-    else
-    {
-      out[count++] = { cuts[q], cuts[q + 1] };
-    }
-  }
-  return count;
-}
-
-// The ray through pixel (px, py) in grid coordinates, clipped to the box, the far plane and the
-// opaque depth; false if it misses. nearP and dir: its world start and unit direction.
-bool MakeRay(const Frame& f, int px, int py, GridRay& r, Vec3& nearP, Vec3& dir)
-{
-  const double x = 2.0 * (px + 0.5) / f.Width - 1.0;
-  const double y = 2.0 * (py + 0.5) / f.Height - 1.0;
-  Vec3 farP;
-  if (!TransformPoint(f.InvViewProj, { x, y, -1.0 }, 1.0, nearP) ||
-    !TransformPoint(f.InvViewProj, { x, y, 1.0 }, 1.0, farP))
-  {
-    return false;
-  }
-  dir = { farP[0] - nearP[0], farP[1] - nearP[1], farP[2] - nearP[2] };
-  const double worldLen = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
-  if (!(worldLen > 0) || !std::isfinite(worldLen))
-  {
-    return false;
-  }
-  for (auto& v : dir)
-  {
-    v /= worldLen;
-  }
-  double tEnd = worldLen;
-  if (f.DepthLimit)
-  {
-    const double z = f.DepthLimit[std::size_t(py) * f.Width + px];
-    Vec3 hit;
-    if (z < 1.0 && TransformPoint(f.InvViewProj, { x, y, 2.0 * z - 1.0 }, 1.0, hit))
-    {
-      const double th =
-        (hit[0] - nearP[0]) * dir[0] + (hit[1] - nearP[1]) * dir[1] + (hit[2] - nearP[2]) * dir[2];
-      tEnd = std::min(tEnd, std::max(th, 0.0));
-    }
-  }
-  Vec3 og, dg;
-  for (int a = 0; a < 3; ++a)
-  {
-    og[a] = (nearP[a] - f.Vol->origin[a]) * f.InvSpacing[a];
-    dg[a] = dir[a] * f.InvSpacing[a];
-  }
-  double t0 = 0.0, t1 = tEnd;
-  if (!ClipRay(og, dg, { 0, 0, 0 }, f.Extent, t0, t1) || !(t1 > t0))
-  {
-    return false;
-  }
-  t1 = std::min(t1, tEnd);
-  if (!(t1 > t0))
-  {
-    return false;
-  }
-  for (int a = 0; a < 3; ++a)
-  {
-    r.o[a] = og[a] + t0 * dg[a];
-    r.d[a] = dg[a];
-    r.toEye[a] = -dir[a];
-    // A ray that moves less than 2^-40 of a cell on an axis over its whole length lies in a
-    // lattice plane up to the rounding of the camera's inverse: make that exact, or the two
-    // walking orders see the cells on opposite sides of the plane (front-to-back != back-to-front).
-    if (std::fabs(dg[a]) * (t1 - t0) < 0x1p-40)
-    {
-      r.d[a] = 0.0;
-    }
-  }
-  r.tEntry = t0;
-  r.length = t1 - t0;
-  r.anchor = 0.0;
-  if (f.Settings.sampleAnchor.enabled)
-  {
-    // Samples on the grid of the anchor box (the whole dataset when this volume is one piece).
-    double a0 = 0.0, a1 = worldLen;
-    if (ClipRay(og, dg, f.GridAnchorLo, f.GridAnchorHi, a0, a1) && a0 <= t0)
-    {
-      r.anchor = a0 - t0;
-    }
-  }
-
-  return true;
-}
-
-// Voxel kinds: how a ray's classifier is made. Point data samples a field (PointField) through
-// a point classifier, post-classification by default; cell data and packed RGBA voxels classify
-// whole cells.
-template <typename T, template <class> class Classifier = PostClassifier>
-struct PointKind
-{
-  template <typename Fn>
-  static OV_HOT void WithClassifier(const Frame& f, const Voxels<T>& v, const GridRay& r, Fn&& fn)
-  {
-    PointField<T> field(f, v, r);
-    Classifier<PointField<T>> cls(f, field);
-    fn(cls);
-  }
-};
-
-template <typename T>
-struct CellKind
-{
-  template <typename Fn>
-  static OV_HOT void WithClassifier(const Frame& f, const Voxels<T>& v, const GridRay& r, Fn&& fn)
-  {
-    CellClassifier<T> cls(f, v, r);
-    fn(cls);
-  }
-};
-
-template <class Kind, class Compositor, typename T>
-void CastPixel(const Frame& f, const Voxels<T>& voxels, int px, int py, float* rgba, float* depth,
-  FrameStats& stats)
-{
-  GridRay r;
-  Vec3 nearP, dir;
-  if (!MakeRay(f, px, py, r, nearP, dir))
-  {
-    return;
-  }
-  RayStretches stretches;
-  const int n = RayIntervals(f, r, stretches);
-  Compositor comp(f);
-  RayCounters count;
-  Kind::WithClassifier(
-    f, voxels, r, [&](auto& cls) { WalkRay(f, r, stretches, n, cls, comp, count); });
-  const Accum& acc = comp.acc;
-  ++stats.raysCast;
-  stats.samples += count.samples;
-  stats.segments += count.segments;
-  stats.steps += count.steps;
-  // Rounding to float is monotone, so colour <= alpha survives it.
-  rgba[0] = float(acc.c[0]);
-  rgba[1] = float(acc.c[1]);
-  rgba[2] = float(acc.c[2]);
-  rgba[3] = float(acc.alpha);
-  if (acc.t == acc.t && rgba[3] > 0)
-  {
-    *depth = WindowDepth(f, nearP, dir, r.tEntry + acc.t);
-  }
-}
-
-// The tiles of the projected box: [x0, x1) x [y0, y1) in tiles of tileSize pixels.
-struct TileGrid
-{
-  int x0, y0, x1, y1, tileSize, tilesX;
-  std::int64_t count;
-};
-
-// Casts every pixel of this renderer's tiles (and of the margin around them) with one voxel
-// kind and one compositor: the whole frame's work, chosen once.
-template <class Kind, class Compositor, typename T>
-void CastTiles(const Frame& f, const Voxels<T>& voxels, const TileGrid& g, Image& image,
-  std::vector<FrameStats>& tileStats)
-{
-  ParallelFor(g.count, f.Settings.numberOfThreads,
-    [&](std::int64_t tile)
-    {
-      const int ts = g.tileSize, parts = f.Settings.imageParts;
-      const int tx = int(tile % g.tilesX), ty = int(tile / g.tilesX);
-      const int px0 = g.x0 + tx * ts, py0 = g.y0 + ty * ts;
-      const int part = f.Settings.imagePart, margin = f.Settings.imagePartMargin;
-      const bool own = parts <= 1 || ImagePartOfTile(px0 / ts, py0 / ts, parts) == part;
-      if (!own && margin == 0)
-      {
-        return; // another renderer's part: left empty
-      }
-      // In another part's tile (margin > 0): only the pixels within `margin` of one of ours.
-      auto nearOwn = [&](int px, int py)
-      {
-        for (int dy = -margin; dy <= margin; dy += margin)
-        {
-          for (int dx = -margin; dx <= margin; dx += margin)
-          {
-            const int qx = px + dx, qy = py + dy;
-            if (qx >= 0 && qy >= 0 && ImagePartOfTile(qx / ts, qy / ts, parts) == part)
-            {
-              return true;
-            }
-          }
-        }
-        return false;
-      };
-      const int px1 = std::min(px0 + ts, g.x1), py1 = std::min(py0 + ts, g.y1);
-      FrameStats& st = tileStats[static_cast<std::size_t>(tile)];
-      for (int py = py0; py < py1; ++py)
-      {
-        for (int px = px0; px < px1; ++px)
-        {
-          if (!own && !nearOwn(px, py))
-          {
-            continue;
-          }
-          const std::size_t p = std::size_t(py) * f.Width + px;
-          CastPixel<Kind, Compositor>(f, voxels, px, py, &image.rgba[4 * p], &image.depth[p], st);
-        }
-      }
-    });
-}
-
-template <class Kind, typename T>
-void CastTilesInMode(const Frame& f, const Voxels<T>& voxels, const TileGrid& g, Image& image,
-  std::vector<FrameStats>& tileStats)
-{
-  switch (f.Settings.mode)
-  {
-    case CompositingMode::BackToFront:
-      CastTiles<Kind, BackToFront>(f, voxels, g, image, tileStats);
-      break;
-    case CompositingMode::FirstHit:
-      CastTiles<Kind, FirstHit>(f, voxels, g, image, tileStats);
-      break;
-    case CompositingMode::FrontToBack:
-    default:
-      CastTiles<Kind, FrontToBack>(f, voxels, g, image, tileStats);
-      break;
-  }
-}
 
 // Pixel rectangle [x0,x1) x [y0,y1) that can see the box (the whole image if unsure).
 void ProjectedRect(const Frame& f, int& x0, int& y0, int& x1, int& y1)
@@ -423,6 +109,186 @@ RenderSettings Sanitized(RenderSettings s, const Volume& vol)
 }
 
 } // namespace
+
+//------------------------------------------------------------------------------
+float WindowDepth(const Frame& f, const Vec3& from, const Vec3& dir, double t)
+{
+  const Vec3 p{ from[0] + t * dir[0], from[1] + t * dir[1], from[2] + t * dir[2] };
+  Vec3 ndc;
+  if (!TransformPoint(f.ViewProj, p, 1.0, ndc))
+  {
+    return 1.f;
+  }
+  return float(std::clamp(0.5 * ndc[2] + 0.5, 0.0, 1.0));
+}
+
+//------------------------------------------------------------------------------
+int RayIntervals(const Frame& f, const GridRay& r, RayStretches& out)
+{
+  double a = 0, b = r.length;
+  for (const auto& p : f.GridPlanes)
+  {
+    const double s0 = p.normal[0] * r.o[0] + p.normal[1] * r.o[1] + p.normal[2] * r.o[2] + p.offset;
+    const double s1 = p.normal[0] * r.d[0] + p.normal[1] * r.d[1] + p.normal[2] * r.d[2];
+    if (s1 == 0)
+    {
+      if (s0 < 0)
+      {
+        return 0;
+      }
+      continue;
+    }
+    const double t = -s0 / s1;
+    if (s1 > 0)
+    {
+      a = std::max(a, t);
+    }
+    else
+    {
+      b = std::min(b, t);
+    }
+  }
+  if (!(b > a))
+  {
+    return 0;
+  }
+  if (!f.Settings.cropping.enabled)
+  {
+    out[0] = { a, b };
+    return 1;
+  }
+  // Break at every cropping plane the ray crosses, keep the pieces whose region is flagged.
+  double cuts[8];
+  int n = 0;
+  cuts[n++] = a;
+  for (int q = 0; q < 6; ++q)
+  {
+    const int axis = q / 2;
+    if (r.d[axis] != 0)
+    {
+      const double t = (f.GridCrop[q] - r.o[axis]) / r.d[axis];
+      if (t > a && t < b)
+      {
+        cuts[n++] = t;
+      }
+    }
+  }
+  cuts[n++] = b;
+  for (int q = 1; q < n; ++q) // insertion sort of at most 8 values
+  {
+    for (int j = q; j > 0 && cuts[j] < cuts[j - 1]; --j)
+    {
+      std::swap(cuts[j], cuts[j - 1]);
+    }
+  }
+  int count = 0;
+  for (int q = 0; q + 1 < n; ++q)
+  {
+    if (!(cuts[q + 1] > cuts[q]))
+    {
+      continue;
+    }
+    const double mid = 0.5 * (cuts[q] + cuts[q + 1]);
+    int region = 0, scale = 1;
+    for (int axis = 0; axis < 3; ++axis, scale *= 3)
+    {
+      const double x = r.o[axis] + mid * r.d[axis];
+      const int i = x < f.GridCrop[2 * axis] ? 0 : (x <= f.GridCrop[2 * axis + 1] ? 1 : 2);
+      region += i * scale;
+    }
+    if (!((f.Settings.cropping.flags >> region) & 1))
+    {
+      continue;
+    }
+    if (count > 0 && out[count - 1][1] == cuts[q])
+    {
+      out[count - 1][1] = cuts[q + 1];
+    }
+    else
+    {
+      out[count++] = { cuts[q], cuts[q + 1] };
+    }
+  }
+  return count;
+}
+
+//------------------------------------------------------------------------------
+bool MakeRay(const Frame& f, int px, int py, GridRay& r, Vec3& nearP, Vec3& dir)
+{
+  const double x = 2.0 * (px + 0.5) / f.Width - 1.0;
+  const double y = 2.0 * (py + 0.5) / f.Height - 1.0;
+  Vec3 farP;
+  if (!TransformPoint(f.InvViewProj, { x, y, -1.0 }, 1.0, nearP) ||
+    !TransformPoint(f.InvViewProj, { x, y, 1.0 }, 1.0, farP))
+  {
+    return false;
+  }
+  dir = { farP[0] - nearP[0], farP[1] - nearP[1], farP[2] - nearP[2] };
+  const double worldLen = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+  if (!(worldLen > 0) || !std::isfinite(worldLen))
+  {
+    return false;
+  }
+  for (auto& v : dir)
+  {
+    v /= worldLen;
+  }
+  double tEnd = worldLen;
+  if (f.DepthLimit)
+  {
+    const double z = f.DepthLimit[std::size_t(py) * f.Width + px];
+    Vec3 hit;
+    if (z < 1.0 && TransformPoint(f.InvViewProj, { x, y, 2.0 * z - 1.0 }, 1.0, hit))
+    {
+      const double th =
+        (hit[0] - nearP[0]) * dir[0] + (hit[1] - nearP[1]) * dir[1] + (hit[2] - nearP[2]) * dir[2];
+      tEnd = std::min(tEnd, std::max(th, 0.0));
+    }
+  }
+  Vec3 og, dg;
+  for (int a = 0; a < 3; ++a)
+  {
+    og[a] = (nearP[a] - f.Vol->origin[a]) * f.InvSpacing[a];
+    dg[a] = dir[a] * f.InvSpacing[a];
+  }
+  double t0 = 0.0, t1 = tEnd;
+  if (!ClipRay(og, dg, { 0, 0, 0 }, f.Extent, t0, t1) || !(t1 > t0))
+  {
+    return false;
+  }
+  t1 = std::min(t1, tEnd);
+  if (!(t1 > t0))
+  {
+    return false;
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    r.o[a] = og[a] + t0 * dg[a];
+    r.d[a] = dg[a];
+    r.toEye[a] = -dir[a];
+    // A ray that moves less than 2^-40 of a cell on an axis over its whole length lies in a
+    // lattice plane up to the rounding of the camera's inverse: make that exact, or the two
+    // walking orders see the cells on opposite sides of the plane (front-to-back != back-to-front).
+    if (std::fabs(dg[a]) * (t1 - t0) < 0x1p-40)
+    {
+      r.d[a] = 0.0;
+    }
+  }
+  r.tEntry = t0;
+  r.length = t1 - t0;
+  r.anchor = 0.0;
+  if (f.Settings.sampleAnchor.enabled)
+  {
+    // Samples on the grid of the anchor box (the whole dataset when this volume is one piece).
+    double a0 = 0.0, a1 = worldLen;
+    if (ClipRay(og, dg, f.GridAnchorLo, f.GridAnchorHi, a0, a1) && a0 <= t0)
+    {
+      r.anchor = a0 - t0;
+    }
+  }
+
+  return true;
+}
 
 //------------------------------------------------------------------------------
 void Image::Resize(int w, int h)
@@ -541,6 +407,8 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
     IsPackedRGBA(volume.type) || !tf ? 1.0 : std::max(tf->RangeMax() - tf->RangeMin(), 1e-300);
   f.FlatGradient = 1e-12 * valueSpan / minSpacing;
 
+  f.UseFast = FastPathApplies(f, octree);
+
   int x0, y0, x1, y1;
   ProjectedRect(f, x0, y0, x1, y1);
   const int ts = f.Settings.tileSize;
@@ -562,6 +430,11 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
       using T = typename std::decay_t<decltype(voxels)>::Stored;
       if constexpr (!IsPackedStorage<T>) // packed RGBA is always cell data
       {
+        if (f.UseFast && CastTilesFast(f, grid, image, tileStats))
+        {
+          stats.fastPath = true;
+          return;
+        }
         if (volume.centering == Centering::Point)
         {
           CastTilesInMode<PointKind<T>>(f, voxels, grid, image, tileStats);

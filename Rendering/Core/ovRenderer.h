@@ -56,6 +56,21 @@ enum class Interpolation : int
   Nearest
 };
 
+/**
+ * Arithmetic of the sampling. Auto takes the SIMD single-precision path (ovFastPath.cxx) where
+ * it is provably enough for the volume's type, value range and transfer function (point data,
+ * linear interpolation, no shading or gradient opacity; see FastPathApplies), and the reference
+ * path elsewhere. Reference always takes the scalar double-precision path, whose images are
+ * pinned bit for bit by the golden test. Both are bit-identical for any thread count and with
+ * the octree on or off; the fast path's bits can differ between processors (AVX-512, AVX2, SSE4
+ * and their fused multiply-add).
+ */
+enum class Precision : int
+{
+  Auto,
+  Reference
+};
+
 /// Keeps the half-space normal . x + offset >= 0 (volume data coordinates). For a vtkPlane
 /// with origin o and normal n, which keeps n . (x - o) >= 0: normal = n, offset = -n . o.
 struct ClipPlane
@@ -131,6 +146,7 @@ struct RenderSettings
   /// Packed RGBA voxels: path length (world units) over which a voxel's alpha applies, > 0.
   double voxelUnitDistance = 1.0;
   Interpolation interpolation = Interpolation::Linear;
+  Precision precision = Precision::Auto;
   /// Threads; 0 = all available.
   int numberOfThreads = 0;
   /// Square image tile edge in pixels; the unit of parallel work.
@@ -184,7 +200,8 @@ struct FrameStats
   std::uint64_t segments = 0; ///< non-empty cells handed out by the traversal
   std::uint64_t steps = 0;    ///< traversal steps (cells visited plus empty blocks leapt)
   std::int64_t tilesCast = 0;
-  std::string error; ///< empty on success
+  bool fastPath = false; ///< sampled by the SIMD single-precision path (Precision::Auto)
+  std::string error;     ///< empty on success
 };
 
 /**

@@ -160,14 +160,18 @@ bool TransferFunction::MayBeVisible(double lo, double hi) const
   {
     return false;
   }
-  // Entries floor(x(lo)) .. ceil(x(hi)) bound the linear interpolant on [lo, hi].
+  // Entries floor(x(lo)) .. ceil(x(hi)) bound the linear interpolant on [lo, hi]; one more entry
+  // on each side keeps the test conservative for samples computed in single precision (the SIMD
+  // path's table position is off by at most 1/64 of an entry, see FastPathApplies), so a sample
+  // in an empty cell is exactly transparent in every path and skipping stays invisible.
   const std::size_t n = this->Opacity.size();
   if (n == 0)
   {
     return false;
   }
-  const std::size_t i0 = std::size_t(std::floor(this->Position(lo)));
-  const std::size_t i1 = std::min(std::size_t(std::ceil(this->Position(hi))), n - 1);
+  const double x0 = std::floor(this->Position(lo)), x1 = std::ceil(this->Position(hi));
+  const std::size_t i0 = x0 >= 1 ? std::size_t(x0) - 1 : 0;
+  const std::size_t i1 = std::min(std::size_t(x1) + 1, n - 1);
   return this->PositivePrefix[i1 + 1] > this->PositivePrefix[i0];
 }
 

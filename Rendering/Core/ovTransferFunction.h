@@ -104,8 +104,8 @@ public:
 
   /**
    * Conservative emptiness test: false only if the opacity is exactly 0 for every scalar in
-   * [lo, hi] (NaN bounds are ignored; lo > hi is an empty interval). O(1) by a prefix count of
-   * the entries with positive opacity.
+   * [lo, hi], and on the table entry beyond each end (NaN bounds are ignored; lo > hi is an empty
+   * interval). O(1) by a prefix count of the entries with positive opacity.
    */
   bool MayBeVisible(double lo, double hi) const;
 

@@ -11,7 +11,7 @@ namespace ov
 //------------------------------------------------------------------------------
 CellIterator::CellIterator(const Octree* octree, const std::array<std::int64_t, 3>& cellDims,
   const std::array<double, 3>& origin, const std::array<double, 3>& dir, double tMin, double tMax,
-  int leafLevel)
+  int leafLevel, bool mergeFull)
   : Tree(octree)
   , Level(std::max(leafLevel, 0))
   , CellDims(cellDims)
@@ -20,6 +20,7 @@ CellIterator::CellIterator(const Octree* octree, const std::array<std::int64_t, 
   , T(tMin)
   , TMax(tMax)
   , Infinity(std::numeric_limits<double>::infinity())
+  , MergeFull(mergeFull && octree)
 {
   if (this->Tree)
   {
@@ -83,7 +84,7 @@ CellIterator::CellIterator(const Octree* octree, const std::array<std::int64_t, 
 //------------------------------------------------------------------------------
 CellIterator CellIterator::Reversed(const Octree* octree,
   const std::array<std::int64_t, 3>& cellDims, const std::array<double, 3>& origin,
-  const std::array<double, 3>& dir, double tMin, double tMax, int leafLevel)
+  const std::array<double, 3>& dir, double tMin, double tMax, int leafLevel, bool mergeFull)
 {
   std::array<double, 3> farO, backD;
   for (int a = 0; a < 3; ++a)
@@ -91,7 +92,7 @@ CellIterator CellIterator::Reversed(const Octree* octree,
     farO[a] = origin[a] + tMax * dir[a];
     backD[a] = -dir[a];
   }
-  CellIterator it(octree, cellDims, farO, backD, 0.0, tMax - tMin, leafLevel);
+  CellIterator it(octree, cellDims, farO, backD, 0.0, tMax - tMin, leafLevel, mergeFull);
   it.Flip = true;
   it.FlipAt = tMax;
   return it;
@@ -129,22 +130,43 @@ bool CellIterator::Locate(int a, double t, std::int64_t i)
 }
 
 //------------------------------------------------------------------------------
-void CellIterator::Leap()
+int CellIterator::BlockShift(bool full) const
 {
-  // Climb to the coarsest level whose cell around the ray is still empty.
+  // Climb to the coarsest level whose cell around the ray is still empty (or still full).
   const auto& idx = this->Index;
   const int top = this->Tree->NumberOfLevels() - 1;
   int level = this->Level + 1;
   while (level <= top)
   {
-    const int s = level - this->Level;
-    if (this->Tree->Count(level, idx[0] >> s, idx[1] >> s, idx[2] >> s) != 0)
+    const std::uint64_t count = this->Tree->Count(level, idx[0] >> (level - this->Level),
+      idx[1] >> (level - this->Level), idx[2] >> (level - this->Level));
+    if (full)
+    {
+      // Level-0 cells of that block inside the grid.
+      std::uint64_t cells = 1;
+      for (int a = 0; a < 3; ++a)
+      {
+        const std::int64_t b = (idx[a] << this->Level) >> level;
+        cells *= std::uint64_t(std::min((b + 1) << level, this->CellDims[a]) - (b << level));
+      }
+      if (count != cells)
+      {
+        break;
+      }
+    }
+    else if (count != 0)
     {
       break;
     }
     ++level;
   }
-  const int shift = level - 1 - this->Level; // leaves per empty block = 2^shift per axis
+  return level - 1 - this->Level;
+}
+
+//------------------------------------------------------------------------------
+void CellIterator::JumpOver(int shift)
+{
+  const auto& idx = this->Index;
   double tExit = this->Infinity;
   std::array<std::int64_t, 3> lo{}, hi{};
   for (int a = 0; a < 3; ++a)
@@ -159,6 +181,7 @@ void CellIterator::Leap()
   if (!std::isfinite(tExit))
   {
     this->Done = true;
+    this->T = this->TMax;
     return;
   }
   const double leafSize = std::ldexp(1.0, this->Level);

@@ -59,10 +59,13 @@ public:
    * @param dir       ray direction in grid coordinates (any length, components may be 0).
    * @param tMin,tMax the clipped parameter range.
    * @param leafLevel the octree level whose cells the segments cover (0 = single cells).
+   * @param mergeFull one segment for each fully non-empty octree block the ray crosses (its
+   *                  `cell` is then the first leaf of it): for callers that need the non-empty
+   *                  stretches of the ray, not the cells (point sampling).
    */
   CellIterator(const Octree* octree, const std::array<std::int64_t, 3>& cellDims,
     const std::array<double, 3>& origin, const std::array<double, 3>& dir, double tMin, double tMax,
-    int leafLevel = 0);
+    int leafLevel = 0, bool mergeFull = false);
 
   /**
    * The same ray walked the other way: from tMax back to tMin, the cells in reverse order.
@@ -71,7 +74,7 @@ public:
    */
   static CellIterator Reversed(const Octree* octree, const std::array<std::int64_t, 3>& cellDims,
     const std::array<double, 3>& origin, const std::array<double, 3>& dir, double tMin, double tMax,
-    int leafLevel = 0);
+    int leafLevel = 0, bool mergeFull = false);
 
   /// The next non-empty cell (or leaf block) along the ray, or nothing once the ray has left.
   std::optional<Segment> Next()
@@ -86,10 +89,28 @@ public:
       ++this->StepCount;
       if (!this->LeafIsNonEmpty())
       {
-        this->Leap();
+        this->JumpOver(this->BlockShift(false));
         continue;
       }
       const auto& idx = this->Index;
+      if (this->MergeFull)
+      {
+        const int shift = this->BlockShift(true);
+        if (shift > 0)
+        {
+          // A fully non-empty block: one segment to its exit, no per-leaf bookkeeping.
+          const std::array<std::int64_t, 3> first = idx;
+          const double s0 = this->T;
+          this->JumpOver(shift);
+          const double s1 = this->T < this->TMax ? this->T : this->TMax;
+          if (s1 > s0)
+          {
+            return this->Flip ? Segment{ first, this->FlipAt - s1, this->FlipAt - s0, s1 - s0 }
+                              : Segment{ first, s0, s1, s1 - s0 };
+          }
+          continue;
+        }
+      }
       const double tExit = std::min({ this->NextExit[0], this->NextExit[1], this->NextExit[2] });
       const double s0 = this->T, s1 = tExit < this->TMax ? tExit : this->TMax;
       const Segment seg = this->Flip ? Segment{ idx, this->FlipAt - s1, this->FlipAt - s0, s1 - s0 }
@@ -139,8 +160,11 @@ private:
     return this->Level == 0 ? this->Tree->IsCellNonEmpty(i[0], i[1], i[2])
                             : this->Tree->Count(this->Level, i[0], i[1], i[2]) > 0;
   }
-  // Jumps over the coarsest empty octree cell that contains the current leaf.
-  void Leap();
+  // Leaves per axis (as a power of two) of the coarsest octree cell around the current leaf that
+  // is empty (full = false) or fully non-empty (full = true); 0 if not even the parent is.
+  int BlockShift(bool full) const;
+  // Moves to where the ray leaves the block of 2^shift leaves per axis around the current leaf.
+  void JumpOver(int shift);
   // Moves the index on axis a to the cell the ray occupies just after distance t.
   // Returns false if that is outside the grid.
   bool Locate(int a, double t, std::int64_t estimate);
@@ -159,6 +183,7 @@ private:
   double TMax;
   double Infinity;
   bool Done = false;
+  bool MergeFull = false;
   bool Flip = false;   // reversed: report forward distances FlipAt - s
   double FlipAt = 0.0; // the forward tMax of a reversed walk
   std::uint64_t StepCount = 0;

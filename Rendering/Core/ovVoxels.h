@@ -56,7 +56,7 @@ public:
   explicit Voxels(const Volume& v)
     : Data(static_cast<const T*>(v.data))
     , N(v.dims)
-    , SliceStride(std::size_t(v.dims[0] * v.dims[1]))
+    , Slice(std::size_t(v.dims[0] * v.dims[1]))
   {
   }
 
@@ -85,7 +85,7 @@ public:
     const T* p = this->Data + this->Offset(i, j, k);
     const std::size_t dx = i + 1 < this->N[0] ? 1 : 0;
     const std::size_t dy = j + 1 < this->N[1] ? std::size_t(this->N[0]) : 0;
-    const std::size_t dz = k + 1 < this->N[2] ? this->SliceStride : 0;
+    const std::size_t dz = k + 1 < this->N[2] ? this->Slice : 0;
     v[0] = R(p[0]);
     v[1] = R(p[dx]);
     v[2] = R(p[dy]);
@@ -122,16 +122,23 @@ public:
   /// The dims[0] values of row (j, k), consecutive in memory.
   const T* Row(std::int64_t j, std::int64_t k) const { return this->Data + this->Offset(0, j, k); }
 
+  /// The layout for vector gathers (ovFastPath.cxx): value (i, j, k) is
+  /// Base()[i + j * RowStride() + k * SliceStride()], Count() values in all.
+  const T* Base() const { return this->Data; }
+  std::int64_t RowStride() const { return this->N[0]; }
+  std::int64_t SliceStride() const { return std::int64_t(this->Slice); }
+  std::size_t Count() const { return this->Slice * std::size_t(this->N[2]); }
+
 private:
   static std::int64_t Clamp(std::int64_t i, std::int64_t n) { return i < n - 1 ? i : n - 1; }
   std::size_t Offset(std::int64_t i, std::int64_t j, std::int64_t k) const
   {
-    return std::size_t(k) * this->SliceStride + std::size_t(j * this->N[0] + i);
+    return std::size_t(k) * this->Slice + std::size_t(j * this->N[0] + i);
   }
 
   const T* Data;
   std::array<std::int64_t, 3> N;
-  std::size_t SliceStride;
+  std::size_t Slice; // values per z slice
 };
 
 /// Calls fn(Voxels<T>(v)) with T the storage type of v.type.

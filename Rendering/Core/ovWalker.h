@@ -22,6 +22,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 
 namespace ov
 {
@@ -46,6 +47,72 @@ OV_HOT bool OfferSample(
   }
 }
 
+/**
+ * The index ranges [lo, hi) of a sample grid's samples that lie in non-empty octree blocks, in
+ * walking order (reversed: ranges from the far end, each to be walked downwards). Consecutive
+ * non-empty segments share their boundary distance bit for bit, so they are merged into runs (of
+ * at most 64 steps, so the walk never runs far ahead of early termination) whose samples are
+ * exactly the segments' samples.
+ */
+class SampleRuns
+{
+public:
+  SampleRuns(const Frame& f, const GridRay& r, const SampleGrid& grid, bool reverse)
+    : Grid(grid)
+    , It(reverse ? CellIterator::Reversed(
+                     f.Tree, f.CellDims, r.o, r.d, grid.T0, grid.T1, f.LeafLevel, true)
+                 : CellIterator(f.Tree, f.CellDims, r.o, r.d, grid.T0, grid.T1, f.LeafLevel, true))
+    , Reverse(reverse)
+    , RunLength(64 * grid.H)
+    , K(reverse ? grid.Count - 1 : 0)
+  {
+    this->Seg = this->It.Next();
+  }
+
+  /// The next range; false when the ray has no more samples in non-empty blocks.
+  bool Next(std::int64_t& lo, std::int64_t& hi)
+  {
+    if (!this->Seg || (this->Reverse ? this->K < 0 : this->K >= this->Grid.Count))
+    {
+      return false;
+    }
+    double r0 = this->Seg->t0, r1 = this->Seg->t1;
+    ++this->Segments;
+    while ((this->Seg = this->It.Next()) &&
+      (this->Reverse ? this->Seg->t1 == r0 : this->Seg->t0 == r1) && r1 - r0 < this->RunLength)
+    {
+      ++this->Segments;
+      (this->Reverse ? r0 : r1) = this->Reverse ? this->Seg->t0 : this->Seg->t1;
+    }
+    if (this->Reverse)
+    {
+      // Samples with r0 < At(k) <= r1.
+      hi = this->Grid.LastAtOrBefore(r1, this->K) + 1;
+      lo = this->Grid.LastAtOrBefore(r0, hi - 1) + 1;
+      this->K = lo - 1;
+    }
+    else
+    {
+      // Samples with r0 <= At(k) < r1.
+      lo = this->Grid.FirstAtOrAfter(r0, this->K);
+      hi = this->Grid.FirstAtOrAfter(r1, lo);
+      this->K = hi;
+    }
+    return true;
+  }
+
+  std::uint64_t Segments = 0;
+  std::uint64_t Steps() const { return this->It.Steps(); }
+
+private:
+  const SampleGrid& Grid;
+  CellIterator It;
+  bool Reverse;
+  double RunLength;
+  std::int64_t K; // where the next range starts looking
+  std::optional<Segment> Seg;
+};
+
 /// The samples of point data on [t0, t1] that lie in non-empty octree blocks.
 template <class Compositor, class Classifier>
 void WalkSamples(const Frame& f, const GridRay& r, double t0, double t1, Classifier& cls,
@@ -53,37 +120,21 @@ void WalkSamples(const Frame& f, const GridRay& r, double t0, double t1, Classif
 {
   constexpr bool rev = Compositor::Reverse;
   const SampleGrid grid(t0, t1, f.Settings.sampleDistance, r.anchor, Compositor::MidpointGrid);
-  CellIterator it = rev ? CellIterator::Reversed(f.Tree, f.CellDims, r.o, r.d, t0, t1, f.LeafLevel)
-                        : CellIterator(f.Tree, f.CellDims, r.o, r.d, t0, t1, f.LeafLevel);
-  std::int64_t k = rev ? grid.Count - 1 : 0;
-  while (!comp.Done())
+  SampleRuns runs(f, r, grid, rev);
+  std::int64_t lo, hi;
+  while (!comp.Done() && runs.Next(lo, hi))
   {
-    const auto seg = it.Next();
-    if (!seg)
+    for (std::int64_t k = rev ? hi - 1 : lo; rev ? k >= lo : k < hi; k += rev ? -1 : 1)
     {
-      break;
-    }
-    ++n.segments;
-    k = rev ? grid.LastAtOrBefore(seg->t1, k) : grid.FirstAtOrAfter(seg->t0, k);
-    for (; rev ? k >= 0 : k < grid.Count; k += rev ? -1 : 1)
-    {
-      const double t = grid.At(k);
-      if (rev ? !(t > seg->t0) : !(t < seg->t1))
-      {
-        break;
-      }
       ++n.samples;
-      if (OfferSample(grid, k, t, cls, comp))
+      if (OfferSample(grid, k, grid.At(k), cls, comp))
       {
         break;
       }
-    }
-    if (rev ? k < 0 : k >= grid.Count)
-    {
-      break;
     }
   }
-  n.steps += it.Steps();
+  n.segments += runs.Segments;
+  n.steps += runs.Steps();
 }
 
 /// The non-empty cells of cell data on [t0, t1], each integrated exactly over its stretch.

@@ -2,9 +2,10 @@
 // Kernel micro-benchmark (not a test): frame time, throughput and octree costs per scene.
 // Usage: ovCoreBenchmark [--size N] [--image W] [--frames F] [--threads T]
 //                        [--scenes blobs,shell,dense,voxels] [--type float32|uint8|uint16]
-//                        [--sample-distance D] [--edits E]
+//                        [--sample-distance D] [--edits E] [--precision auto|reference]
 #include "ovBenchmarkScenes.h"
 
+#include "ovFastPath.h"
 #include "ovOctree.h"
 #include "ovParallel.h"
 #include "ovRenderer.h"
@@ -16,6 +17,7 @@
 #include <cstring>
 #include <random>
 #include <string>
+#include <time.h>
 
 namespace
 {
@@ -25,6 +27,15 @@ using Clock = std::chrono::steady_clock;
 double Ms(Clock::time_point a, Clock::time_point b)
 {
   return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+// CPU time of the whole process (all threads), in ms: on a shared machine it counts only what
+// this process ran, where wall time also counts the other jobs.
+double CpuMs()
+{
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return 1e3 * double(ts.tv_sec) + 1e-6 * double(ts.tv_nsec);
 }
 
 double Median(std::vector<double> v)
@@ -53,7 +64,7 @@ int main(int argc, char** argv)
   std::int64_t n = 256;
   int image = 512, frames = 5, threads = 0, edits = 20000;
   double sampleDistance = 1.0;
-  std::string scenes = "blobs,shell,dense,voxels", typeName = "float32";
+  std::string scenes = "blobs,shell,dense,voxels", typeName = "float32", precision = "auto";
   for (int i = 1; i + 1 < argc; i += 2)
   {
     const std::string k = argv[i], v = argv[i + 1];
@@ -73,6 +84,8 @@ int main(int argc, char** argv)
       sampleDistance = std::atof(v.c_str());
     else if (k == "--edits")
       edits = std::atoi(v.c_str());
+    else if (k == "--precision")
+      precision = v;
     else
     {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
@@ -83,13 +96,14 @@ int main(int argc, char** argv)
   const int cores = ov::ResolveThreadCount(threads);
   std::printf("Kernel benchmark: %lld^3 %s point scalars (rgba voxels: packed uint32 cells), "
               "%dx%d image, perspective orbit, sample distance %g voxel, %d threads, median of %d "
-              "frames\n\n",
-    static_cast<long long>(n), ov::VoxelTypeName(type), image, image, sampleDistance, cores,
-    frames);
-  std::printf("| scene | non-empty cells | ms/frame | Mrays/s | Msamples/s | ns/sample/core "
-              "| octree build ms | build ns/voxel | TF re-derive ms | re-derive / frame "
-              "| voxel update ns | octree memory |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+              "frames, SIMD target %s\n\n",
+    static_cast<long long>(n), ov::VoxelTypeName(type), image, image, sampleDistance, cores, frames,
+    ov::FastPathTarget());
+  std::printf(
+    "| scene | non-empty cells | ms/frame | CPU ms/frame | Mrays/s | Msamples/s | ns/sample/core "
+    "| octree build ms | build ns/voxel | TF re-derive ms | re-derive / frame "
+    "| voxel update ns | octree memory |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   const char* names[] = { "blobs", "shell", "dense", "voxels" };
   for (int which = 0; which < 4; ++which)
   {
@@ -156,7 +170,8 @@ int main(int argc, char** argv)
     ov::RenderSettings rs;
     rs.numberOfThreads = threads;
     rs.sampleDistance = sampleDistance;
-    std::vector<double> times;
+    rs.precision = precision == "reference" ? ov::Precision::Reference : ov::Precision::Auto;
+    std::vector<double> times, cpu;
     ov::FrameStats stats;
     ov::Image img;
     for (int f = 0; f < frames; ++f)
@@ -164,20 +179,25 @@ int main(int argc, char** argv)
       const ov::Camera cam =
         ovtest::OrbitCamera(s.vol.view, 30.0 + 7 * f, 20.0, image, image, true, 1.6);
       const auto t0 = Clock::now();
+      const double c0 = CpuMs();
       stats = ov::Render(s.vol.view, tree, tf, cam, rs, img);
+      cpu.push_back(CpuMs() - c0);
       times.push_back(Ms(t0, Clock::now()));
     }
     const double ms = Median(times);
-    const double nsPerSample = stats.samples > 0 ? ms * 1e6 * cores / double(stats.samples) : 0.0;
+    const double cpuMs = Median(cpu);
+    const double nsPerSample = stats.samples > 0 ? cpuMs * 1e6 / double(stats.samples) : 0.0;
     char rederiveText[64] = "n/a", ratioText[64] = "n/a";
     if (!s.packed)
     {
       std::snprintf(rederiveText, sizeof(rederiveText), "%.1f", rederive);
       std::snprintf(ratioText, sizeof(ratioText), "%.1f %%", 100.0 * rederive / ms);
     }
-    std::printf("| %s | %.2f %% | %.1f | %.2f | %.1f | %.1f | %.1f | %.2f | %s | %s | %.0f | %.2f "
-                "%% of 4-byte voxels |\n",
-      s.name.c_str(), 100.0 * double(tree.NumberOfNonEmptyCells()) / voxels, ms,
+    std::printf(
+      "| %s%s | %.2f %% | %.1f | %.1f | %.2f | %.1f | %.1f | %.1f | %.2f | %s | %s | %.0f | %.2f "
+      "%% of 4-byte voxels |\n",
+      s.name.c_str(), stats.fastPath ? "" : " (reference path)",
+      100.0 * double(tree.NumberOfNonEmptyCells()) / voxels, ms, cpuMs,
       double(stats.raysCast) / (ms * 1e3), double(stats.samples) / (ms * 1e3), nsPerSample,
       Median(build), Median(build) * 1e6 / voxels, rederiveText, ratioText, updateNs,
       100.0 * double(tree.MemoryBytes()) / (4.0 * voxels));

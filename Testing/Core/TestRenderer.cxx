@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 namespace
 {
@@ -455,4 +456,106 @@ TEST(Renderer, ReportsBadInputInsteadOfRendering)
   rs.earlyTerminationOpacity = std::nan("");
   EXPECT_EQ(ov::Render(sc.vol.view, tree, &sc.tf, cam, rs, img).error, "");
   EXPECT_GT(MaxAlpha(img), 0.0);
+}
+
+// The SIMD single-precision path (Precision::Auto) against the double reference path: it is taken
+// wherever FastPathApplies says float is enough, stays within float rounding of the reference,
+// and steps aside where the stress suite showed float fails.
+TEST(Renderer, FastPathMatchesReference)
+{
+  const std::array<std::int64_t, 3> d{ 26, 19, 23 };
+  auto blobs = ovtest::Blobs(d, 5, 4.0, 13);
+  auto smooth = ovtest::SmoothField(d);
+  struct TypeCase
+  {
+    ov::VoxelType type;
+    double scale, offset;
+  };
+  const TypeCase types[] = { { ov::VoxelType::UInt8, 255, 0 }, { ov::VoxelType::Int8, 200, -100 },
+    { ov::VoxelType::UInt16, 60000, 0 }, { ov::VoxelType::Int16, 60000, -30000 },
+    { ov::VoxelType::Int32, 1e6, -5e5 }, { ov::VoxelType::Float32, 1, 0 } };
+  double worst = 0;
+  int cases = 0;
+  for (const auto& tc : types)
+  {
+    for (int field = 0; field < 2; ++field)
+    {
+      const OwnedVolume vol = ovtest::MakeVolume(d, tc.type, ov::Centering::Point,
+        [&](std::int64_t i, std::int64_t j, std::int64_t k)
+        {
+          const double v = field ? smooth(i, j, k) : blobs(i, j, k);
+          return tc.type == ov::VoxelType::Float32 ? v : std::round(tc.offset + tc.scale * v);
+        },
+        { 1.0, 0.8, 1.3 }, { 2, -3, 5 });
+      const ov::TransferFunction tf =
+        ovtest::RampTF(tc.offset, tc.offset + tc.scale, field ? 0.1 : 0.3, 0.6, 1.7, 512);
+      ov::Octree tree;
+      ASSERT_TRUE(tree.Build(vol.view, &tf));
+      for (auto mode : AllModes)
+      {
+        for (int view = 0; view < 3; ++view)
+        {
+          const ov::Camera cam = ovtest::OrbitCamera(
+            vol.view, 20.0 + 110 * view, 30.0 - 25 * view, 37, 31, view != 1, 1.6 + view);
+          ov::RenderSettings rs;
+          rs.mode = mode;
+          rs.sampleDistance = view == 2 ? 0.31 : 0.9;
+          rs.earlyTerminationOpacity = view == 0 ? 0.95 : 1.0;
+          rs.firstHitOpacityThreshold = 0.05;
+          if (view == 1)
+          {
+            const auto lo = vol.view.BoundsMin(), hi = vol.view.BoundsMax();
+            rs.sampleAnchor.enabled = true;
+            rs.sampleAnchor.bounds = { lo[0] - 7, hi[0], lo[1], hi[1] + 3, lo[2] - 1, hi[2] };
+          }
+          ov::Image ref, fast;
+          rs.precision = ov::Precision::Reference;
+          const ov::FrameStats sr = ov::Render(vol.view, tree, &tf, cam, rs, ref);
+          rs.precision = ov::Precision::Auto;
+          const ov::FrameStats sf = ov::Render(vol.view, tree, &tf, cam, rs, fast);
+          ASSERT_TRUE(sf.fastPath) << ov::VoxelTypeName(tc.type);
+          EXPECT_FALSE(sr.fastPath);
+          ASSERT_GT(MaxAlpha(ref), 0.1);
+          EXPECT_EQ(sf.samples, sr.samples) << "the same samples in both paths";
+          const double diff = MaxDifference(fast, ref);
+          worst = std::max(worst, diff);
+          ++cases;
+          EXPECT_LT(diff, 2e-5) << ov::VoxelTypeName(tc.type) << " field " << field << " mode "
+                                << int(mode) << " view " << view;
+          if (mode == ov::CompositingMode::FirstHit)
+          {
+            EXPECT_LT(MaxDifference(fast, ref), 1e-6) << "first hits land on the same samples";
+          }
+        }
+      }
+    }
+  }
+  std::printf("fast path vs reference: %d images, largest difference %.3g\n", cases, worst);
+
+  // Where float is not enough or the packets do not apply, Auto takes the reference path.
+  const OwnedVolume big = ovtest::MakeVolume(d, ov::VoxelType::Int32, ov::Centering::Point,
+    [&](std::int64_t i, std::int64_t j, std::int64_t k)
+    { return 2147483000.0 + std::round(600 * blobs(i, j, k)); });
+  const ov::TransferFunction narrow = ovtest::RampTF(2147483000.0, 2147483600.0, 0.3, 0.6);
+  ov::Octree tree;
+  ASSERT_TRUE(tree.Build(big.view, &narrow));
+  const ov::Camera cam = ovtest::OrbitCamera(big.view, 30, 20, 20, 20, true);
+  ov::Image img;
+  EXPECT_FALSE(ov::Render(big.view, tree, &narrow, cam, {}, img).fastPath)
+    << "int32 near 2^31 with a narrow transfer function stays in double";
+  const OwnedVolume small =
+    ovtest::MakeVolume(d, ov::VoxelType::Float32, ov::Centering::Point, blobs);
+  const ov::TransferFunction tf = ovtest::RampTF(0, 1, 0.3, 0.6);
+  ASSERT_TRUE(tree.Build(small.view, &tf));
+  ov::RenderSettings rs;
+  EXPECT_TRUE(ov::Render(small.view, tree, &tf, cam, rs, img).fastPath);
+  rs.cropping.enabled = true;
+  rs.cropping.planes = { 2, 20, 2, 15, 2, 18 };
+  EXPECT_FALSE(ov::Render(small.view, tree, &tf, cam, rs, img).fastPath) << "cropping";
+  rs.cropping.enabled = false;
+  rs.shading.enabled = true;
+  EXPECT_FALSE(ov::Render(small.view, tree, &tf, cam, rs, img).fastPath) << "shading";
+  rs.shading.enabled = false;
+  rs.interpolation = ov::Interpolation::Nearest;
+  EXPECT_FALSE(ov::Render(small.view, tree, &tf, cam, rs, img).fastPath) << "nearest";
 }

@@ -296,7 +296,9 @@ TEST(RendererGolden, ReferencePathImagesAreBitExact)
     ov::Octree tree;
     ASSERT_TRUE(tree.Build(c.vol->view, c.tf));
     ov::Image img;
-    const ov::FrameStats st = ov::Render(c.vol->view, tree, c.tf, c.cam, c.rs, img);
+    ov::RenderSettings rs = c.rs;
+    rs.precision = ov::Precision::Reference;
+    const ov::FrameStats st = ov::Render(c.vol->view, tree, c.tf, c.cam, rs, img);
     ASSERT_EQ(st.error, "") << c.name;
     EXPECT_GT(ovtest::MaxAlpha(img), 0.05) << c.name << ": nothing to compare";
     const std::uint64_t h = Hash(img);

@@ -1,0 +1,695 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The SIMD single-precision sampling path (see ovFastPath.h). Compiled once per SIMD target by
+// Highway's foreach_target; the best target is chosen at run time.
+#include "ovFastPath.h"
+
+#include "ovClassify.h"
+#include "ovSampling.h"
+#include "ovTiles.h"
+#include "ovVoxels.h"
+#include "ovWalker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <optional>
+
+// SSSE3 lacks what the path uses cheaply (pmulld, roundps); without SSE4 it falls back to the
+// reference path, as on the scalar target.
+#ifndef HWY_DISABLED_TARGETS
+#define HWY_DISABLED_TARGETS (HWY_SSSE3)
+#endif
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "ovFastPath.cxx"
+#include <hwy/foreach_target.h> // IWYU pragma: keep
+
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
+namespace ov
+{
+namespace HWY_NAMESPACE
+{
+namespace hn = hwy::HWY_NAMESPACE;
+
+#if HWY_TARGET != HWY_SCALAR
+
+// The compositors' blending rules, compiled for this target (see ovCompositors.h).
+#include "ovBlend.inl"
+
+using DF = hn::ScalableTag<float>;
+using DI = hn::RebindToSigned<DF>;
+using DU = hn::RebindToUnsigned<DF>;
+using VF = hn::Vec<DF>;
+using VI = hn::Vec<DI>;
+
+// Loads v[idx] and v[idx + 1] for every lane with 64-bit gathers (half as many loads as two
+// 32-bit gathers): lo gets the first, hi the second of each pair.
+template <typename T>
+HWY_INLINE void GatherPairs64(const T* base, VI idx, VF& lo, VF& hi)
+{
+  static_assert(sizeof(T) == 4, "pairs of 32-bit values");
+  const DF df;
+  const hn::Repartition<std::int64_t, DF> d64;
+  const hn::Half<DI> dh;
+  const auto* p = reinterpret_cast<const std::int64_t*>(base);
+  const auto a =
+    hn::GatherOffset(d64, p, hn::ShiftLeft<2>(hn::PromoteTo(d64, hn::LowerHalf(dh, idx))));
+  const auto b =
+    hn::GatherOffset(d64, p, hn::ShiftLeft<2>(hn::PromoteTo(d64, hn::UpperHalf(dh, idx))));
+  if constexpr (std::is_same_v<T, float>)
+  {
+    lo = hn::ConcatEven(df, hn::BitCast(df, b), hn::BitCast(df, a));
+    hi = hn::ConcatOdd(df, hn::BitCast(df, b), hn::BitCast(df, a));
+  }
+  else
+  {
+    const DI di;
+    lo = hn::ConvertTo(df, hn::ConcatEven(di, hn::BitCast(di, b), hn::BitCast(di, a)));
+    hi = hn::ConvertTo(df, hn::ConcatOdd(di, hn::BitCast(di, b), hn::BitCast(di, a)));
+  }
+}
+
+// Loads the two x-neighbours (i, i + 1) of the values at element offsets `off`. 32-bit types:
+// pairs by 64-bit gathers (never past the row, as i + 1 < dims[0] unless x is one point thin).
+// 8- and 16-bit types: one 32-bit gather per pair; a gather near the end of the array is moved
+// back so it never reads past the last byte, and the wanted bytes are shifted down.
+template <typename T>
+HWY_INLINE void GatherPair(const Voxels<T>& vox, VI off, bool thinX, VF& lo, VF& hi)
+{
+  const DF df;
+  const DI di;
+  const DU du;
+  if constexpr (std::is_same_v<T, float> || std::is_same_v<T, std::int32_t>)
+  {
+    if (thinX)
+    {
+      lo = std::is_same_v<T, float>
+        ? hn::BitCast(
+            df, hn::GatherIndex(di, reinterpret_cast<const std::int32_t*>(vox.Base()), off))
+        : hn::ConvertTo(
+            df, hn::GatherIndex(di, reinterpret_cast<const std::int32_t*>(vox.Base()), off));
+      hi = lo;
+      return;
+    }
+    GatherPairs64(vox.Base(), off, lo, hi);
+  }
+  else
+  {
+    constexpr int bytes = int(sizeof(T));
+    const auto* base = reinterpret_cast<const std::uint8_t*>(vox.Base());
+    const std::int32_t maxByte = std::int32_t(vox.Count() * sizeof(T)) - 4;
+    const VI byteOff = bytes == 1 ? off : hn::ShiftLeft<1>(off);
+    const VI clamped = hn::Min(byteOff, hn::Set(di, maxByte));
+    const VI w = hn::GatherOffset(di, reinterpret_cast<const std::int32_t*>(base), clamped);
+    // Bit position of the first wanted value inside the word.
+    const auto shift = hn::BitCast(du, hn::ShiftLeft<3>(hn::Sub(byteOff, clamped)));
+    const auto wu = hn::BitCast(du, w);
+    constexpr int bits = 8 * bytes;
+    auto value = [&](decltype(shift) at)
+    {
+      if constexpr (std::is_signed_v<T>)
+      {
+        // Move the value to the top, then sign-extend it down.
+        const auto up = hn::Sub(hn::Set(du, 32 - bits), at);
+        const VI top = hn::BitCast(di, hn::operator<<(wu, up));
+        return hn::ConvertTo(df, hn::ShiftRight<32 - bits>(top));
+      }
+      else
+      {
+        const auto v = hn::And(hn::operator>>(wu, at), hn::Set(du, (1u << bits) - 1u));
+        return hn::ConvertTo(df, hn::BitCast(di, v));
+      }
+    };
+    lo = value(shift);
+    hi = thinX ? lo : value(hn::Add(shift, hn::Set(du, bits)));
+  }
+}
+
+HWY_INLINE VF Lerp(VF a, VF b, VF w)
+{
+  return hn::MulAdd(w, hn::Sub(b, a), a);
+}
+
+// Lanes of a ray packet: a block of PacketW x PacketH pixels, one ray per lane.
+constexpr int kLanes = int(HWY_LANES(float));
+constexpr int PacketW = kLanes >= 4 ? 4 : kLanes;
+constexpr int PacketH = kLanes / PacketW;
+
+/// The per-lane state of a ray in a packet: the ray, its sample grid and its runs of samples in
+/// non-empty blocks (SampleRuns), and its partial first and last steps (reference classifier).
+template <typename T>
+struct LaneRay
+{
+  GridRay Ray;
+  Vec3 NearP, Dir;
+  std::optional<SampleGrid> Grid;
+  std::optional<SampleRuns> Runs;
+  std::int64_t Lo = 0, Hi = 0; // current run [Lo, Hi)
+  bool Exhausted = true;
+  float First[4] = { 0, 0, 0, 0 }, Last[4] = { 0, 0, 0, 0 }; // rgba of k = 0 and k = Count - 1
+
+  void NextRun()
+  {
+    this->Exhausted = !this->Runs->Next(this->Lo, this->Hi);
+    if (this->Exhausted)
+    {
+      this->Lo = this->Hi = 0;
+    }
+  }
+};
+
+/**
+ * Casts a packet of rays (one per lane) through point data in float: every lane takes its own
+ * sample k at the same time, so neighbouring rays read neighbouring corners (the gathers hit the
+ * first-level cache) and each lane's compositing chain runs beside the others'. A lane takes
+ * exactly the samples its own walk would (its runs), blends them with the rule of the frame's
+ * compositor in double, and stops by its own early termination, so its pixel depends on its ray
+ * alone. Partial steps (a stretch's first and last sample) come from the reference classifier.
+ */
+template <class Compositor, typename T>
+void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
+  const int (&py)[kLanes], const bool (&cast)[kLanes], Image& image, FrameStats& st)
+{
+  constexpr bool rev = Compositor::Reverse;
+  constexpr bool firstHit = Compositor::RawOpacity;
+  const DF df;
+  const DI di;
+  const hn::Repartition<double, DF> dd;
+  const hn::Half<DF> dh;
+  using VD = hn::Vec<decltype(dd)>;
+
+  LaneRay<T> lane[kLanes];
+  alignas(64) float base[kLanes], anchor[kLanes], o[3][kLanes], d[3][kLanes];
+  alignas(64) std::int32_t lo[kLanes], hi[kLanes], last[kLanes], live[kLanes];
+  const double h = f.Settings.sampleDistance;
+  bool anyLive = false;
+  for (int l = 0; l < kLanes; ++l)
+  {
+    LaneRay<T>& L = lane[l];
+    live[l] = 0;
+    lo[l] = hi[l] = last[l] = -1;
+    base[l] = anchor[l] = 0;
+    for (int a = 0; a < 3; ++a)
+    {
+      o[a][l] = d[a][l] = 0;
+    }
+    if (!cast[l] || !MakeRay(f, px[l], py[l], L.Ray, L.NearP, L.Dir))
+    {
+      continue;
+    }
+    ++st.raysCast;
+    const SampleGrid& g =
+      L.Grid.emplace(0.0, L.Ray.length, h, L.Ray.anchor, Compositor::MidpointGrid);
+    if (g.Count <= 0 || double(g.J0) + double(g.Count) > 4194304.0)
+    {
+      continue; // nothing to sample (J0 + k must stay exact in float: 2^22)
+    }
+    L.Runs.emplace(f, L.Ray, g, rev);
+    L.NextRun();
+    if (L.Exhausted)
+    {
+      continue;
+    }
+    if (!firstHit)
+    {
+      PointField<T> field(f, vox, L.Ray);
+      PostClassifier<PointField<T>> ref(f, field);
+      float rgba[4];
+      for (int end = 0; end < 2; ++end)
+      {
+        const std::int64_t k = end ? g.Count - 1 : 0;
+        float* out = end ? L.Last : L.First;
+        out[3] = ref.Step(g, k, g.At(k), rgba) ? (std::copy(rgba, rgba + 4, out), rgba[3]) : 0.f;
+      }
+    }
+    live[l] = 1;
+    anyLive = true;
+    base[l] = float(double(g.J0) + (Compositor::MidpointGrid ? 0.5 : -0.5));
+    anchor[l] = float(g.A);
+    lo[l] = std::int32_t(L.Lo);
+    hi[l] = std::int32_t(L.Hi);
+    last[l] = std::int32_t(g.Count - 1);
+    for (int a = 0; a < 3; ++a)
+    {
+      o[a][l] = float(L.Ray.o[a]);
+      d[a][l] = float(L.Ray.d[a]);
+    }
+  }
+  if (!anyLive)
+  {
+    return;
+  }
+  const VF vBase = hn::Load(df, base), vAnchor = hn::Load(df, anchor), vH = hn::Set(df, float(h));
+  VF vO[3], vD[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    vO[a] = hn::Load(df, o[a]);
+    vD[a] = hn::Load(df, d[a]);
+  }
+  const VI vLast = hn::Load(di, last);
+  VI vLo = hn::Load(di, lo), vHi = hn::Load(di, hi);
+  auto liveMask = hn::Ne(hn::Load(di, live), hn::Zero(di));
+  // Accumulators in double: the two halves of the lanes.
+  const VD one = hn::Set(dd, 1.0), zero = hn::Zero(dd);
+  VD c[2][3] = { { zero, zero, zero }, { zero, zero, zero } };
+  VD alpha[2] = { zero, zero };
+  const VD stopAt = hn::Set(dd, firstHit ? 2.0 : f.Settings.earlyTerminationOpacity);
+  const VF threshold = hn::Set(df, float(f.Settings.firstHitOpacityThreshold));
+  VI depthK = hn::Set(di, -1); // sample index of each lane's depth point
+  const auto& cells = f.CellDims;
+  const auto& n = vox.Dims();
+  const std::int32_t sy = std::int32_t(vox.RowStride()), sz = std::int32_t(vox.SliceStride());
+  const VI dy = hn::Set(di, n[1] > 1 ? sy : 0), dz = hn::Set(di, n[2] > 1 ? sz : 0);
+  const bool thinX = n[0] == 1;
+  const FastTables& tb = f.Fast;
+  const float* opacityTable = firstHit ? tb.O.data() : tb.A.data();
+
+  // The shared sample index: the lowest (highest, reversed) next sample of any live lane.
+  auto start = [&]()
+  {
+    std::int32_t k = rev ? -1 : std::numeric_limits<std::int32_t>::max();
+    for (int l = 0; l < kLanes; ++l)
+    {
+      if (live[l])
+      {
+        k = rev ? std::max(k, hi[l] - 1) : std::min(k, lo[l]);
+      }
+    }
+    return k;
+  };
+  std::int32_t k = start();
+  while (true)
+  {
+    const VI vk = hn::Set(di, k);
+    auto active = hn::And(liveMask, hn::AndNot(hn::Gt(vLo, vk), hn::Lt(vk, vHi)));
+    if (!hn::AllFalse(di, active))
+    {
+      st.samples += hn::CountTrue(di, active);
+      // Positions A + (J0 + k -+ 1/2) H, cells, weights, corners, trilinear value.
+      const VF t = hn::MulAdd(hn::Add(vBase, hn::ConvertTo(df, vk)), vH, vAnchor);
+      VI ci[3];
+      VF w[3];
+      for (int a = 0; a < 3; ++a)
+      {
+        const VF p = hn::MulAdd(t, vD[a], vO[a]);
+        ci[a] = hn::Min(hn::Max(hn::ConvertTo(di, hn::Floor(p)), hn::Zero(di)),
+          hn::Set(di, std::int32_t(cells[a] - 1)));
+        w[a] =
+          hn::Min(hn::Max(hn::Sub(p, hn::ConvertTo(df, ci[a])), hn::Zero(df)), hn::Set(df, 1.f));
+      }
+      const VI off =
+        hn::Add(hn::Add(ci[0], hn::Mul(ci[1], hn::Set(di, sy))), hn::Mul(ci[2], hn::Set(di, sz)));
+      VF v[8];
+      GatherPair(vox, off, thinX, v[0], v[1]);
+      GatherPair(vox, hn::Add(off, dy), thinX, v[2], v[3]);
+      GatherPair(vox, hn::Add(off, dz), thinX, v[4], v[5]);
+      GatherPair(vox, hn::Add(hn::Add(off, dy), dz), thinX, v[6], v[7]);
+      const VF x00 = Lerp(v[0], v[1], w[0]), x10 = Lerp(v[2], v[3], w[0]);
+      const VF x01 = Lerp(v[4], v[5], w[0]), x11 = Lerp(v[6], v[7], w[0]);
+      const VF s = Lerp(Lerp(x00, x10, w[1]), Lerp(x01, x11, w[1]), w[2]);
+      // Table position as StepTable::Lookup; NaN is transparent.
+      VF x = hn::Mul(hn::Sub(s, hn::Set(df, tb.Min)), hn::Set(df, tb.Scale));
+      x = hn::Min(hn::Max(x, hn::Zero(df)), hn::Set(df, tb.Last));
+      const VI i = hn::Min(hn::ConvertTo(di, x), hn::Set(di, tb.LastPair));
+      const VI i2 = hn::ShiftLeft<1>(i);
+      const VF u = hn::Sub(x, hn::ConvertTo(df, i));
+      auto entry = [&](const float* pairs)
+      {
+        VF e0, e1;
+        GatherPairs64(pairs, i2, e0, e1);
+        return Lerp(e0, e1, u);
+      };
+      VF rgb[3] = { entry(tb.R.data()), entry(tb.G.data()), entry(tb.B.data()) };
+      VF a = hn::IfThenElseZero(hn::Eq(s, s), entry(opacityTable));
+      if (!firstHit)
+      {
+        // Partial steps from the reference classifier.
+        for (const bool end : { false, true })
+        {
+          const auto at =
+            hn::RebindMask(df, hn::And(active, end ? hn::Eq(vk, vLast) : hn::Eq(vk, hn::Zero(di))));
+          if (!hn::AllFalse(df, at))
+          {
+            alignas(64) float pr[4][kLanes];
+            for (int l = 0; l < kLanes; ++l)
+            {
+              const float* src = end ? lane[l].Last : lane[l].First;
+              for (int q = 0; q < 4; ++q)
+              {
+                pr[q][l] = src[q];
+              }
+            }
+            for (int q = 0; q < 3; ++q)
+            {
+              rgb[q] = hn::IfThenElse(at, hn::Load(df, pr[q]), rgb[q]);
+            }
+            a = hn::IfThenElse(at, hn::Load(df, pr[3]), a);
+          }
+        }
+      }
+      const auto fActive = hn::RebindMask(df, active);
+      auto contributes = hn::And(fActive, hn::Gt(a, hn::Zero(df)));
+      if (firstHit)
+      {
+        contributes = hn::And(contributes, hn::Ge(a, threshold));
+      }
+      if (!hn::AllFalse(df, contributes))
+      {
+        const VF aUsed = hn::IfThenElseZero(contributes, a);
+        const VD ah[2] = { hn::PromoteTo(dd, hn::LowerHalf(dh, aUsed)),
+          hn::PromoteTo(dd, hn::UpperHalf(dh, aUsed)) };
+        auto depthMask = hn::RebindMask(di, contributes);
+        if (!rev)
+        {
+          depthMask = hn::And(depthMask, hn::Lt(depthK, hn::Zero(di))); // the first one
+        }
+        depthK = hn::IfThenElse(depthMask, vk, depthK);
+        for (int half = 0; half < 2; ++half)
+        {
+          VD rgbh[3];
+          for (int q = 0; q < 3; ++q)
+          {
+            rgbh[q] =
+              hn::PromoteTo(dd, half ? hn::UpperHalf(dh, rgb[q]) : hn::LowerHalf(dh, rgb[q]));
+          }
+          if constexpr (firstHit)
+          {
+            const auto m = hn::Gt(ah[half], zero);
+            for (int q = 0; q < 3; ++q)
+            {
+              c[half][q] = hn::IfThenElse(m, rgbh[q], c[half][q]);
+            }
+            alpha[half] = hn::IfThenElse(m, one, alpha[half]);
+          }
+          else if constexpr (rev)
+          {
+            BlendBackToFront(c[half], alpha[half], rgbh, ah[half], one);
+          }
+          else
+          {
+            BlendFrontToBack(c[half], alpha[half], rgbh, ah[half], one);
+          }
+        }
+        if (!rev)
+        {
+          // Early termination (first hit: the hit itself) per lane.
+          const auto stopLo = firstHit ? hn::Ge(alpha[0], one) : hn::Ge(alpha[0], stopAt);
+          const auto stopHi = firstHit ? hn::Ge(alpha[1], one) : hn::Ge(alpha[1], stopAt);
+          const VF flags = hn::Combine(df, hn::DemoteTo(dh, hn::IfThenElseZero(stopHi, one)),
+            hn::DemoteTo(dh, hn::IfThenElseZero(stopLo, one)));
+          liveMask = hn::AndNot(hn::RebindMask(di, hn::Gt(flags, hn::Zero(df))), liveMask);
+          hn::Store(hn::IfThenElseZero(liveMask, hn::Set(di, 1)), di, live);
+        }
+      }
+    }
+    // Next sample index; lanes that left their run fetch the next one.
+    k += rev ? -1 : 1;
+    const VI vNext = hn::Set(di, k);
+    const auto refill = hn::And(liveMask, rev ? hn::Lt(vNext, vLo) : hn::Not(hn::Gt(vHi, vNext)));
+    if (!hn::AllFalse(di, refill))
+    {
+      hn::Store(vLo, di, lo);
+      hn::Store(vHi, di, hi);
+      for (int l = 0; l < kLanes; ++l)
+      {
+        if (!live[l] || (rev ? k >= lo[l] : k < hi[l]))
+        {
+          continue;
+        }
+        lane[l].NextRun();
+        lo[l] = std::int32_t(lane[l].Lo);
+        hi[l] = std::int32_t(lane[l].Hi);
+        if (lane[l].Exhausted)
+        {
+          live[l] = 0;
+        }
+      }
+      vLo = hn::Load(di, lo);
+      vHi = hn::Load(di, hi);
+      liveMask = hn::Ne(hn::Load(di, live), hn::Zero(di));
+      if (hn::AllFalse(di, liveMask))
+      {
+        break;
+      }
+      // Jump over indices no live lane needs.
+      const std::int32_t next = start();
+      k = rev ? std::min(k, next) : std::max(k, next);
+    }
+    else if (hn::AllFalse(di, liveMask))
+    {
+      break;
+    }
+  }
+
+  // Pixels: premultiplied colour, opacity and depth of each lane.
+  alignas(64) double out[4][kLanes];
+  for (int half = 0; half < 2; ++half)
+  {
+    const int h0 = half * kLanes / 2;
+    for (int q = 0; q < 3; ++q)
+    {
+      hn::Store(c[half][q], dd, out[q] + h0);
+    }
+    hn::Store(alpha[half], dd, out[3] + h0);
+  }
+  alignas(64) std::int32_t dk[kLanes];
+  hn::Store(depthK, di, dk);
+  for (int l = 0; l < kLanes; ++l)
+  {
+    const LaneRay<T>& L = lane[l];
+    if (!L.Runs)
+    {
+      continue;
+    }
+    st.segments += L.Runs->Segments;
+    st.steps += L.Runs->Steps();
+    const std::size_t p = std::size_t(py[l]) * f.Width + px[l];
+    float* rgba = &image.rgba[4 * p];
+    rgba[3] = float(out[3][l]);
+    for (int q = 0; q < 3; ++q)
+    {
+      // Rounding to float is monotone; the packet's blend (no fused multiply-add ordering
+      // guarantee) is clamped so that colour <= alpha holds as in the reference path.
+      rgba[q] = std::min(float(out[q][l]), rgba[3]);
+    }
+    if (dk[l] >= 0 && rgba[3] > 0)
+    {
+      image.depth[p] = WindowDepth(f, L.NearP, L.Dir, L.Ray.tEntry + L.Grid->At(dk[l]));
+    }
+  }
+}
+
+// One tile in packets of PacketW x PacketH pixels.
+template <class Compositor, typename T>
+void FastTile(const Frame& f, const Voxels<T>& voxels, const TileGrid& g, Image& image,
+  FrameStats& st, std::int64_t tile)
+{
+  const TilePixels tp(f, g, tile);
+  if (!tp.any)
+  {
+    return;
+  }
+  for (int y = tp.y0; y < tp.y1; y += PacketH)
+  {
+    for (int x = tp.x0; x < tp.x1; x += PacketW)
+    {
+      int px[kLanes], py[kLanes];
+      bool cast[kLanes];
+      for (int l = 0; l < kLanes; ++l)
+      {
+        px[l] = x + l % PacketW;
+        py[l] = y + l / PacketW;
+        cast[l] = px[l] < tp.x1 && py[l] < tp.y1 && tp.Casts(px[l], py[l]);
+      }
+      CastPacket<Compositor>(f, voxels, px, py, cast, image, st);
+    }
+  }
+}
+
+template <typename T>
+void FastTiles(const Frame& f, const TileGrid& g, Image& image, std::vector<FrameStats>& tileStats)
+{
+  const Voxels<T> voxels(*f.Vol);
+  DispatchMode(f.Settings.mode,
+    [&](auto tag)
+    {
+      using C = typename decltype(tag)::Type;
+      ParallelFor(g.count, f.Settings.numberOfThreads,
+        [&](std::int64_t tile)
+        { FastTile<C>(f, voxels, g, image, tileStats[std::size_t(tile)], tile); });
+    });
+}
+
+bool CastTilesFastImpl(
+  const Frame& f, const TileGrid& g, Image& image, std::vector<FrameStats>& tileStats)
+{
+  switch (f.Vol->type)
+  {
+    case VoxelType::UInt8:
+      FastTiles<std::uint8_t>(f, g, image, tileStats);
+      return true;
+    case VoxelType::Int8:
+      FastTiles<std::int8_t>(f, g, image, tileStats);
+      return true;
+    case VoxelType::UInt16:
+      FastTiles<std::uint16_t>(f, g, image, tileStats);
+      return true;
+    case VoxelType::Int16:
+      FastTiles<std::int16_t>(f, g, image, tileStats);
+      return true;
+    case VoxelType::Int32:
+      FastTiles<std::int32_t>(f, g, image, tileStats);
+      return true;
+    case VoxelType::Float32:
+      FastTiles<float>(f, g, image, tileStats);
+      return true;
+    default:
+      return false;
+  }
+}
+
+#else // HWY_SCALAR: no SIMD path
+
+bool CastTilesFastImpl(const Frame&, const TileGrid&, Image&, std::vector<FrameStats>&)
+{
+  return false;
+}
+
+#endif
+
+const char* TargetNameImpl()
+{
+  return HWY_TARGET == HWY_SCALAR ? "none" : hwy::TargetName(HWY_TARGET);
+}
+
+} // namespace HWY_NAMESPACE
+} // namespace ov
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace ov
+{
+
+HWY_EXPORT(CastTilesFastImpl);
+HWY_EXPORT(TargetNameImpl);
+
+namespace
+{
+
+// Largest |value| the float path may meet: the volume's finite value range (from the octree)
+// or, without one, the range of an 8- or 16-bit type; 0 when unknown.
+double ValueBound(const Volume& vol, const Octree& tree)
+{
+  double lo, hi;
+  if (tree.ValueRange(lo, hi))
+  {
+    return std::max(std::fabs(lo), std::fabs(hi));
+  }
+  switch (vol.type)
+  {
+    case VoxelType::UInt8:
+    case VoxelType::Int8:
+      return 255;
+    case VoxelType::UInt16:
+    case VoxelType::Int16:
+      return 65535;
+    default:
+      return 0;
+  }
+}
+
+} // namespace
+
+//------------------------------------------------------------------------------
+bool FastPathApplies(Frame& f, const Octree& tree)
+{
+  const Volume& vol = *f.Vol;
+  // Ray packets need one stretch per ray: no clip planes, no cropping.
+  if (f.Settings.precision != Precision::Auto || vol.centering != Centering::Point ||
+    f.Settings.interpolation != Interpolation::Linear || f.NeedGradient || !f.TF ||
+    !f.GridPlanes.empty() || f.Settings.cropping.enabled)
+  {
+    return false;
+  }
+  switch (vol.type)
+  {
+    case VoxelType::UInt8:
+    case VoxelType::Int8:
+    case VoxelType::UInt16:
+    case VoxelType::Int16:
+    case VoxelType::Int32:
+    case VoxelType::Float32:
+      break;
+    default:
+      return false;
+  }
+  // 32-bit gather offsets (in bytes for the 8- and 16-bit pair gathers); at least one word.
+  const double bytes = double(vol.NumberOfValues()) * double(VoxelSize(vol.type));
+  if (bytes > 2147483647.0 || bytes < 4)
+  {
+    return false;
+  }
+  // Positions in float: a grid coordinate below 2^13 is off by at most 2^-11 of a cell.
+  for (int a = 0; a < 3; ++a)
+  {
+    if (f.CellDims[a] > 8192)
+    {
+      return false;
+    }
+  }
+  // Values in float: trilinear interpolation of values up to V and the table position
+  // (s - min) * scale are off by about 8 * 2^-24 * V scalar units; keep that under 1/64 of a
+  // table entry. int32 beyond 2^24 with a narrow transfer function, or a transfer function far
+  // narrower than the values, stay in double (the stress suite's failures of float).
+  const StepTable& st = f.Steps;
+  const double v = std::max({ ValueBound(vol, tree), std::fabs(st.Min),
+    std::fabs(st.Scale > 0 ? st.Min + st.Last / st.Scale : st.Min) });
+  if (!(v > 0) || !(v < 0x1p60) || 8 * 0x1p-24 * v * st.Scale > 1.0 / 64)
+  {
+    return false;
+  }
+  FastTables& t = f.Fast;
+  const std::size_t m = st.Opacity.size();
+  for (auto* v : { &t.R, &t.G, &t.B, &t.A, &t.O })
+  {
+    v->resize(2 * m);
+  }
+  for (std::size_t i = 0; i < m; ++i)
+  {
+    const std::size_t j = std::min(i + 1, m - 1);
+    for (int h = 0; h < 2; ++h)
+    {
+      const std::size_t e = h == 0 ? i : j;
+      t.R[2 * i + h] = st.RGBA[4 * e];
+      t.G[2 * i + h] = st.RGBA[4 * e + 1];
+      t.B[2 * i + h] = st.RGBA[4 * e + 2];
+      t.A[2 * i + h] = st.RGBA[4 * e + 3];
+      t.O[2 * i + h] = st.Opacity[e];
+    }
+  }
+  t.Min = float(st.Min);
+  t.Scale = float(st.Scale);
+  t.Last = float(st.Last);
+  t.LastPair = int(st.LastPair);
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool CastTilesFast(
+  const Frame& f, const TileGrid& g, Image& image, std::vector<FrameStats>& tileStats)
+{
+  return HWY_DYNAMIC_DISPATCH(CastTilesFastImpl)(f, g, image, tileStats);
+}
+
+//------------------------------------------------------------------------------
+const char* FastPathTarget()
+{
+  return HWY_DYNAMIC_DISPATCH(TargetNameImpl)();
+}
+
+} // namespace ov
+#endif
