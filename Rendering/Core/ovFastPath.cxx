@@ -150,7 +150,17 @@ struct LaneRay
   std::optional<SampleRuns> Runs;
   std::int64_t Lo = 0, Hi = 0; // current run [Lo, Hi)
   bool Exhausted = true;
-  float First[4] = { 0, 0, 0, 0 }, Last[4] = { 0, 0, 0, 0 }; // rgba of k = 0 and k = Count - 1
+
+  // Colour and opacity of the partial step k (0 or Count - 1) by the reference classifier.
+  void Partial(const Frame& f, const Voxels<T>& vox, std::int64_t k, float rgba[4]) const
+  {
+    PointField<T> field(f, vox, this->Ray);
+    PostClassifier<PointField<T>> ref(f, field);
+    if (!ref.Step(*this->Grid, k, this->Grid->At(k), rgba))
+    {
+      rgba[3] = 0.f;
+    }
+  }
 
   void NextRun()
   {
@@ -213,18 +223,6 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
     if (L.Exhausted)
     {
       continue;
-    }
-    if (!firstHit)
-    {
-      PointField<T> field(f, vox, L.Ray);
-      PostClassifier<PointField<T>> ref(f, field);
-      float rgba[4];
-      for (int end = 0; end < 2; ++end)
-      {
-        const std::int64_t k = end ? g.Count - 1 : 0;
-        float* out = end ? L.Last : L.First;
-        out[3] = ref.Step(g, k, g.At(k), rgba) ? (std::copy(rgba, rgba + 4, out), rgba[3]) : 0.f;
-      }
     }
     live[l] = 1;
     anyLive = true;
@@ -334,13 +332,17 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
             hn::RebindMask(df, hn::And(active, end ? hn::Eq(vk, vLast) : hn::Eq(vk, hn::Zero(di))));
           if (!hn::AllFalse(df, at))
           {
-            alignas(64) float pr[4][kLanes];
+            alignas(64) float pr[4][kLanes] = {};
             for (int l = 0; l < kLanes; ++l)
             {
-              const float* src = end ? lane[l].Last : lane[l].First;
-              for (int q = 0; q < 4; ++q)
+              if (live[l] && k >= lo[l] && k < hi[l] && k == (end ? last[l] : 0))
               {
-                pr[q][l] = src[q];
+                float rgba[4] = { 0, 0, 0, 0 };
+                lane[l].Partial(f, vox, k, rgba);
+                for (int q = 0; q < 4; ++q)
+                {
+                  pr[q][l] = rgba[q];
+                }
               }
             }
             for (int q = 0; q < 3; ++q)

@@ -48,6 +48,7 @@ struct Frame
   int Width = 0, Height = 0;
   const float* DepthLimit = nullptr;
   Vec3 InvSpacing{};
+  double MinSpacing = 1.0;
   Vec3 Extent{};
   std::array<std::int64_t, 3> CellDims{};
   /// Scalar classification for steps of Settings.sampleDistance (TransferFunction::Steps).
@@ -74,6 +75,17 @@ struct Frame
   // The SIMD single-precision path (Settings.precision Auto and FastPathApplies).
   bool UseFast = false;
   FastTables Fast;
+  // Rays that meet nothing: Covered[py * Width + px] is 0 for a pixel whose ray crosses no
+  // non-empty octree block, TileCovered[tile] is 0 for a tile without such a pixel (both empty:
+  // every pixel is cast). See CoverBlocks in ovRenderer.cxx.
+  std::vector<std::uint8_t> Covered;
+  std::vector<std::uint8_t> TileCovered;
+  // Per covered pixel: the smallest and largest clip-space depth z/w of the blocks covering it.
+  std::vector<float> CoverNear, CoverFar;
+  bool PixelCovered(int px, int py) const
+  {
+    return this->Covered.empty() || this->Covered[std::size_t(py) * this->Width + px];
+  }
 };
 
 /// A ray in grid coordinates, clipped to the box and re-based to its entry point.
@@ -85,6 +97,11 @@ struct GridRay
   double length;           ///< world length inside the box
   Vec3 toEye;              ///< unit direction towards the eye, data coordinates
   double anchor;           ///< where the sample grid starts (<= 0: at or before the entry)
+  /// The stretch [walkFrom, walkTo] of [0, length] outside which the ray meets only empty
+  /// octree blocks (from the rasterised blocks, CoverBlocks): the traversal starts and ends
+  /// there; sample positions stay on the grid of the whole ray.
+  double walkFrom = 0.0;
+  double walkTo = 0.0;
 
   std::array<double, 3> At(double t) const
   {

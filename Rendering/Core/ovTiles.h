@@ -119,11 +119,18 @@ struct TilePixels
     this->y1 = std::min(this->y0 + this->Ts, g.y1);
     this->own = this->Parts <= 1 ||
       ImagePartOfTile(this->x0 / this->Ts, this->y0 / this->Ts, this->Parts) == this->Part;
-    this->any = this->own || this->Margin > 0; // else another renderer's part: left empty
+    // Another renderer's part is left empty; a tile whose rays all meet nothing is not cast.
+    this->any = (this->own || this->Margin > 0) &&
+      (f.TileCovered.empty() || f.TileCovered[std::size_t(tile)]);
+    this->F = &f;
   }
 
   bool Casts(int px, int py) const
   {
+    if (!this->F->PixelCovered(px, py))
+    {
+      return false;
+    }
     if (this->own)
     {
       return true;
@@ -145,6 +152,7 @@ struct TilePixels
 
 private:
   int Ts, Parts, Part, Margin;
+  const Frame* F = nullptr;
 };
 
 // Casts every pixel of tile `tile` that this renderer casts, with one voxel kind and one

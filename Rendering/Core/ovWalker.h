@@ -19,6 +19,7 @@
 #include "ovSampling.h"
 #include "ovTraversal.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -47,6 +48,18 @@ OV_HOT bool OfferSample(
   }
 }
 
+/// Where the traversal of stretch [t0, t1] starts and ends: the ray's stretch that can meet a
+/// non-empty block (GridRay::walkFrom/walkTo). A reversed walk keeps t1 as its start, since its
+/// cell boundaries are measured from there.
+inline double WalkFrom(const GridRay& r, double t0)
+{
+  return std::max(t0, r.walkFrom);
+}
+inline double WalkTo(const GridRay& r, double t1)
+{
+  return std::min(t1, r.walkTo);
+}
+
 /**
  * The index ranges [lo, hi) of a sample grid's samples that lie in non-empty octree blocks, in
  * walking order (reversed: ranges from the far end, each to be walked downwards). Consecutive
@@ -60,8 +73,9 @@ public:
   SampleRuns(const Frame& f, const GridRay& r, const SampleGrid& grid, bool reverse)
     : Grid(grid)
     , It(reverse ? CellIterator::Reversed(
-                     f.Tree, f.CellDims, r.o, r.d, grid.T0, grid.T1, f.LeafLevel, true)
-                 : CellIterator(f.Tree, f.CellDims, r.o, r.d, grid.T0, grid.T1, f.LeafLevel, true))
+                     f.Tree, f.CellDims, r.o, r.d, WalkFrom(r, grid.T0), grid.T1, f.LeafLevel, true)
+                 : CellIterator(f.Tree, f.CellDims, r.o, r.d, WalkFrom(r, grid.T0),
+                     WalkTo(r, grid.T1), f.LeafLevel, true))
     , Reverse(reverse)
     , RunLength(64 * grid.H)
     , K(reverse ? grid.Count - 1 : 0)
@@ -143,8 +157,8 @@ void WalkCells(const Frame& f, const GridRay& r, double t0, double t1, Classifie
   Compositor& comp, RayCounters& n)
 {
   CellIterator it = Compositor::Reverse
-    ? CellIterator::Reversed(f.Tree, f.CellDims, r.o, r.d, t0, t1)
-    : CellIterator(f.Tree, f.CellDims, r.o, r.d, t0, t1);
+    ? CellIterator::Reversed(f.Tree, f.CellDims, r.o, r.d, WalkFrom(r, t0), t1)
+    : CellIterator(f.Tree, f.CellDims, r.o, r.d, WalkFrom(r, t0), WalkTo(r, t1));
   while (!comp.Done())
   {
     const auto seg = it.Next();

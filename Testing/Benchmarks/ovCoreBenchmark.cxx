@@ -3,6 +3,7 @@
 // Usage: ovCoreBenchmark [--size N] [--image W] [--frames F] [--threads T]
 //                        [--scenes blobs,shell,dense,voxels] [--type float32|uint8|uint16]
 //                        [--sample-distance D] [--edits E] [--precision auto|reference]
+//                        [--leaf L]
 #include "ovBenchmarkScenes.h"
 
 #include "ovFastPath.h"
@@ -62,7 +63,7 @@ ov::VoxelType ParseType(const std::string& s)
 int main(int argc, char** argv)
 {
   std::int64_t n = 256;
-  int image = 512, frames = 5, threads = 0, edits = 20000;
+  int image = 512, frames = 5, threads = 0, edits = 20000, leaf = -1;
   double sampleDistance = 1.0;
   std::string scenes = "blobs,shell,dense,voxels", typeName = "float32", precision = "auto";
   for (int i = 1; i + 1 < argc; i += 2)
@@ -86,6 +87,8 @@ int main(int argc, char** argv)
       edits = std::atoi(v.c_str());
     else if (k == "--precision")
       precision = v;
+    else if (k == "--leaf")
+      leaf = std::atoi(v.c_str());
     else
     {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
@@ -171,6 +174,7 @@ int main(int argc, char** argv)
     rs.numberOfThreads = threads;
     rs.sampleDistance = sampleDistance;
     rs.precision = precision == "reference" ? ov::Precision::Reference : ov::Precision::Auto;
+    rs.leafLevel = leaf;
     std::vector<double> times, cpu;
     ov::FrameStats stats;
     ov::Image img;

@@ -502,6 +502,7 @@ TEST(Renderer, FastPathMatchesReference)
           rs.sampleDistance = view == 2 ? 0.31 : 0.9;
           rs.earlyTerminationOpacity = view == 0 ? 0.95 : 1.0;
           rs.firstHitOpacityThreshold = 0.05;
+          rs.leafLevel = 2; // both paths on the same segments (Auto picks 4 for the fast path)
           if (view == 1)
           {
             const auto lo = vol.view.BoundsMin(), hi = vol.view.BoundsMax();
