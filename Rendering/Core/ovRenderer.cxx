@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "ovRenderer.h"
 
+#include "ovFastPath.h"
 #include "ovParallel.h"
 #include "ovRenderFrame.h"
+#include "ovTiles.h"
 #include "ovVoxels.h"
 #include "ovWalker.h"
 
@@ -17,8 +19,239 @@ namespace ov
 namespace
 {
 
-// Window depth of the world point at distance t from `from` along `dir`.
-inline float WindowDepth(const Frame& f, const Vec3& from, const Vec3& dir, double t)
+// Pixel rectangle [x0,x1) x [y0,y1) that can see the box (the whole image if unsure).
+void ProjectedRect(const Frame& f, int& x0, int& y0, int& x1, int& y1)
+{
+  x0 = 0;
+  y0 = 0;
+  x1 = f.Width;
+  y1 = f.Height;
+  const Vec3 lo = f.Vol->BoundsMin(), hi = f.Vol->BoundsMax();
+  double minX = 1e300, minY = 1e300, maxX = -1e300, maxY = -1e300;
+  for (int c = 0; c < 8; ++c)
+  {
+    const Vec3 p{ (c & 1) ? hi[0] : lo[0], (c & 2) ? hi[1] : lo[1], (c & 4) ? hi[2] : lo[2] };
+    double clip[4];
+    for (int i = 0; i < 4; ++i)
+    {
+      clip[i] = f.ViewProj[4 * i] * p[0] + f.ViewProj[4 * i + 1] * p[1] +
+        f.ViewProj[4 * i + 2] * p[2] + f.ViewProj[4 * i + 3];
+    }
+    if (!(clip[3] > 0) || !std::isfinite(clip[3]))
+    {
+      return; // a corner behind the eye: the projection is not the corners' hull
+    }
+    const double sx = (clip[0] / clip[3] * 0.5 + 0.5) * f.Width;
+    const double sy = (clip[1] / clip[3] * 0.5 + 0.5) * f.Height;
+    minX = std::min(minX, sx);
+    maxX = std::max(maxX, sx);
+    minY = std::min(minY, sy);
+    maxY = std::max(maxY, sy);
+  }
+  if (!std::isfinite(minX + maxX + minY + maxY))
+  {
+    return;
+  }
+  // One pixel of margin covers rounding; pixel p is cast when its centre may be inside.
+  x0 = int(std::clamp(std::floor(minX) - 1, 0.0, double(f.Width)));
+  y0 = int(std::clamp(std::floor(minY) - 1, 0.0, double(f.Height)));
+  x1 = int(std::clamp(std::ceil(maxX) + 1, 0.0, double(f.Width)));
+  y1 = int(std::clamp(std::ceil(maxY) + 1, 0.0, double(f.Height)));
+}
+
+/**
+ * Nothing spent on rays that meet nothing: projects every non-empty block of a coarse octree
+ * level (at most 2^15 blocks) onto the image and marks the pixels inside each block's bounding
+ * rectangle (one pixel wider for rounding) in f.Covered, and the tiles holding such pixels in
+ * f.TileCovered. A ray through an unmarked pixel crosses only empty blocks, so every sample it
+ * could take is exactly transparent (the octree's emptiness is conservative by a table entry):
+ * skipping it changes no bit. Leaves both empty (cast everything) when a block reaches behind
+ * the eye (its projection is not its corners' hull) or when most blocks are non-empty (nothing
+ * to gain).
+ */
+void CoverBlocks(Frame& f, const Octree& tree, const TileGrid& g)
+{
+  if (!f.Tree || !tree.IsBuilt() || g.count == 0)
+  {
+    return;
+  }
+  int level = std::min(2, tree.NumberOfLevels() - 1);
+  auto blocks = [&](int L)
+  {
+    const auto& d = tree.Dimensions(L);
+    return double(d[0]) * double(d[1]) * double(d[2]);
+  };
+  while (level + 1 < tree.NumberOfLevels() && blocks(level) > 32768)
+  {
+    ++level;
+  }
+  const auto& d = tree.Dimensions(level);
+  std::int64_t nonEmpty = 0;
+  for (std::int64_t z = 0; z < d[2]; ++z)
+  {
+    for (std::int64_t y = 0; y < d[1]; ++y)
+    {
+      for (std::int64_t x = 0; x < d[0]; ++x)
+      {
+        nonEmpty += tree.Count(level, x, y, z) > 0 ? 1 : 0;
+      }
+    }
+  }
+  if (double(nonEmpty) > 0.5 * blocks(level))
+  {
+    return;
+  }
+  const std::size_t pixels = std::size_t(f.Width) * std::size_t(f.Height);
+  std::vector<std::uint8_t> covered(pixels, 0);
+  std::vector<float> zn(pixels, HUGE_VALF), zf(pixels, -HUGE_VALF);
+  const Volume& vol = *f.Vol;
+  const std::int64_t size = std::int64_t(1) << level;
+  for (std::int64_t z = 0; z < d[2]; ++z)
+  {
+    for (std::int64_t y = 0; y < d[1]; ++y)
+    {
+      for (std::int64_t x = 0; x < d[0]; ++x)
+      {
+        if (tree.Count(level, x, y, z) == 0)
+        {
+          continue;
+        }
+        const std::int64_t b[3] = { x, y, z };
+        double lo[3], hi[3];
+        for (int a = 0; a < 3; ++a)
+        {
+          lo[a] = vol.origin[a] + vol.spacing[a] * double(b[a] * size);
+          hi[a] =
+            vol.origin[a] + vol.spacing[a] * double(std::min((b[a] + 1) * size, f.CellDims[a]));
+        }
+        double minX = 1e300, minY = 1e300, maxX = -1e300, maxY = -1e300, minZ = 1e300,
+               maxZ = -1e300;
+        for (int c = 0; c < 8; ++c)
+        {
+          const double p[3] = { (c & 1) ? hi[0] : lo[0], (c & 2) ? hi[1] : lo[1],
+            (c & 4) ? hi[2] : lo[2] };
+          double clip[4];
+          for (int i = 0; i < 4; ++i)
+          {
+            clip[i] = f.ViewProj[4 * i] * p[0] + f.ViewProj[4 * i + 1] * p[1] +
+              f.ViewProj[4 * i + 2] * p[2] + f.ViewProj[4 * i + 3];
+          }
+          if (!(clip[3] > 0) || !std::isfinite(clip[3]))
+          {
+            return; // the block reaches behind the eye: cast everything
+          }
+          const double sx = (clip[0] / clip[3] * 0.5 + 0.5) * f.Width;
+          const double sy = (clip[1] / clip[3] * 0.5 + 0.5) * f.Height;
+          minX = std::min(minX, sx);
+          maxX = std::max(maxX, sx);
+          minY = std::min(minY, sy);
+          maxY = std::max(maxY, sy);
+          minZ = std::min(minZ, clip[2] / clip[3]);
+          maxZ = std::max(maxZ, clip[2] / clip[3]);
+        }
+        if (!std::isfinite(minX + maxX + minY + maxY + minZ + maxZ))
+        {
+          return;
+        }
+        // Depth is monotone along a ray and linear in the box's eye-space z, so the ray meets
+        // the block between the corners' smallest and largest z/w; rounded outwards to float.
+        const float zNear = std::nextafter(float(minZ), -HUGE_VALF);
+        const float zFar = std::nextafter(float(maxZ), HUGE_VALF);
+        // Pixel p's ray passes through the pixel centre p + 1/2.
+        const int px0 = int(std::clamp(std::floor(minX) - 1, 0.0, double(f.Width)));
+        const int py0 = int(std::clamp(std::floor(minY) - 1, 0.0, double(f.Height)));
+        const int px1 = int(std::clamp(std::ceil(maxX) + 1, 0.0, double(f.Width)));
+        const int py1 = int(std::clamp(std::ceil(maxY) + 1, 0.0, double(f.Height)));
+        for (int py = py0; py < py1; ++py)
+        {
+          for (int px = px0; px < px1; ++px)
+          {
+            const std::size_t q = std::size_t(py) * f.Width + px;
+            covered[q] = 1;
+            zn[q] = std::min(zn[q], zNear);
+            zf[q] = std::max(zf[q], zFar);
+          }
+        }
+      }
+    }
+  }
+  std::vector<std::uint8_t> tiles(static_cast<std::size_t>(g.count), 0);
+  for (std::int64_t t = 0; t < g.count; ++t)
+  {
+    const int tx = int(t % g.tilesX), ty = int(t / g.tilesX);
+    const int xa = std::max(g.x0 + tx * g.tileSize, 0), ya = std::max(g.y0 + ty * g.tileSize, 0);
+    const int xb = std::min(xa + g.tileSize, g.x1), yb = std::min(ya + g.tileSize, g.y1);
+    for (int py = ya; py < yb && !tiles[std::size_t(t)]; ++py)
+    {
+      for (int px = xa; px < xb; ++px)
+      {
+        if (covered[std::size_t(py) * f.Width + px])
+        {
+          tiles[std::size_t(t)] = 1;
+          break;
+        }
+      }
+    }
+  }
+  f.Covered = std::move(covered);
+  f.TileCovered = std::move(tiles);
+  f.CoverNear = std::move(zn);
+  f.CoverFar = std::move(zf);
+}
+
+RenderSettings Sanitized(RenderSettings s, const Volume& vol)
+{
+  const double minSpacing = std::min({ vol.spacing[0], vol.spacing[1], vol.spacing[2] });
+  if (!(s.sampleDistance > 0) || !std::isfinite(s.sampleDistance))
+  {
+    s.sampleDistance = minSpacing;
+  }
+  // Steps far below a voxel only burn time; keep at least 1/1024 of the smallest spacing.
+  s.sampleDistance = std::max(s.sampleDistance, minSpacing / 1024);
+  s.earlyTerminationOpacity = std::isfinite(s.earlyTerminationOpacity)
+    ? std::clamp(s.earlyTerminationOpacity, 1e-6, 1.0)
+    : 0.99;
+  s.firstHitOpacityThreshold = std::isfinite(s.firstHitOpacityThreshold)
+    ? std::clamp(s.firstHitOpacityThreshold, 0.0, 1.0)
+    : 0.0;
+  if (!(s.voxelUnitDistance > 0) || !std::isfinite(s.voxelUnitDistance))
+  {
+    s.voxelUnitDistance = 1.0;
+  }
+  s.tileSize = std::clamp(s.tileSize, 1, 1024);
+  s.imageParts = std::max(s.imageParts, 1);
+  s.imagePart = std::clamp(s.imagePart, 0, s.imageParts - 1);
+  s.imagePartMargin = std::clamp(s.imagePartMargin, 0, s.tileSize);
+  // Planes that are not finite would make every ray NaN: drop them.
+  std::vector<ClipPlane> planes;
+  for (const ClipPlane& p : s.clipPlanes)
+  {
+    if (std::isfinite(p.normal[0] + p.normal[1] + p.normal[2] + p.offset))
+    {
+      planes.push_back(p);
+    }
+  }
+  s.clipPlanes = planes;
+  for (int a = 0; a < 3; ++a)
+  {
+    double& lo = s.cropping.planes[2 * a];
+    double& hi = s.cropping.planes[2 * a + 1];
+    if (!std::isfinite(lo) || !std::isfinite(hi))
+    {
+      s.cropping.enabled = false;
+    }
+    if (lo > hi)
+    {
+      std::swap(lo, hi);
+    }
+  }
+  return s;
+}
+
+} // namespace
+
+//------------------------------------------------------------------------------
+float WindowDepth(const Frame& f, const Vec3& from, const Vec3& dir, double t)
 {
   const Vec3 p{ from[0] + t * dir[0], from[1] + t * dir[1], from[2] + t * dir[2] };
   Vec3 ndc;
@@ -29,8 +262,8 @@ inline float WindowDepth(const Frame& f, const Vec3& from, const Vec3& dir, doub
   return float(std::clamp(0.5 * ndc[2] + 0.5, 0.0, 1.0));
 }
 
-// The stretches of [0, len] that clip planes and cropping leave; returns how many (<= 7).
-int RayIntervals(const Frame& f, const GridRay& r, std::array<std::array<double, 2>, 8>& out)
+//------------------------------------------------------------------------------
+int RayIntervals(const Frame& f, const GridRay& r, RayStretches& out)
 {
   double a = 0, b = r.length;
   for (const auto& p : f.GridPlanes)
@@ -119,8 +352,7 @@ int RayIntervals(const Frame& f, const GridRay& r, std::array<std::array<double,
   return count;
 }
 
-// The ray through pixel (px, py) in grid coordinates, clipped to the box, the far plane and the
-// opaque depth; false if it misses. nearP and dir: its world start and unit direction.
+//------------------------------------------------------------------------------
 bool MakeRay(const Frame& f, int px, int py, GridRay& r, Vec3& nearP, Vec3& dir)
 {
   const double x = 2.0 * (px + 0.5) / f.Width - 1.0;
@@ -185,6 +417,26 @@ bool MakeRay(const Frame& f, int px, int py, GridRay& r, Vec3& nearP, Vec3& dir)
   r.tEntry = t0;
   r.length = t1 - t0;
   r.anchor = 0.0;
+  r.walkFrom = 0.0;
+  r.walkTo = r.length;
+  if (!f.CoverNear.empty())
+  {
+    // Where the ray can first and last meet a non-empty block, one smallest spacing wider (in
+    // empty space, so no non-empty cell is cut by the rounding of these distances).
+    const std::size_t p = std::size_t(py) * f.Width + px;
+    Vec3 a, b;
+    if (TransformPoint(f.InvViewProj, { x, y, double(f.CoverNear[p]) }, 1.0, a) &&
+      TransformPoint(f.InvViewProj, { x, y, double(f.CoverFar[p]) }, 1.0, b))
+    {
+      auto along = [&](const Vec3& q)
+      {
+        return (q[0] - nearP[0]) * dir[0] + (q[1] - nearP[1]) * dir[1] +
+          (q[2] - nearP[2]) * dir[2] - t0;
+      };
+      r.walkFrom = std::clamp(along(a) - f.MinSpacing, 0.0, r.length);
+      r.walkTo = std::clamp(along(b) + f.MinSpacing, r.walkFrom, r.length);
+    }
+  }
   if (f.Settings.sampleAnchor.enabled)
   {
     // Samples on the grid of the anchor box (the whole dataset when this volume is one piece).
@@ -197,232 +449,6 @@ bool MakeRay(const Frame& f, int px, int py, GridRay& r, Vec3& nearP, Vec3& dir)
 
   return true;
 }
-
-// Voxel kinds: how a ray's classifier is made. Point data samples a field (PointField) through
-// a point classifier, post-classification by default; cell data and packed RGBA voxels classify
-// whole cells.
-template <typename T, template <class> class Classifier = PostClassifier>
-struct PointKind
-{
-  template <typename Fn>
-  static OV_HOT void WithClassifier(const Frame& f, const Voxels<T>& v, const GridRay& r, Fn&& fn)
-  {
-    PointField<T> field(f, v, r);
-    Classifier<PointField<T>> cls(f, field);
-    fn(cls);
-  }
-};
-
-template <typename T>
-struct CellKind
-{
-  template <typename Fn>
-  static OV_HOT void WithClassifier(const Frame& f, const Voxels<T>& v, const GridRay& r, Fn&& fn)
-  {
-    CellClassifier<T> cls(f, v, r);
-    fn(cls);
-  }
-};
-
-template <class Kind, class Compositor, typename T>
-void CastPixel(const Frame& f, const Voxels<T>& voxels, int px, int py, float* rgba, float* depth,
-  FrameStats& stats)
-{
-  GridRay r;
-  Vec3 nearP, dir;
-  if (!MakeRay(f, px, py, r, nearP, dir))
-  {
-    return;
-  }
-  RayStretches stretches;
-  const int n = RayIntervals(f, r, stretches);
-  Compositor comp(f);
-  RayCounters count;
-  Kind::WithClassifier(
-    f, voxels, r, [&](auto& cls) { WalkRay(f, r, stretches, n, cls, comp, count); });
-  const Accum& acc = comp.acc;
-  ++stats.raysCast;
-  stats.samples += count.samples;
-  stats.segments += count.segments;
-  stats.steps += count.steps;
-  // Rounding to float is monotone, so colour <= alpha survives it.
-  rgba[0] = float(acc.c[0]);
-  rgba[1] = float(acc.c[1]);
-  rgba[2] = float(acc.c[2]);
-  rgba[3] = float(acc.alpha);
-  if (acc.t == acc.t && rgba[3] > 0)
-  {
-    *depth = WindowDepth(f, nearP, dir, r.tEntry + acc.t);
-  }
-}
-
-// The tiles of the projected box: [x0, x1) x [y0, y1) in tiles of tileSize pixels.
-struct TileGrid
-{
-  int x0, y0, x1, y1, tileSize, tilesX;
-  std::int64_t count;
-};
-
-// Casts every pixel of this renderer's tiles (and of the margin around them) with one voxel
-// kind and one compositor: the whole frame's work, chosen once.
-template <class Kind, class Compositor, typename T>
-void CastTiles(const Frame& f, const Voxels<T>& voxels, const TileGrid& g, Image& image,
-  std::vector<FrameStats>& tileStats)
-{
-  ParallelFor(g.count, f.Settings.numberOfThreads,
-    [&](std::int64_t tile)
-    {
-      const int ts = g.tileSize, parts = f.Settings.imageParts;
-      const int tx = int(tile % g.tilesX), ty = int(tile / g.tilesX);
-      const int px0 = g.x0 + tx * ts, py0 = g.y0 + ty * ts;
-      const int part = f.Settings.imagePart, margin = f.Settings.imagePartMargin;
-      const bool own = parts <= 1 || ImagePartOfTile(px0 / ts, py0 / ts, parts) == part;
-      if (!own && margin == 0)
-      {
-        return; // another renderer's part: left empty
-      }
-      // In another part's tile (margin > 0): only the pixels within `margin` of one of ours.
-      auto nearOwn = [&](int px, int py)
-      {
-        for (int dy = -margin; dy <= margin; dy += margin)
-        {
-          for (int dx = -margin; dx <= margin; dx += margin)
-          {
-            const int qx = px + dx, qy = py + dy;
-            if (qx >= 0 && qy >= 0 && ImagePartOfTile(qx / ts, qy / ts, parts) == part)
-            {
-              return true;
-            }
-          }
-        }
-        return false;
-      };
-      const int px1 = std::min(px0 + ts, g.x1), py1 = std::min(py0 + ts, g.y1);
-      FrameStats& st = tileStats[static_cast<std::size_t>(tile)];
-      for (int py = py0; py < py1; ++py)
-      {
-        for (int px = px0; px < px1; ++px)
-        {
-          if (!own && !nearOwn(px, py))
-          {
-            continue;
-          }
-          const std::size_t p = std::size_t(py) * f.Width + px;
-          CastPixel<Kind, Compositor>(f, voxels, px, py, &image.rgba[4 * p], &image.depth[p], st);
-        }
-      }
-    });
-}
-
-template <class Kind, typename T>
-void CastTilesInMode(const Frame& f, const Voxels<T>& voxels, const TileGrid& g, Image& image,
-  std::vector<FrameStats>& tileStats)
-{
-  switch (f.Settings.mode)
-  {
-    case CompositingMode::BackToFront:
-      CastTiles<Kind, BackToFront>(f, voxels, g, image, tileStats);
-      break;
-    case CompositingMode::FirstHit:
-      CastTiles<Kind, FirstHit>(f, voxels, g, image, tileStats);
-      break;
-    case CompositingMode::FrontToBack:
-    default:
-      CastTiles<Kind, FrontToBack>(f, voxels, g, image, tileStats);
-      break;
-  }
-}
-
-// Pixel rectangle [x0,x1) x [y0,y1) that can see the box (the whole image if unsure).
-void ProjectedRect(const Frame& f, int& x0, int& y0, int& x1, int& y1)
-{
-  x0 = 0;
-  y0 = 0;
-  x1 = f.Width;
-  y1 = f.Height;
-  const Vec3 lo = f.Vol->BoundsMin(), hi = f.Vol->BoundsMax();
-  double minX = 1e300, minY = 1e300, maxX = -1e300, maxY = -1e300;
-  for (int c = 0; c < 8; ++c)
-  {
-    const Vec3 p{ (c & 1) ? hi[0] : lo[0], (c & 2) ? hi[1] : lo[1], (c & 4) ? hi[2] : lo[2] };
-    double clip[4];
-    for (int i = 0; i < 4; ++i)
-    {
-      clip[i] = f.ViewProj[4 * i] * p[0] + f.ViewProj[4 * i + 1] * p[1] +
-        f.ViewProj[4 * i + 2] * p[2] + f.ViewProj[4 * i + 3];
-    }
-    if (!(clip[3] > 0) || !std::isfinite(clip[3]))
-    {
-      return; // a corner behind the eye: the projection is not the corners' hull
-    }
-    const double sx = (clip[0] / clip[3] * 0.5 + 0.5) * f.Width;
-    const double sy = (clip[1] / clip[3] * 0.5 + 0.5) * f.Height;
-    minX = std::min(minX, sx);
-    maxX = std::max(maxX, sx);
-    minY = std::min(minY, sy);
-    maxY = std::max(maxY, sy);
-  }
-  if (!std::isfinite(minX + maxX + minY + maxY))
-  {
-    return;
-  }
-  // One pixel of margin covers rounding; pixel p is cast when its centre may be inside.
-  x0 = int(std::clamp(std::floor(minX) - 1, 0.0, double(f.Width)));
-  y0 = int(std::clamp(std::floor(minY) - 1, 0.0, double(f.Height)));
-  x1 = int(std::clamp(std::ceil(maxX) + 1, 0.0, double(f.Width)));
-  y1 = int(std::clamp(std::ceil(maxY) + 1, 0.0, double(f.Height)));
-}
-
-RenderSettings Sanitized(RenderSettings s, const Volume& vol)
-{
-  const double minSpacing = std::min({ vol.spacing[0], vol.spacing[1], vol.spacing[2] });
-  if (!(s.sampleDistance > 0) || !std::isfinite(s.sampleDistance))
-  {
-    s.sampleDistance = minSpacing;
-  }
-  // Steps far below a voxel only burn time; keep at least 1/1024 of the smallest spacing.
-  s.sampleDistance = std::max(s.sampleDistance, minSpacing / 1024);
-  s.earlyTerminationOpacity = std::isfinite(s.earlyTerminationOpacity)
-    ? std::clamp(s.earlyTerminationOpacity, 1e-6, 1.0)
-    : 0.99;
-  s.firstHitOpacityThreshold = std::isfinite(s.firstHitOpacityThreshold)
-    ? std::clamp(s.firstHitOpacityThreshold, 0.0, 1.0)
-    : 0.0;
-  if (!(s.voxelUnitDistance > 0) || !std::isfinite(s.voxelUnitDistance))
-  {
-    s.voxelUnitDistance = 1.0;
-  }
-  s.tileSize = std::clamp(s.tileSize, 1, 1024);
-  s.imageParts = std::max(s.imageParts, 1);
-  s.imagePart = std::clamp(s.imagePart, 0, s.imageParts - 1);
-  s.imagePartMargin = std::clamp(s.imagePartMargin, 0, s.tileSize);
-  // Planes that are not finite would make every ray NaN: drop them.
-  std::vector<ClipPlane> planes;
-  for (const ClipPlane& p : s.clipPlanes)
-  {
-    if (std::isfinite(p.normal[0] + p.normal[1] + p.normal[2] + p.offset))
-    {
-      planes.push_back(p);
-    }
-  }
-  s.clipPlanes = planes;
-  for (int a = 0; a < 3; ++a)
-  {
-    double& lo = s.cropping.planes[2 * a];
-    double& hi = s.cropping.planes[2 * a + 1];
-    if (!std::isfinite(lo) || !std::isfinite(hi))
-    {
-      s.cropping.enabled = false;
-    }
-    if (lo > hi)
-    {
-      std::swap(lo, hi);
-    }
-  }
-  return s;
-}
-
-} // namespace
 
 //------------------------------------------------------------------------------
 void Image::Resize(int w, int h)
@@ -479,6 +505,7 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
   {
     f.InvSpacing[a] = 1.0 / volume.spacing[a];
   }
+  f.MinSpacing = std::min({ volume.spacing[0], volume.spacing[1], volume.spacing[2] });
   if (tf)
   {
     f.Steps = tf->Steps(f.Settings.sampleDistance);
@@ -541,6 +568,15 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
     IsPackedRGBA(volume.type) || !tf ? 1.0 : std::max(tf->RangeMax() - tf->RangeMin(), 1e-300);
   f.FlatGradient = 1e-12 * valueSpan / minSpacing;
 
+  f.UseFast = FastPathApplies(f, octree);
+  if (f.UseFast && settings.leafLevel < 0)
+  {
+    // The SIMD path samples so much cheaper than it walks that coarser segments win: 16^3-cell
+    // blocks measured 25-40 % faster than 4^3 on the sparse and shell 256^3 scenes (1 thread),
+    // the same on dense.
+    f.LeafLevel = 4;
+  }
+
   int x0, y0, x1, y1;
   ProjectedRect(f, x0, y0, x1, y1);
   const int ts = f.Settings.tileSize;
@@ -556,12 +592,18 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
   const std::int64_t tiles = std::int64_t(std::max(tilesX, 0)) * std::max(tilesY, 0);
   std::vector<FrameStats> tileStats(static_cast<std::size_t>(tiles));
   const TileGrid grid{ x0, y0, x1, y1, ts, tilesX, tiles };
+  CoverBlocks(f, octree, grid);
   DispatchVoxels(volume,
     [&](const auto& voxels)
     {
       using T = typename std::decay_t<decltype(voxels)>::Stored;
       if constexpr (!IsPackedStorage<T>) // packed RGBA is always cell data
       {
+        if (f.UseFast && CastTilesFast(f, grid, image, tileStats))
+        {
+          stats.fastPath = true;
+          return;
+        }
         if (volume.centering == Centering::Point)
         {
           CastTilesInMode<PointKind<T>>(f, voxels, grid, image, tileStats);
