@@ -901,6 +901,19 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       rs.clipPlanes.push_back(p);
     }
   }
+  if (const double* pb = this->PieceBounds; pb[0] <= pb[1] && pb[2] <= pb[3] && pb[4] <= pb[5])
+  {
+    // Ghost layers beyond the piece supply neighbours only: clip the rays to the piece (two
+    // half-spaces per axis, in data coordinates: +-y_a -+ bound >= 0).
+    for (int q = 0; q < 6; ++q)
+    {
+      ov::ClipPlane p;
+      p.normal = { 0, 0, 0 };
+      p.normal[q / 2] = q % 2 == 0 ? 1.0 : -1.0;
+      p.offset = q % 2 == 0 ? -pb[q] : pb[q];
+      rs.clipPlanes.push_back(p);
+    }
+  }
   std::vector<double> lightSignature; // every light parameter that reaches the kernel
   if (prop->GetShade(0))
   {
@@ -1219,6 +1232,9 @@ void vtkOctreeVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfImageParts: " << this->NumberOfImageParts << "\n";
   os << indent << "ImagePart: " << this->ImagePart << "\n";
   os << indent << "ClearOtherImageParts: " << this->ClearOtherImageParts << "\n";
+  os << indent << "PieceBounds: " << this->PieceBounds[0] << " " << this->PieceBounds[1] << " "
+     << this->PieceBounds[2] << " " << this->PieceBounds[3] << " " << this->PieceBounds[4] << " "
+     << this->PieceBounds[5] << "\n";
   os << indent << "NumberOfOctreeBuilds: " << this->NumberOfOctreeBuilds << "\n";
   os << indent << "NumberOfOctreeReclassifications: " << this->NumberOfOctreeReclassifications
      << "\n";

@@ -196,6 +196,17 @@ public:
   vtkBooleanMacro(ClearOtherImageParts, bool);
   ///@}
 
+  ///@{
+  /**
+   * The part of the input's box that this mapper renders (xmin, xmax, ..., in the image's data
+   * coordinates, as SampleGridBounds). The input beyond it only supplies neighbour values for
+   * interpolation and gradients: the ghost layers of an MPI rank's piece, which its neighbour
+   * renders. Default (0, -1, 0, -1, 0, -1): the whole input.
+   */
+  vtkSetVector6Macro(PieceBounds, double);
+  vtkGetVector6Macro(PieceBounds, double);
+  ///@}
+
   void Render(vtkRenderer* ren, vtkVolume* vol) override;
   void ReleaseGraphicsResources(vtkWindow* window) override;
 
@@ -239,6 +250,7 @@ protected:
   int NumberOfImageParts = 1;
   int ImagePart = 0;
   bool ClearOtherImageParts = false;
+  double PieceBounds[6] = { 0, -1, 0, -1, 0, -1 };
 
   vtkIdType LastRaysCast = 0;
   vtkIdType LastSamples = 0;

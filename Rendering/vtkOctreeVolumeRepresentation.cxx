@@ -5,6 +5,7 @@
 #include "vtkColorTransferFunction.h"
 #include "vtkDataArray.h"
 #include "vtkExtentTranslator.h"
+#include "vtkGhostCellsGenerator.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
@@ -17,6 +18,8 @@
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkStructuredData.h"
+#include "vtkUnsignedCharArray.h"
 #include "vtkVolumeProperty.h"
 
 #include <algorithm>
@@ -43,6 +46,64 @@ double OverlapCells(const int* a, const int* b)
     n *= a[2 * i] == a[2 * i + 1] ? 1 : hi - lo;
   }
   return n;
+}
+
+// One layer of ghost points around each piece: the neighbour's boundary values, so that the
+// gradients of shading and gradient opacity at a piece's faces (central differences one voxel
+// apart) are those of the whole dataset, not one-sided. Interpolation alone needs none (pieces
+// share their boundary points), which is why only shaded images showed seams.
+void RequestGhostLevel(vtkInformationVector* inputs)
+{
+  for (int kk = 0; kk < inputs->GetNumberOfInformationObjects(); ++kk)
+  {
+    vtkInformation* info = inputs->GetInformationObject(kk);
+    const int pieces =
+      info->Has(SDDP::UPDATE_NUMBER_OF_PIECES()) ? info->Get(SDDP::UPDATE_NUMBER_OF_PIECES()) : 1;
+    const int levels = info->Has(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS())
+      ? info->Get(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS())
+      : 0;
+    if (pieces > 1 && levels < 1)
+    {
+      info->Set(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS(), 1);
+    }
+  }
+}
+
+// The point extent of the cells not marked as duplicates (ghosts), or the whole extent.
+void NonGhostExtent(vtkImageData* image, int extent[6])
+{
+  image->GetExtent(extent);
+  vtkUnsignedCharArray* ghosts = image->GetCellGhostArray();
+  if (!ghosts || image->GetNumberOfCells() != ghosts->GetNumberOfTuples())
+  {
+    return;
+  }
+  int cells[6];
+  vtkStructuredData::GetCellExtentFromPointExtent(extent, cells);
+  int lo[3] = { cells[1] + 1, cells[3] + 1, cells[5] + 1 },
+      hi[3] = { cells[0] - 1, cells[2] - 1, cells[4] - 1 };
+  const vtkIdType n = ghosts->GetNumberOfTuples();
+  for (vtkIdType id = 0; id < n; ++id)
+  {
+    if ((ghosts->GetValue(id) & vtkDataSetAttributes::DUPLICATECELL) == 0)
+    {
+      int ijk[3];
+      vtkStructuredData::ComputeCellStructuredCoordsForExtent(id, extent, ijk);
+      for (int a = 0; a < 3; ++a)
+      {
+        lo[a] = std::min(lo[a], ijk[a]);
+        hi[a] = std::max(hi[a], ijk[a]);
+      }
+    }
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    if (lo[a] <= hi[a] && extent[2 * a] < extent[2 * a + 1])
+    {
+      extent[2 * a] = lo[a];
+      extent[2 * a + 1] = hi[a] + 1;
+    }
+  }
 }
 
 // The largest number of sub-volumes whose predicted imbalance stays within this.
@@ -384,6 +445,7 @@ int vtkOctreeVolumeRepresentation::RequestUpdateExtent(
     this->GroupMembers = 1;
     this->GroupMember = 0;
     this->AutoPhase = this->ReplicationGroupSize == 0 && ranks > 1 ? 1 : 0;
+    RequestGhostLevel(inputVector[0]);
     return 1;
   }
   if (this->ReplicationGroupSize > 0)
@@ -396,6 +458,7 @@ int vtkOctreeVolumeRepresentation::RequestUpdateExtent(
     info->Set(SDDP::UPDATE_PIECE_NUMBER(), this->Group);
     info->Set(SDDP::UPDATE_NUMBER_OF_PIECES(), this->NumberOfGroups);
   }
+  RequestGhostLevel(inputVector[0]);
   return 1;
 }
 
@@ -421,7 +484,75 @@ int vtkOctreeVolumeRepresentation::RequestData(
     request->Remove(SDDP::CONTINUE_EXECUTING());
     this->AutoPhase = 0;
   }
-  return this->Superclass::RequestData(request, inputVector, outputVector);
+  vtkImageData* input = inputVector[0]->GetNumberOfInformationObjects() == 1
+    ? vtkImageData::GetData(inputVector[0], 0)
+    : nullptr;
+  vtkSmartPointer<vtkImageData> keep = input; // the superclass crops its ghost cells away
+  if (!this->Superclass::RequestData(request, inputVector, outputVector))
+  {
+    return 0;
+  }
+  this->KeepGhostLayers(keep);
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::KeepGhostLayers(vtkImageData* input)
+{
+  const double none[6] = { 0, -1, 0, -1, 0, -1 };
+  this->OctreeMapper->SetPieceBounds(none);
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  if (!controller || controller->GetNumberOfProcesses() <= 1 || this->NumberOfGroups <= 1)
+  {
+    return;
+  }
+  // The superclass's cache is the piece without its ghost cells (its non-ghost extent): that is
+  // what this rank renders and reports. The mapper gets the piece with its ghost layers.
+  vtkImageData* cropped = vtkImageData::SafeDownCast(this->Cache);
+  const bool hasPoints = input && input->GetNumberOfPoints() > 0;
+  // A source that ignored the ghost-level request: generate the layers across the ranks. Every
+  // rank takes the same decision (a collective filter), also ranks with an empty piece.
+  int lacks = hasPoints && !input->HasAnyGhostCells() ? 1 : 0;
+  int anyLacks = 0;
+  controller->AllReduce(&lacks, &anyLacks, 1, vtkCommunicator::MAX_OP);
+  vtkSmartPointer<vtkImageData> ghosted = hasPoints && input->HasAnyGhostCells() ? input : nullptr;
+  if (anyLacks)
+  {
+    vtkNew<vtkImageData> copy;
+    if (hasPoints)
+    {
+      copy->ShallowCopy(input);
+    }
+    vtkNew<vtkGhostCellsGenerator> generator;
+    generator->SetController(controller);
+    generator->SetInputData(copy);
+    generator->BuildIfRequiredOff();
+    generator->SetNumberOfGhostLayers(1);
+    generator->Update();
+    vtkImageData* out = vtkImageData::SafeDownCast(generator->GetOutputDataObject(0));
+    ghosted = hasPoints && out && out->GetNumberOfPoints() > 0 ? out : nullptr;
+  }
+  if (!ghosted || !cropped)
+  {
+    return;
+  }
+  int owned[6];
+  NonGhostExtent(ghosted, owned);
+  vtkNew<vtkImageData> cache;
+  cache->ShallowCopy(ghosted);
+  if (this->UseSeparateOpacityArray)
+  {
+    this->AppendOpacityComponent(cache);
+  }
+  double origin[3], spacing[3], bounds[6];
+  cache->GetOrigin(origin);
+  cache->GetSpacing(spacing);
+  for (int q = 0; q < 6; ++q)
+  {
+    bounds[q] = origin[q / 2] + spacing[q / 2] * owned[q];
+  }
+  this->Cache = cache;
+  this->OctreeMapper->SetPieceBounds(bounds);
 }
 
 //------------------------------------------------------------------------------

@@ -34,6 +34,7 @@
 #include <vector> // for std::vector
 
 class vtkColorTransferFunction;
+class vtkImageData;
 class vtkOctreeVolumeMapper;
 class vtkPiecewiseFunction;
 
@@ -127,6 +128,9 @@ protected:
   bool ComputeContentLayout(vtkInformation* inInfo, vtkDataObject* input);
   /// This rank's cost: the voxels that the current opacity function makes visible.
   double EstimateCost(vtkDataObject* input);
+  /// Hands the mapper the piece with one layer of ghost points (generated across the ranks where
+  /// the source delivered none) and the piece's own box to render. Collective over the ranks.
+  void KeepGhostLayers(vtkImageData* input);
 
   int ReplicationGroupSize = 1;
   int NumberOfGroups = 1;
