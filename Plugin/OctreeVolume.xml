@@ -82,6 +82,20 @@
           visible content. No effect on one process.
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="ExactParallelCompositing"
+                         command="SetExactParallelCompositing"
+                         number_of_elements="1"
+                         default_values="1"
+                         panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          MPI: composite the ranks' pieces of the volume in floating point, after the rest of the
+          scene (composited by depth), so that the image does not depend on the number of ranks
+          (within 1/255 of one rank). Off: ParaView's IceT blends 8-bit images of the pieces
+          (a few 1/255 off, more where rays cross many pieces). No effect on one process, on tile
+          displays and in CAVE mode.
+        </Documentation>
+      </IntVectorProperty>
       <!-- End of OctreeVolumeRepresentation -->
     </RepresentationProxy>
 
@@ -107,6 +121,7 @@
             <Property name="FirstHitOpacityThreshold" />
             <Property name="NumberOfThreads" />
             <Property name="ReplicationGroupSize" />
+            <Property name="ExactParallelCompositing" />
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator"
                                        mode="visibility"

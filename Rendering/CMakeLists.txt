@@ -6,6 +6,7 @@
 # once, before the plugin; this file only links it.
 
 set(classes
+  vtkOctreeVolumeCompositor
   vtkOctreeVolumeMapper
   vtkOctreeVolumeRepresentation)
 

@@ -142,6 +142,20 @@ public:
   std::vector<float> DepthSmall; // at the cast resolution
   std::vector<float> CastDepth;  // DepthSmall as it was for the cached image
   bool ImageValid = false;
+  bool TextureHoldsCast = false; // the colour texture holds Image (not a DrawImage() image)
+
+  // ---- Deferred casting (exact parallel compositing): what Render() prepared.
+  struct DeferredFrame
+  {
+    bool Prepared = false;
+    double WorldToClip[16];
+    int Viewport[2] = { 0, 0 };
+    double ImageSampleDistance = 1.0;
+    vtkNew<vtkMatrix4x4> DataToWorld;
+    ov::RenderSettings Settings;
+    const ov::TransferFunction* TF = nullptr;
+  };
+  DeferredFrame Deferred;
 
   // Frame bookkeeping: several calls within one renderer frame (depth peeling passes).
   vtkWeakPointer<vtkRenderer> ObservedRenderer; // may die before the mapper
@@ -978,6 +992,24 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   // A magnified image part interpolates across its border: cast a pixel more around it.
   rs.imagePartMargin = castW != width || castH != height ? 1 : 0;
 
+  // ---- Deferred casting: record the frame; CastDeferredFrame() casts it after compositing.
+  if (this->DeferCasting)
+  {
+    vtkInternals::DeferredFrame& d = in.Deferred;
+    for (int i = 0; i < 16; ++i)
+    {
+      d.WorldToClip[i] = viewProj->GetElement(i / 4, i % 4);
+    }
+    d.Viewport[0] = width;
+    d.Viewport[1] = height;
+    d.ImageSampleDistance = isd;
+    d.DataToWorld->DeepCopy(dataToWorld);
+    d.Settings = rs;
+    d.TF = tf;
+    d.Prepared = true;
+    return;
+  }
+
   // ---- Opaque geometry drawn so far: its depth stops the rays.
   vtkOpenGLState* state = win->GetState();
   in.Depth.resize(std::size_t(width) * std::size_t(height));
@@ -1107,6 +1139,146 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   // ---- Draw the image over the viewport as one quad.
   vtkNew<vtkTimerLog> drawTimer;
   drawTimer->StartTimer();
+  QuadDraw q;
+  q.X0 = x0;
+  q.Y0 = y0;
+  q.Width = width;
+  q.Height = height;
+  q.ImageWidth = castW;
+  q.ImageHeight = castH;
+  q.Rgba = in.Image.rgba.data();
+  q.Depth = in.Image.depth.data();
+  q.Upload = !cached || !in.TextureHoldsCast;
+  q.FirstHit = this->CompositingMode == FirstHit;
+  q.Parts = rs.imageParts;
+  q.Part = rs.imagePart;
+  q.ClearOtherParts = rs.imageParts > 1 && this->ClearOtherImageParts;
+  if (!this->DrawQuad(ren, q))
+  {
+    fail("could not compile the image shader");
+    return;
+  }
+  in.TextureHoldsCast = true;
+  drawTimer->StopTimer();
+  in.DrawnFrame = in.Frame;
+  this->TimeToDraw = (cached ? 0.0 : this->LastCastTime) + drawTimer->GetElapsedTime();
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeMapper::ClearDeferredFrame()
+{
+  this->Internals->Deferred.Prepared = false;
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeMapper::GetDeferredFrame(double worldToClip[16], int viewportSize[2])
+{
+  const vtkInternals::DeferredFrame& d = this->Internals->Deferred;
+  if (!d.Prepared)
+  {
+    return false;
+  }
+  std::copy(d.WorldToClip, d.WorldToClip + 16, worldToClip);
+  viewportSize[0] = d.Viewport[0];
+  viewportSize[1] = d.Viewport[1];
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeMapper::CastDeferredFrame(const double worldToClip[16], int viewportWidth,
+  int viewportHeight, int tileWidth, int tileHeight, const float* opaqueDepth, CastImage& image)
+{
+  vtkInternals& in = *this->Internals;
+  vtkInternals::DeferredFrame& d = in.Deferred;
+  if (!d.Prepared || tileWidth < 1 || tileHeight < 1 || viewportWidth < 1 || viewportHeight < 1)
+  {
+    return false;
+  }
+  const int castW = std::max(1, int(std::lround(tileWidth / d.ImageSampleDistance)));
+  const int castH = std::max(1, int(std::lround(tileHeight / d.ImageSampleDistance)));
+  // The tile is the lower left tileWidth x tileHeight pixels of the viewport the frame was
+  // drawn in (IceT renders a reduced image there): map that corner onto the whole clip square.
+  vtkNew<vtkMatrix4x4> tile;
+  const double ax = double(viewportWidth) / tileWidth, ay = double(viewportHeight) / tileHeight;
+  tile->SetElement(0, 0, ax);
+  tile->SetElement(0, 3, ax - 1.0);
+  tile->SetElement(1, 1, ay);
+  tile->SetElement(1, 3, ay - 1.0);
+  vtkNew<vtkMatrix4x4> dataToClip;
+  dataToClip->DeepCopy(worldToClip);
+  vtkMatrix4x4::Multiply4x4(tile, dataToClip, dataToClip);
+  vtkMatrix4x4::Multiply4x4(dataToClip, d.DataToWorld, dataToClip);
+  std::vector<float> depth;
+  if (opaqueDepth)
+  {
+    depth.resize(std::size_t(castW) * std::size_t(castH));
+    for (int y = 0; y < castH; ++y)
+    {
+      const int sy = std::min(tileHeight - 1, int((y + 0.5) * tileHeight / castH));
+      for (int x = 0; x < castW; ++x)
+      {
+        const int sx = std::min(tileWidth - 1, int((x + 0.5) * tileWidth / castW));
+        depth[std::size_t(y) * castW + x] = opaqueDepth[std::size_t(sy) * tileWidth + sx];
+      }
+    }
+  }
+  ov::Camera camera;
+  camera.viewProjection = RowMajor(dataToClip);
+  camera.width = castW;
+  camera.height = castH;
+  camera.depthLimit = opaqueDepth ? depth.data() : nullptr;
+  d.Settings.imagePartMargin = castW != tileWidth || castH != tileHeight ? 1 : 0;
+  vtkNew<vtkTimerLog> timer;
+  timer->StartTimer();
+  ov::Image cast;
+  const ov::FrameStats stats = ov::Render(in.Volume, in.Octree, d.TF, camera, d.Settings, cast);
+  timer->StopTimer();
+  if (!stats.error.empty())
+  {
+    vtkErrorMacro(<< "cannot render: " << stats.error);
+    return false;
+  }
+  this->LastRaysCast = vtkIdType(stats.raysCast);
+  this->LastSamples = vtkIdType(stats.samples);
+  this->LastCastTime = timer->GetElapsedTime();
+  this->LastImageSize[0] = castW;
+  this->LastImageSize[1] = castH;
+  image.width = castW;
+  image.height = castH;
+  image.rgba.swap(cast.rgba);
+  image.depth.swap(cast.depth);
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeMapper::DrawImage(vtkRenderer* ren, int width, int height, const float* rgba)
+{
+  if (!ren || !rgba || width < 1 || height < 1 ||
+    !vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow()))
+  {
+    return;
+  }
+  QuadDraw q;
+  ren->GetTiledSizeAndOrigin(&q.Width, &q.Height, &q.X0, &q.Y0);
+  q.ImageWidth = width;
+  q.ImageHeight = height;
+  q.Rgba = rgba;
+  q.Upload = true;
+  if (!this->DrawQuad(ren, q))
+  {
+    vtkErrorMacro("could not compile the image shader");
+  }
+  this->Internals->TextureHoldsCast = false;
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeMapper::DrawQuad(vtkRenderer* ren, const QuadDraw& q)
+{
+  vtkInternals& in = *this->Internals;
+  vtkOpenGLRenderWindow* win = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
+  vtkOpenGLState* state = win->GetState();
+  const int x0 = q.X0, y0 = q.Y0, width = q.Width, height = q.Height;
+  const int castW = q.ImageWidth, castH = q.ImageHeight;
   if (!in.Quad)
   {
     std::string fs = vtkOpenGLRenderUtilities::GetFullScreenQuadFragmentShaderTemplate();
@@ -1116,10 +1288,9 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
       win, vtkOpenGLRenderUtilities::GetFullScreenQuadVertexShader().c_str(), fs.c_str(), "");
     if (!in.Quad->Program)
     {
-      fail("could not compile the image shader");
       delete in.Quad;
       in.Quad = nullptr;
-      return;
+      return false;
     }
   }
   else
@@ -1133,13 +1304,18 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   in.ColorTexture->SetContext(win);
   in.DepthTexture->SetContext(win);
-  if (!cached || int(in.ColorTexture->GetWidth()) != castW ||
+  if (q.Upload || int(in.ColorTexture->GetWidth()) != castW ||
     int(in.ColorTexture->GetHeight()) != castH)
   {
     in.ColorTexture->Create2DFromRaw(
-      unsigned(castW), unsigned(castH), 4, VTK_FLOAT, static_cast<void*>(in.Image.rgba.data()));
-    in.DepthTexture->Create2DFromRaw(
-      unsigned(castW), unsigned(castH), 1, VTK_FLOAT, static_cast<void*>(in.Image.depth.data()));
+      unsigned(castW), unsigned(castH), 4, VTK_FLOAT, const_cast<float*>(q.Rgba));
+    std::vector<float> far;
+    if (!q.Depth)
+    {
+      far.assign(std::size_t(castW) * std::size_t(castH), 1.f);
+    }
+    in.DepthTexture->Create2DFromRaw(unsigned(castW), unsigned(castH), 1, VTK_FLOAT,
+      const_cast<float*>(q.Depth ? q.Depth : far.data()));
   }
   const bool magnify = castW != width || castH != height;
   in.ColorTexture->SetMinificationFilter(
@@ -1153,13 +1329,13 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   vtkShaderProgram* program = in.Quad->Program;
   program->SetUniformi("colorTexture", in.ColorTexture->GetTextureUnit());
   program->SetUniformi("depthTexture", in.DepthTexture->GetTextureUnit());
-  const bool firstHit = this->CompositingMode == FirstHit;
+  const bool firstHit = q.FirstHit;
   program->SetUniformi("writeDepth", firstHit ? 1 : 0);
-  program->SetUniformi("imageParts", rs.imageParts);
-  program->SetUniformi("imagePart", rs.imagePart);
+  program->SetUniformi("imageParts", q.Parts);
+  program->SetUniformi("imagePart", q.Part);
   const float tileCount[2] = { float(castW) / CastTileSize, float(castH) / CastTileSize };
   program->SetUniform2f("tileCount", tileCount);
-  if (rs.imageParts > 1 && this->ClearOtherImageParts)
+  if (q.ClearOtherParts)
   {
     // Other geometry this rank drew in the other parts' pixels: the rank casting them has it too.
     vtkOpenGLState::ScopedglViewport viewport(state);
@@ -1201,9 +1377,7 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   in.ColorTexture->Deactivate();
   in.DepthTexture->Deactivate();
-  drawTimer->StopTimer();
-  in.DrawnFrame = in.Frame;
-  this->TimeToDraw = (cached ? 0.0 : this->LastCastTime) + drawTimer->GetElapsedTime();
+  return true;
 }
 
 //------------------------------------------------------------------------------

@@ -40,6 +40,7 @@
 #include "vtkVolumeMapper.h"
 
 #include <memory> // for std::unique_ptr
+#include <vector> // for std::vector
 
 class vtkImageData;
 class vtkRenderer;
@@ -207,6 +208,53 @@ public:
   vtkGetVector6Macro(PieceBounds, double);
   ///@}
 
+  ///@{
+  /**
+   * Deferred casting, for compositing the pieces of a volume across MPI ranks in floating point
+   * (vtkOctreeVolumeCompositor drives it). While on, Render() prepares the frame (input, tables,
+   * octree, settings) and records the camera and viewport it was called with, but neither casts
+   * nor draws; CastDeferredFrame() casts that frame afterwards. Default off.
+   */
+  vtkSetMacro(DeferCasting, bool);
+  vtkGetMacro(DeferCasting, bool);
+  ///@}
+
+  /// Forgets the frame Render() prepared in deferred mode.
+  void ClearDeferredFrame();
+
+  /**
+   * Whether Render() prepared a frame in deferred mode since ClearDeferredFrame(); if so, the
+   * world -> clip matrix (row-major) and viewport size (pixels) it was called with.
+   */
+  bool GetDeferredFrame(double worldToClip[16], int viewportSize[2]);
+
+#ifndef __VTK_WRAP__
+  /// A cast image: premultiplied RGBA and window depth per pixel, rows from the bottom.
+  struct CastImage
+  {
+    int width = 0;
+    int height = 0;
+    std::vector<float> rgba;
+    std::vector<float> depth;
+  };
+
+  /**
+   * Casts the prepared frame with the camera `worldToClip` (row-major) into the lower left
+   * tileWidth x tileHeight pixels of a viewportWidth x viewportHeight viewport (the part IceT
+   * composites; all of it at full resolution), divided by the frame's image sample distance;
+   * rays stop at `opaqueDepth` (tileWidth x tileHeight window depths, or nullptr). False if no
+   * frame was prepared or the kernel failed.
+   */
+  bool CastDeferredFrame(const double worldToClip[16], int viewportWidth, int viewportHeight,
+    int tileWidth, int tileHeight, const float* opaqueDepth, CastImage& image);
+#endif
+
+  /**
+   * Draws a premultiplied RGBA float image (rows from the bottom) over the renderer's viewport,
+   * magnified with linear filtering when it is smaller, blended as the mapper's own image.
+   */
+  void DrawImage(vtkRenderer* ren, int width, int height, const float* rgba);
+
   void Render(vtkRenderer* ren, vtkVolume* vol) override;
   void ReleaseGraphicsResources(vtkWindow* window) override;
 
@@ -251,6 +299,7 @@ protected:
   int ImagePart = 0;
   bool ClearOtherImageParts = false;
   double PieceBounds[6] = { 0, -1, 0, -1, 0, -1 };
+  bool DeferCasting = false;
 
   vtkIdType LastRaysCast = 0;
   vtkIdType LastSamples = 0;
@@ -262,6 +311,19 @@ protected:
 
 private:
   vtkOctreeVolumeMapper(const vtkOctreeVolumeMapper&) = delete;
+
+  // One textured quad over the viewport (x0, y0, width, height) showing a premultiplied image.
+  struct QuadDraw
+  {
+    int X0 = 0, Y0 = 0, Width = 0, Height = 0, ImageWidth = 0, ImageHeight = 0;
+    const float* Rgba = nullptr;
+    const float* Depth = nullptr; // FirstHit: written as the fragments' depth
+    bool Upload = true;           // the image differs from the texture's
+    bool FirstHit = false;
+    int Parts = 1, Part = 0;
+    bool ClearOtherParts = false;
+  };
+  bool DrawQuad(vtkRenderer* ren, const QuadDraw& q);
   void operator=(const vtkOctreeVolumeMapper&) = delete;
 
   class vtkInternals;

@@ -12,11 +12,13 @@
 #include "vtkMath.h"
 #include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
+#include "vtkOctreeVolumeCompositor.h"
 #include "vtkOctreeVolumeMapper.h"
 #include "vtkPVLODVolume.h"
 #include "vtkPVRenderView.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
+#include "vtkRemotingCoreConfiguration.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkStructuredData.h"
 #include "vtkUnsignedCharArray.h"
@@ -158,10 +160,68 @@ vtkOctreeVolumeRepresentation::vtkOctreeVolumeRepresentation()
   this->OctreeMapper = mapper;
   this->VolumeMapper = mapper;
   this->Actor->SetMapper(this->VolumeMapper);
+  this->Compositor = vtkSmartPointer<vtkOctreeVolumeCompositor>::New();
+  this->Compositor->SetMapper(mapper);
+  this->Compositor->SetVolume(this->Actor);
 }
 
 //------------------------------------------------------------------------------
-vtkOctreeVolumeRepresentation::~vtkOctreeVolumeRepresentation() = default;
+vtkOctreeVolumeRepresentation::~vtkOctreeVolumeRepresentation()
+{
+  this->Compositor->SetView(nullptr);
+}
+
+//------------------------------------------------------------------------------
+vtkOctreeVolumeCompositor* vtkOctreeVolumeRepresentation::GetCompositor()
+{
+  return this->Compositor;
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::SetExactParallelCompositing(bool v)
+{
+  if (v != this->ExactParallelCompositing)
+  {
+    this->ExactParallelCompositing = v;
+    this->Modified();
+    this->MarkModified(); // the view's compositing (ordered or by depth) follows
+  }
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeRepresentation::AddToView(vtkView* view)
+{
+  if (!this->Superclass::AddToView(view))
+  {
+    return false;
+  }
+  this->Compositor->SetView(vtkPVRenderView::SafeDownCast(view));
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeRepresentation::RemoveFromView(vtkView* view)
+{
+  this->Compositor->SetView(nullptr);
+  this->Compositor->SetConfigured(false);
+  return this->Superclass::RemoveFromView(view);
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeRepresentation::UseExactCompositing()
+{
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  if (!this->ExactParallelCompositing || !controller || controller->GetNumberOfProcesses() < 2)
+  {
+    return false;
+  }
+  // Tile displays and CAVEs show IceT's tiles on several ranks: the compositor needs the whole
+  // image on the root. (Command-line options, the same on every rank.)
+  vtkRemotingCoreConfiguration* config = vtkRemotingCoreConfiguration::GetInstance();
+  const int* tiles = config ? config->GetTileDimensions() : nullptr;
+  const bool tileDisplay = tiles && std::max(tiles[0], 1) * std::max(tiles[1], 1) > 1;
+  return !tileDisplay && !(config && config->GetIsInCave());
+}
 
 //------------------------------------------------------------------------------
 void vtkOctreeVolumeRepresentation::SetSampleDistance(double v)
@@ -563,7 +623,20 @@ int vtkOctreeVolumeRepresentation::ProcessViewRequest(
   {
     return 0;
   }
-  if (request_type == vtkPVView::REQUEST_UPDATE() &&
+  const bool exact = request_type == vtkPVView::REQUEST_UPDATE() && this->UseExactCompositing();
+  if (request_type == vtkPVView::REQUEST_UPDATE())
+  {
+    this->Compositor->SetConfigured(exact);
+  }
+  if (exact)
+  {
+    // The compositor blends the volume's pieces itself, after IceT has composited the rest of
+    // the scene by depth: no ordered compositing for us. The partitioning stays ours, so that a
+    // view that needs ordered compositing for another representation sorts our pieces right
+    // (the compositor then leaves such frames to IceT).
+    outInfo->Remove(vtkPVRenderView::NEED_ORDERED_COMPOSITING());
+  }
+  else if (request_type == vtkPVView::REQUEST_UPDATE() &&
     this->OctreeMapper->GetCompositingMode() == vtkOctreeVolumeMapper::FirstHit)
   {
     // Opaque first hits carry their true depth: IceT's Z-buffer compositing merges them with
@@ -623,7 +696,8 @@ void vtkOctreeVolumeRepresentation::UpdateMapperParameters()
   this->OctreeMapper->SetNumberOfImageParts(this->GroupMembers);
   this->OctreeMapper->SetImagePart(this->GroupMember);
   this->OctreeMapper->SetClearOtherImageParts(this->GroupMembers > 1 &&
-    this->OctreeMapper->GetCompositingMode() != vtkOctreeVolumeMapper::FirstHit);
+    this->OctreeMapper->GetCompositingMode() != vtkOctreeVolumeMapper::FirstHit &&
+    !this->Compositor->GetConfigured());
 
   vtkInformation* info = this->GetInputArrayInformation(0);
   const char* name = (info && info->Has(vtkDataObject::FIELD_NAME()))
@@ -701,6 +775,7 @@ void vtkOctreeVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "OctreeMapper: " << this->OctreeMapper << "\n";
   os << indent << "ReplicationGroupSize: " << this->ReplicationGroupSize << "\n";
+  os << indent << "ExactParallelCompositing: " << this->ExactParallelCompositing << "\n";
   os << indent << "NumberOfGroups: " << this->NumberOfGroups << " Group: " << this->Group
      << " GroupMembers: " << this->GroupMembers << " GroupMember: " << this->GroupMember << "\n";
 }

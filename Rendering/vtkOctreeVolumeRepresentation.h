@@ -28,13 +28,15 @@
 
 #include "OctreeVolumeRenderingModule.h" // for export macro
 #include "vtkImageVolumeRepresentation.h"
-#include "vtkNew.h" // for vtkNew
+#include "vtkNew.h"          // for vtkNew
+#include "vtkSmartPointer.h" // for vtkSmartPointer
 
 #include <string> // for std::string
 #include <vector> // for std::vector
 
 class vtkColorTransferFunction;
 class vtkImageData;
+class vtkOctreeVolumeCompositor;
 class vtkOctreeVolumeMapper;
 class vtkPiecewiseFunction;
 
@@ -99,8 +101,22 @@ public:
     int ranks, const std::vector<double>& costs, std::vector<int>& members);
 #endif
 
+  ///@{
+  /**
+   * Composite the ranks' pieces in floating point (vtkOctreeVolumeCompositor) instead of IceT's
+   * 8-bit blend, so that the image does not depend on the number of ranks (within 1/255 of the
+   * one-rank image). The rest of the scene is then composited by depth. Default on. No effect on
+   * one rank, on tile displays and in CAVE mode.
+   */
+  void SetExactParallelCompositing(bool);
+  vtkGetMacro(ExactParallelCompositing, bool);
+  ///@}
+
   int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,
     vtkInformation* outInfo) override;
+
+  /// The compositor, for tests (its last frame's statistics).
+  vtkOctreeVolumeCompositor* GetCompositor();
 
   /// The mapper, for tests.
   vtkOctreeVolumeMapper* GetOctreeMapper()
@@ -113,6 +129,11 @@ protected:
   ~vtkOctreeVolumeRepresentation() override;
 
   void UpdateMapperParameters() override;
+  bool AddToView(vtkView* view) override;
+  bool RemoveFromView(vtkView* view) override;
+  /// Whether this view's frames are composited by the compositor (decided at each update, the
+  /// same on every rank).
+  bool UseExactCompositing();
   int RequestUpdateExtent(vtkInformation* request, vtkInformationVector** inputVector,
     vtkInformationVector* outputVector) override;
   int RequestData(vtkInformation* request, vtkInformationVector** inputVector,
@@ -142,6 +163,8 @@ protected:
   int AutoPhase = 0;
 
   vtkOctreeVolumeMapper* OctreeMapper; // the same object as VolumeMapper
+  vtkSmartPointer<vtkOctreeVolumeCompositor> Compositor;
+  bool ExactParallelCompositing = true;
   vtkNew<vtkColorTransferFunction> FallbackColor;
   vtkNew<vtkPiecewiseFunction> FallbackOpacity;
   std::string LastInputError; // bad input the mapper is not called for, reported once
