@@ -917,16 +917,10 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   if (const double* pb = this->PieceBounds; pb[0] <= pb[1] && pb[2] <= pb[3] && pb[4] <= pb[5])
   {
-    // Ghost layers beyond the piece supply neighbours only: clip the rays to the piece (two
-    // half-spaces per axis, in data coordinates: +-y_a -+ bound >= 0).
-    for (int q = 0; q < 6; ++q)
-    {
-      ov::ClipPlane p;
-      p.normal = { 0, 0, 0 };
-      p.normal[q / 2] = q % 2 == 0 ? 1.0 : -1.0;
-      p.offset = q % 2 == 0 ? -pb[q] : pb[q];
-      rs.clipPlanes.push_back(p);
-    }
+    // Ghost layers beyond the piece supply neighbours only; steps across a face shared with a
+    // neighbouring piece are taken whole by the piece holding their midpoint.
+    rs.piece.enabled = true;
+    std::copy(pb, pb + 6, rs.piece.bounds.begin());
   }
   std::vector<double> lightSignature; // every light parameter that reaches the kernel
   if (prop->GetShade(0))

@@ -572,7 +572,11 @@ void vtkOctreeVolumeRepresentation::KeepGhostLayers(vtkImageData* input)
   const bool hasPoints = input && input->GetNumberOfPoints() > 0;
   // A source that ignored the ghost-level request: generate the layers across the ranks. Every
   // rank takes the same decision (a collective filter), also ranks with an empty piece.
-  int lacks = hasPoints && !input->HasAnyGhostCells() ? 1 : 0;
+  // (A piece that is the whole dataset, as non-parallel readers give the first rank, has no
+  // neighbours.)
+  const bool whole =
+    hasPoints && std::equal(this->WholeExtent, this->WholeExtent + 6, input->GetExtent());
+  int lacks = hasPoints && !whole && !input->HasAnyGhostCells() ? 1 : 0;
   int anyLacks = 0;
   controller->AllReduce(&lacks, &anyLacks, 1, vtkCommunicator::MAX_OP);
   vtkSmartPointer<vtkImageData> ghosted = hasPoints && input->HasAnyGhostCells() ? input : nullptr;

@@ -15,6 +15,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 // The per-sample helpers must inline into the ray loop; GCC's heuristics stop short of that.
@@ -50,6 +51,10 @@ struct Frame
   std::vector<ClipPlane> GridPlanes;
   std::array<double, 6> GridCrop{};
   Vec3 GridAnchorLo{ 0, 0, 0 }, GridAnchorHi{ 0, 0, 0 };
+  // The piece box in grid coordinates, and which of its faces a neighbouring piece continues.
+  bool Piece = false;
+  Vec3 GridPieceLo{ 0, 0, 0 }, GridPieceHi{ 0, 0, 0 };
+  std::array<bool, 6> PieceFaceShared{};
   // Shading and gradient opacity.
   bool NeedGradient = false;
   struct PreparedLight
@@ -72,6 +77,13 @@ struct GridRay
   double length;           ///< world length inside the box
   Vec3 toEye;              ///< unit direction towards the eye, data coordinates
   double anchor;           ///< where the sample grid starts (<= 0: at or before the entry)
+  // Piece faces shared with a neighbouring piece: a stretch starting at pieceStart or ending at
+  // pieceEnd (exactly) takes whole steps there, limited by freeStart / freeEnd, the ends the ray
+  // would have without the piece box. -inf / +inf: no such face.
+  double pieceStart = -std::numeric_limits<double>::infinity();
+  double pieceEnd = std::numeric_limits<double>::infinity();
+  double freeStart = 0;
+  double freeEnd = 0;
 
   std::array<double, 3> At(double t) const
   {

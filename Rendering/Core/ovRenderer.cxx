@@ -30,7 +30,60 @@ inline float WindowDepth(const Frame& f, const Vec3& from, const Vec3& dir, doub
 }
 
 // The stretches of [0, len] that clip planes and cropping leave; returns how many (<= 7).
-int RayIntervals(const Frame& f, const GridRay& r, std::array<std::array<double, 2>, 8>& out)
+// Clips [a, b] to the piece box; records in r the ends that are faces shared with a
+// neighbouring piece (see PieceBox). False if nothing of the ray is left.
+bool ClipToPiece(const Frame& f, GridRay& r, double& a, double& b)
+{
+  r.freeStart = a;
+  r.freeEnd = b;
+  double pa = -std::numeric_limits<double>::infinity();
+  double pb = std::numeric_limits<double>::infinity();
+  int entryFace = -1, exitFace = -1;
+  for (int axis = 0; axis < 3; ++axis)
+  {
+    const double lo = f.GridPieceLo[axis], hi = f.GridPieceHi[axis];
+    if (r.d[axis] == 0)
+    {
+      if (r.o[axis] < lo || r.o[axis] > hi)
+      {
+        return false;
+      }
+      continue;
+    }
+    const double tlo = (lo - r.o[axis]) / r.d[axis], thi = (hi - r.o[axis]) / r.d[axis];
+    const bool up = r.d[axis] > 0;
+    const double tin = up ? tlo : thi, tout = up ? thi : tlo;
+    if (tin > pa)
+    {
+      pa = tin;
+      entryFace = 2 * axis + (up ? 0 : 1);
+    }
+    if (tout < pb)
+    {
+      pb = tout;
+      exitFace = 2 * axis + (up ? 1 : 0);
+    }
+  }
+  if (pa > a)
+  {
+    a = pa;
+    if (f.PieceFaceShared[std::size_t(entryFace)])
+    {
+      r.pieceStart = pa;
+    }
+  }
+  if (pb < b)
+  {
+    b = pb;
+    if (f.PieceFaceShared[std::size_t(exitFace)])
+    {
+      r.pieceEnd = pb;
+    }
+  }
+  return b > a;
+}
+
+int RayIntervals(const Frame& f, GridRay& r, std::array<std::array<double, 2>, 8>& out)
 {
   double a = 0, b = r.length;
   for (const auto& p : f.GridPlanes)
@@ -55,7 +108,7 @@ int RayIntervals(const Frame& f, const GridRay& r, std::array<std::array<double,
       b = std::min(b, t);
     }
   }
-  if (!(b > a))
+  if (!(b > a) || (f.Piece && !ClipToPiece(f, r, a, b)))
   {
     return 0;
   }
@@ -510,6 +563,17 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
     f.GridCrop[q] = (f.Settings.cropping.planes[q] - volume.origin[a]) * f.InvSpacing[a];
     const double anchor = (f.Settings.sampleAnchor.bounds[q] - volume.origin[a]) * f.InvSpacing[a];
     (q % 2 == 0 ? f.GridAnchorLo : f.GridAnchorHi)[a] = anchor;
+  }
+  f.Piece = f.Settings.piece.enabled;
+  for (int q = 0; q < 6 && f.Piece; ++q)
+  {
+    const int a = q / 2;
+    const double bound = f.Settings.piece.bounds[q];
+    (q % 2 == 0 ? f.GridPieceLo : f.GridPieceHi)[a] = (bound - volume.origin[a]) * f.InvSpacing[a];
+    // A face strictly inside the whole dataset's box has a neighbour beyond it.
+    const double* whole = f.Settings.sampleAnchor.bounds.data();
+    f.PieceFaceShared[std::size_t(q)] =
+      f.Settings.sampleAnchor.enabled && (q % 2 == 0 ? bound > whole[q] : bound < whole[q]);
   }
 
   const Shading& sh = f.Settings.shading;

@@ -119,6 +119,20 @@ struct SampleAnchor
   std::array<double, 6> bounds{ 0, 0, 0, 0, 0, 0 }; ///< xmin, xmax, ymin, ymax, zmin, zmax
 };
 
+/// The part of the volume this renderer owns when the volume is one piece of a larger one (an
+/// MPI rank's piece with ghost layers), in data coordinates like SampleAnchor's box. The volume
+/// beyond it only supplies neighbour values (interpolation, gradients); rays are clipped to it.
+/// On a face that lies inside the sampleAnchor box (a neighbouring piece continues the ray there)
+/// a step of point data belongs, whole, to the piece that holds its midpoint, as when the whole
+/// volume is rendered, instead of being split into two partial steps: the pieces then take
+/// exactly the samples the whole volume takes. Needs sampleAnchor, and ghost layers of half a
+/// step (a step may end beyond the face) or more.
+struct PieceBox
+{
+  bool enabled = false;
+  std::array<double, 6> bounds{ 0, 0, 0, 0, 0, 0 }; ///< xmin, xmax, ymin, ymax, zmin, zmax
+};
+
 struct RenderSettings
 {
   CompositingMode mode = CompositingMode::FrontToBack;
@@ -154,6 +168,7 @@ struct RenderSettings
   Shading shading;
   GradientOpacity gradientOpacity;
   SampleAnchor sampleAnchor;
+  PieceBox piece;
 };
 
 struct Camera

@@ -20,6 +20,21 @@
 namespace ov
 {
 
+// The first step index j of the grid A + jH whose midpoint A + (j + 1/2) H is at or after t.
+inline std::int64_t FirstMidpointAtOrAfter(double a, double h, double t)
+{
+  double j = std::ceil((t - a) / h - 0.5);
+  while (a + (j - 0.5) * h >= t)
+  {
+    j -= 1;
+  }
+  while (a + (j + 0.5) * h < t)
+  {
+    j += 1;
+  }
+  return static_cast<std::int64_t>(j);
+}
+
 // Sample positions over one stretch [T0, T1] of a ray, on a grid of steps H laid from an
 // anchor A <= T0 (grid points A + jH): the stretch is cut at every grid point inside it, and
 // each piece gets one sample at its midpoint. Inner pieces are full steps; the first and last

@@ -52,7 +52,26 @@ void WalkSamples(const Frame& f, const GridRay& r, double t0, double t1, Classif
   Compositor& comp, RayCounters& n)
 {
   constexpr bool rev = Compositor::Reverse;
-  const SampleGrid grid(t0, t1, f.Settings.sampleDistance, r.anchor, Compositor::MidpointGrid);
+  const double h = f.Settings.sampleDistance;
+  if (!Compositor::MidpointGrid && (t0 == r.pieceStart || t1 == r.pieceEnd))
+  {
+    // A face shared with a neighbouring piece: the steps whose midpoints lie on this side, whole
+    // (the one across the face is not split), within the ray's other limits.
+    const double a = std::min(r.anchor, t0);
+    if (t0 == r.pieceStart)
+    {
+      t0 = std::max(a + h * double(FirstMidpointAtOrAfter(a, h, t0)), r.freeStart);
+    }
+    if (t1 == r.pieceEnd)
+    {
+      t1 = std::min(a + h * double(FirstMidpointAtOrAfter(a, h, t1)), r.freeEnd);
+    }
+    if (!(t1 > t0))
+    {
+      return;
+    }
+  }
+  const SampleGrid grid(t0, t1, h, r.anchor, Compositor::MidpointGrid);
   CellIterator it = rev ? CellIterator::Reversed(f.Tree, f.CellDims, r.o, r.d, t0, t1, f.LeafLevel)
                         : CellIterator(f.Tree, f.CellDims, r.o, r.d, t0, t1, f.LeafLevel);
   std::int64_t k = rev ? grid.Count - 1 : 0;

@@ -266,6 +266,72 @@ TEST(RendererOptions, AnchoredPiecesCompositeToTheWhole)
   }
 }
 
+// Pieces as MPI ranks hold them with exact parallel compositing: each with one layer of ghost
+// points beyond every face it shares, told its own box (PieceBox) and the whole dataset's grid.
+// A step across a shared face is taken whole by one piece, so the pieces take exactly the whole
+// volume's samples: blended front to back in float, the pieces equal the whole image up to float
+// rounding (the split steps of AnchoredPiecesCompositeToTheWhole left up to 2/255 on shaded
+// data). Shaded (gradients at the faces read the ghost layer), both translucent modes, a split
+// off the sample grid and cameras from both sides.
+TEST(RendererOptions, PiecesWithGhostLayersCompositeToTheWholeExactly)
+{
+  const std::array<std::int64_t, 3> d{ 33, 21, 19 };
+  const std::array<double, 3> spacing{ 0.7, 1.0, 1.3 };
+  const std::array<double, 3> origin{ -5, 2, 7 };
+  auto f = ovtest::SmoothField(d);
+  const OwnedVolume whole =
+    ovtest::MakeVolume(d, ov::VoxelType::Float32, ov::Centering::Point, f, spacing, origin);
+  const std::int64_t split = 13; // the shared face is point 13 on x
+  // Piece lo: points 0..split+1 (one ghost layer), owns x <= split; hi: points split-1..end.
+  const OwnedVolume lo = ovtest::MakeVolume(
+    { split + 2, d[1], d[2] }, ov::VoxelType::Float32, ov::Centering::Point, f, spacing, origin);
+  const OwnedVolume hi = ovtest::MakeVolume({ d[0] - split + 1, d[1], d[2] },
+    ov::VoxelType::Float32, ov::Centering::Point,
+    [&](std::int64_t i, std::int64_t j, std::int64_t k) { return f(i + split - 1, j, k); }, spacing,
+    { origin[0] + (split - 1) * spacing[0], origin[1], origin[2] });
+  const ov::TransferFunction tf = ovtest::RampTF(0, 1, 0.2, 0.35);
+  const auto bmin = whole.view.BoundsMin(), bmax = whole.view.BoundsMax();
+  const double face = origin[0] + split * spacing[0];
+  ov::RenderSettings rs;
+  rs.earlyTerminationOpacity = 1.0;
+  rs.sampleDistance = 0.9;
+  rs.shading.enabled = true;
+  rs.shading.lights.push_back({ { 0.3, 0.5, 1 }, { 1, 0.9, 0.8 }, 1 });
+  rs.sampleAnchor.enabled = true;
+  rs.sampleAnchor.bounds = { bmin[0], bmax[0], bmin[1], bmax[1], bmin[2], bmax[2] };
+  ov::RenderSettings rsLo = rs, rsHi = rs;
+  rsLo.piece.enabled = rsHi.piece.enabled = true;
+  rsLo.piece.bounds = { bmin[0], face, bmin[1], bmax[1], bmin[2], bmax[2] };
+  rsHi.piece.bounds = { face, bmax[0], bmin[1], bmax[1], bmin[2], bmax[2] };
+  for (auto mode : { ov::CompositingMode::FrontToBack, ov::CompositingMode::BackToFront })
+  {
+    rs.mode = rsLo.mode = rsHi.mode = mode;
+    for (double azimuth : { 70.0, 250.0 })
+    {
+      const ov::Camera cam = ovtest::OrbitCamera(whole.view, azimuth, 15, 48, 48, true);
+      const ov::Image all = Draw(whole, &tf, cam, rs);
+      const ov::Image a = Draw(lo, &tf, cam, rsLo);
+      const ov::Image b = Draw(hi, &tf, cam, rsHi);
+      const bool hiInFront = std::sin(azimuth * M_PI / 180) > 0;
+      const ov::Image& front = hiInFront ? b : a;
+      const ov::Image& back = hiInFront ? a : b;
+      double worst = 0;
+      for (std::size_t p = 0; p < all.rgba.size(); p += 4)
+      {
+        for (int c = 0; c < 4; ++c)
+        {
+          const double blended = front.rgba[p + c] + (1 - front.rgba[p + 3]) * back.rgba[p + c];
+          worst = std::max(worst, std::fabs(blended - all.rgba[p + c]));
+        }
+      }
+      ASSERT_GT(MaxAlpha(all), 0.3);
+      ASSERT_GT(MaxAlpha(a), 0.1);
+      ASSERT_GT(MaxAlpha(b), 0.1);
+      EXPECT_LT(worst, 1e-5) << "mode " << int(mode) << " azimuth " << azimuth;
+    }
+  }
+}
+
 // An image split into K interleaved parts (replication groups): every pixel is cast by exactly
 // one part, the others leave it empty, so the parts add up to the whole image bit for bit, and
 // the parts' work adds up to the whole frame's.
