@@ -9,6 +9,7 @@
 #include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
 #include "vtkOctreeVolumeMapper.h"
+#include "vtkPVLogger.h"
 #include "vtkPVRenderView.h"
 #include "vtkProcessModule.h"
 #include "vtkRenderer.h"
@@ -144,7 +145,9 @@ void vtkOctreeVolumeCompositor::OnStart(vtkObject*, unsigned long, void*)
   if (!this->Configured || !global || global->GetNumberOfProcesses() < 2)
   {
     this->LastFrameExact = false;
-    this->LastFallbackReason = "not configured (one rank, a tile display, or switched off)";
+    this->LastFallbackReason = "not configured: " + this->NotConfiguredReason;
+    vtkVLogF(PARAVIEW_LOG_RENDERING_VERBOSITY(), "Octree Volume: left to IceT, %s",
+      this->LastFallbackReason.c_str());
     return;
   }
   if (!this->Controller)
@@ -164,7 +167,7 @@ void vtkOctreeVolumeCompositor::OnStart(vtkObject*, unsigned long, void*)
   this->LastFrameExact = this->FrameExact;
   this->LastFallbackReason =
     this->FrameExact ? std::string() : (reason.empty() ? "another rank cannot" : reason);
-  this->LastExchangeTime = this->LastCastTime = 0;
+  this->LastExchangeTime = this->LastCastTime = this->LastWaitTime = 0;
   this->LastBytesSent = this->LastBytesReceived = 0;
   if (this->FrameExact)
   {
@@ -175,8 +178,9 @@ void vtkOctreeVolumeCompositor::OnStart(vtkObject*, unsigned long, void*)
   else
   {
     ++this->NumberOfFallbackFrames;
-    vtkDebugMacro("frame composited by IceT: " << this->LastFallbackReason);
   }
+  vtkVLogF(PARAVIEW_LOG_RENDERING_VERBOSITY(), "Octree Volume: %s%s",
+    this->FrameExact ? "exact compositing" : "left to IceT, ", this->LastFallbackReason.c_str());
 }
 
 //------------------------------------------------------------------------------
@@ -286,6 +290,12 @@ void vtkOctreeVolumeCompositor::Exchange()
     this->Mapper->CastDeferredFrame(camera, physical[0], physical[1], tileSize[0], tileSize[1],
       header[2] ? depth.data() : nullptr, image);
   this->LastCastTime = vtkTimerLog::GetUniversalTime() - castStart;
+
+  // Ranks finish casting at different times: wait for all apart, so that the exchange's time
+  // is its own.
+  const double waitStart = vtkTimerLog::GetUniversalTime();
+  c->Barrier();
+  this->LastWaitTime = vtkTimerLog::GetUniversalTime() - waitStart;
 
   std::vector<float> rgba;
   int castSize[2] = { 0, 0 };
@@ -530,6 +540,7 @@ void vtkOctreeVolumeCompositor::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "LastFallbackReason: " << this->LastFallbackReason << "\n";
   os << indent << "LastExchangeTime: " << this->LastExchangeTime << "\n";
   os << indent << "LastCastTime: " << this->LastCastTime << "\n";
+  os << indent << "LastWaitTime: " << this->LastWaitTime << "\n";
   os << indent << "LastBytesSent: " << this->LastBytesSent << "\n";
   os << indent << "LastBytesReceived: " << this->LastBytesReceived << "\n";
   os << indent << "NumberOfExactFrames: " << this->NumberOfExactFrames << "\n";

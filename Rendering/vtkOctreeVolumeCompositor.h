@@ -77,16 +77,22 @@ public:
   vtkGetMacro(Configured, bool);
   ///@}
 
+  /// Why the representation did not configure the view for the compositor (for the frames'
+  /// fallback reason and ParaView's rendering log).
+  void SetNotConfiguredReason(const std::string& why) { this->NotConfiguredReason = why; }
+
   ///@{
   /**
    * What the last frame did: whether it was composited exactly (else why not), the seconds spent
    * in communication and blending on this rank (broadcast, gather, per-pixel compositing; the
-   * casting not included), the seconds spent casting, and the bytes this rank sent and received.
+   * casting and the wait for slower ranks not included), the seconds spent casting, the seconds
+   * waited for the other ranks to finish casting, and the bytes this rank sent and received.
    */
   vtkGetMacro(LastFrameExact, bool);
   const char* GetLastFallbackReason() { return this->LastFallbackReason.c_str(); }
   vtkGetMacro(LastExchangeTime, double);
   vtkGetMacro(LastCastTime, double);
+  vtkGetMacro(LastWaitTime, double);
   vtkGetMacro(LastBytesSent, double);
   vtkGetMacro(LastBytesReceived, double);
   vtkGetMacro(NumberOfExactFrames, int);
@@ -144,6 +150,7 @@ protected:
   unsigned long Observers[3] = { 0, 0, 0 };
   vtkSmartPointer<vtkMultiProcessController> Controller; // a duplicate of the global one
   bool Configured = false;
+  std::string NotConfiguredReason = "not updated yet";
   bool FrameExact = false;    // the current frame is composited here
   bool Batch = false;         // pvbatch: the root draws after the synchronizers
   std::vector<float> Pending; // the root's composite, drawn after the synchronizers
@@ -154,6 +161,7 @@ protected:
   std::string WarnedReason;
   double LastExchangeTime = 0;
   double LastCastTime = 0;
+  double LastWaitTime = 0;
   double LastBytesSent = 0;
   double LastBytesReceived = 0;
   int NumberOfExactFrames = 0;

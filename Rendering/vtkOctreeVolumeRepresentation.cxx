@@ -211,16 +211,29 @@ bool vtkOctreeVolumeRepresentation::RemoveFromView(vtkView* view)
 bool vtkOctreeVolumeRepresentation::UseExactCompositing()
 {
   vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
-  if (!this->ExactParallelCompositing || !controller || controller->GetNumberOfProcesses() < 2)
-  {
-    return false;
-  }
   // Tile displays and CAVEs show IceT's tiles on several ranks: the compositor needs the whole
   // image on the root. (Command-line options, the same on every rank.)
   vtkRemotingCoreConfiguration* config = vtkRemotingCoreConfiguration::GetInstance();
   const int* tiles = config ? config->GetTileDimensions() : nullptr;
-  const bool tileDisplay = tiles && std::max(tiles[0], 1) * std::max(tiles[1], 1) > 1;
-  return !tileDisplay && !(config && config->GetIsInCave());
+  const char* why = nullptr;
+  if (!this->ExactParallelCompositing)
+  {
+    why = "ExactParallelCompositing is off";
+  }
+  else if (!controller || controller->GetNumberOfProcesses() < 2)
+  {
+    why = "one process";
+  }
+  else if (tiles && std::max(tiles[0], 1) * std::max(tiles[1], 1) > 1)
+  {
+    why = "a tile display";
+  }
+  else if (config && config->GetIsInCave())
+  {
+    why = "CAVE mode";
+  }
+  this->Compositor->SetNotConfiguredReason(why ? why : "");
+  return !why;
 }
 
 //------------------------------------------------------------------------------

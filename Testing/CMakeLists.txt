@@ -100,7 +100,7 @@ if (OCTREEVOLUME_WITH_PARAVIEW)
   add_test(NAME TestParallelPvbatch
     COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/test-parallel.sh" "$<TARGET_FILE:OctreeVolume>"
             "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/Output/parallel")
-  set_tests_properties(TestParallelPvbatch PROPERTIES LABELS "paraview;mpi" TIMEOUT 900)
+  set_tests_properties(TestParallelPvbatch PROPERTIES LABELS "paraview;mpi" TIMEOUT 1800)
 endif ()
 
 if (OCTREEVOLUME_WITH_PARAVIEW)
@@ -109,7 +109,7 @@ if (OCTREEVOLUME_WITH_PARAVIEW)
     COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/test-client-server.sh"
             "$<TARGET_FILE:OctreeVolume>" "${PROJECT_SOURCE_DIR}"
             "${CMAKE_CURRENT_BINARY_DIR}/Output/client-server")
-  set_tests_properties(TestClientServer PROPERTIES LABELS "paraview;mpi" TIMEOUT 600)
+  set_tests_properties(TestClientServer PROPERTIES LABELS "paraview;mpi" TIMEOUT 1200)
 endif ()
 
 if (OCTREEVOLUME_WITH_PARAVIEW)
@@ -228,6 +228,11 @@ if (OCTREEVOLUME_WITH_PARAVIEW)
   target_link_libraries(TestVisibilitySort PRIVATE OctreeVolume::Rendering ParaView::RemotingViews)
   add_test(NAME TestVisibilitySort COMMAND TestVisibilitySort)
   set_tests_properties(TestVisibilitySort PROPERTIES LABELS paraview TIMEOUT 60)
+  # The per-pixel arithmetic of exact parallel compositing (no MPI).
+  add_executable(TestExactCompositing Rendering/TestExactCompositing.cxx)
+  target_link_libraries(TestExactCompositing PRIVATE OctreeVolume::Rendering GTest::gtest
+    GTest::gtest_main)
+  gtest_discover_tests(TestExactCompositing PROPERTIES LABELS "paraview;mpi")
   add_test(NAME TestReplicationGroups
     COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/test-replication.sh"
             "$<TARGET_FILE:OctreeVolume>" "${PROJECT_SOURCE_DIR}"

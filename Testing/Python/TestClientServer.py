@@ -1,8 +1,9 @@
-"""pvpython client: renders "Octree Volume" on a pvserver (or builtin), saves a screenshot.
+"""pvpython client: renders "Octree Volume" on a pvserver (or builtin), saves screenshots.
 
 Usage: pvpython TestClientServer.py <plugin.so> <out.png> [port [ReplicationGroupSize]]
 With a port, connects to localhost:<port> and loads the plugin on both sides; without, renders
-in builtin mode (the reference).
+in builtin mode (the reference). Writes <out.png> (Front To Back) and <out>_FirstHit.png (First
+Hit, an opaque sphere cutting into the volume).
 """
 import os
 import sys
@@ -43,6 +44,15 @@ try:
     v.ResetCamera()
     Render(v)
     SaveScreenshot(out, v)
+    sphere = Sphere(Radius=9, Center=[8, 4, 3], ThetaResolution=40, PhiResolution=40)
+    sd = Show(sphere, v)
+    sd.DiffuseColor = [0.9, 0.9, 0.9]
+    sd.ColorArrayName = ["POINTS", ""]
+    d.CompositingMode = "First Hit"
+    d.FirstHitOpacityThreshold = 0.3
+    GetOpacityTransferFunction("RTData").Points = [37, 0, 0.5, 0, 277, 0.8, 0.5, 0]
+    Render(v)
+    SaveScreenshot(out.replace(".png", "_FirstHit.png"), v)
     if len(sys.argv) > 3:
         Disconnect()
     print("saved", out)

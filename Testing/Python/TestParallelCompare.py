@@ -2,41 +2,54 @@
 
 Usage: pvpython TestParallelCompare.py <out dir> <reference tag> <tag>...
 
-Bounds, from measurement (Debian 12, ParaView 5.11, up to 4 ranks, FXAA off):
-- first hit: every channel of every pixel within 1/255 (measured: identical images);
-- translucent modes: at most 3/255 in any channel and at most 2 % of the pixels more than
-  1/255 off (measured 3/255 and 1.7 % on 4 ranks). The pieces sample on one grid (the
-  differences do not shrink with the sample distance; the kernel's own test composites two
-  pieces in floating point within 0.5/255), and what remains is IceT blending 8-bit images:
-  each piece's premultiplied colour is rounded before the blend, so a pixel whose ray crosses k
-  pieces carries up to about k/2 levels of rounding.
+Every scene of every rank count must equal the 1-rank image within 1/255 in every channel of
+every pixel, and every multi-rank frame must have been composited exactly (the compositor says
+so; a silent fallback to IceT's 8-bit blend would mostly pass the image check too, at 2-3/255).
+The 1-rank images must show the volume. Writes <out>/parallel-cost.md: the compositor's time
+(communication and blending, the root's, casting excluded) and the bytes the root received per
+frame.
 """
-import sys
-
+import json
 import os
+import sys
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from ovimages import read_png as read  # noqa: E402
-
+import ovimages  # noqa: E402
 
 out, ref, tags = sys.argv[1], sys.argv[2], sys.argv[3:]
-failed = False
-for scene in ("FrontToBack", "BackToFront", "FirstHit"):
-    a = read("%s/%s_%s.png" % (out, ref, scene))
-    visible = float(np.mean(np.abs(a - np.array([25, 25, 38])).max(axis=2) > 8))
-    if visible < 0.1:
-        print("%s: the 1-rank image shows almost nothing (%.3f)" % (scene, visible))
-        failed = True
-    for tag in tags:
-        b = read("%s/%s_%s.png" % (out, tag, scene)).astype(int)
+with open(os.path.join(out, "%s_frames.json" % ref)) as f:
+    scenes = sorted(json.load(f))
+ovimages.check(len(scenes) >= 26, "only %d scenes rendered" % len(scenes))
+rows = []
+for tag in tags:
+    with open(os.path.join(out, "%s_frames.json" % tag)) as f:
+        frames = json.load(f)
+    worst_scene, worst = None, -1
+    for scene in scenes:
+        a = ovimages.read_png("%s/%s_%s.png" % (out, ref, scene))
+        if tag == tags[0]:
+            ovimages.check(ovimages.visible(a) > 0.05,
+                           "%s: the 1-rank image shows almost nothing" % scene)
+        b = ovimages.read_png("%s/%s_%s.png" % (out, tag, scene))
         diff = np.abs(a - b).max(axis=2)
-        worst = int(diff.max())
-        share = float(np.mean(diff > 1))
-        print("%s %s vs %s: max difference %d/255, pixels over 1/255: %.4f %%"
-              % (scene, tag, ref, worst, 100 * share))
-        bad = worst > 1 if scene == "FirstHit" else (worst > 3 or share > 0.02)
-        failed = failed or bad
-print("FAILED" if failed else "ok")
-sys.exit(1 if failed else 0)
+        print("%-36s %s vs %s: max %d/255, RMSE %.3f, pixels over 1/255: %d" % (
+            scene, tag, ref, diff.max(), ovimages.rmse(a, b), int(np.sum(diff > 1))))
+        ovimages.check(diff.max() <= 1, "%s %s: max difference %d/255" % (scene, tag, diff.max()))
+        frame = frames.get(scene, {})
+        ovimages.check(frame.get("exact", False),
+                       "%s %s: not composited exactly (%s)" % (scene, tag, frame.get("reason")))
+        if diff.max() > worst:
+            worst_scene, worst = scene, int(diff.max())
+    exchange = [frames[s]["exchange_s"] for s in scenes if s in frames]
+    received = [frames[s]["received_bytes"] for s in scenes if s in frames]
+    rows.append("| %s | %d/255 (%s) | %.1f | %.1f | %.0f |" % (
+        tag, worst, worst_scene, 1e3 * float(np.median(exchange)), 1e3 * max(exchange),
+        float(np.median(received)) / 1024))
+with open(os.path.join(out, "parallel-cost.md"), "w") as f:
+    f.write("| ranks | max difference to 1 rank (scene) | exchange ms per frame, median | max |"
+            " KiB received by the root, median |\n|---|---|---|---|---|\n")
+    f.write("\n".join(rows) + "\n")
+print(open(os.path.join(out, "parallel-cost.md")).read())
+ovimages.finish()

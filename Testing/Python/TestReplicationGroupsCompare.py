@@ -1,11 +1,9 @@
 """Checks the replication-group runs of test-replication.sh and writes the load-balance table.
 
 Usage: pvpython TestReplicationGroupsCompare.py <out dir>
-Images: First Hit within 1/255 of the 1-rank image for every layout; translucent (Front To
-Back) within 1/255 where one group holds the whole volume (1 x K: each pixel comes from one
-rank, so IceT's 8-bit blend adds nothing), and within the data-parallel bound of
-TestParallelCompare.py (3/255, at most 2 % of the pixels over 1/255) where several groups'
-8-bit images are blended. Work: samples per rank from the mapper's counters (deterministic, unlike
+Images: within 1/255 of the 1-rank image in every channel of every pixel, First Hit and Front
+To Back, for every layout (exact parallel compositing: the groups' float images are composited
+per pixel; every multi-rank frame must say it was composited exactly). Work: samples per rank from the mapper's counters (deterministic, unlike
 seconds); on the skewed scene pure data parallelism must show the imbalance (max/mean >= 2) and
 the automatic layout must stay within 1.2. Writes <out>/load-balance.md.
 """
@@ -41,16 +39,18 @@ for tag, ref_tag, label in configs:
     frame = work["frames"][0]  # Front To Back, perspective
     ranks = frame["ranks"]
     groups = ranks[0]["groups"]
-    one_group = groups == 1
     for mode, camera in views:
         a = read_png(os.path.join(out, "%s_%s_%s.png" % (ref_tag, mode, camera)))
         b = read_png(os.path.join(out, "%s_%s_%s.png" % (tag, mode, camera)))
         diff = np.abs(a - b).max(axis=2)
         worst, share = int(diff.max()), float(np.mean(diff > 1))
-        strict = mode == "FirstHit" or one_group
-        bad = worst > 1 if strict else (worst > 3 or share > 0.02)
-        print("%s %s %s: max %d/255, pixels over 1/255 %.3f %%%s"
-              % (tag, mode, camera, worst, 100 * share, "  FAILED" if bad else ""))
+        entry = [w for w in work["frames"] if w["mode"].replace(" ", "") == mode
+                 and w["camera"] == camera][0]
+        bad = worst > 1 or not entry["exact"]
+        print("%s %s %s: max %d/255, pixels over 1/255 %.3f %%%s%s"
+              % (tag, mode, camera, worst, 100 * share,
+                 "" if entry["exact"] else "  not exact: " + entry["reason"],
+                 "  FAILED" if bad else ""))
         failed = failed or bad
     samples = [r["samples"] for r in ranks]
     rays = [r["rays"] for r in ranks]

@@ -49,9 +49,9 @@ try:
     otf = GetOpacityTransferFunction("skew")
     d.ReplicationGroupSize = group_size
     d.EarlyTerminationOpacity = 0.999
-    # The opaque sphere is shown in First Hit mode only: with ordered compositing ParaView 5.11
-    # fails to redistribute it to the ranks ("Error parsing XML in stream" on some ranks, parts
-    # of the sphere missing; the same with its own "Volume" representation).
+    # The opaque sphere is in every scene: with exact parallel compositing the view composites
+    # it by depth. (With ordered compositing, IceT's 8-bit path, ParaView 5.11 fails to
+    # redistribute it to the ranks: "Error parsing XML in stream" on some ranks, parts missing.)
     sphere = Sphere(Radius=9, Center=[12, 10, 8], ThetaResolution=40, PhiResolution=40)
     sd = Show(sphere, v)
     sd.DiffuseColor = [0.9, 0.9, 0.9]
@@ -64,7 +64,6 @@ try:
     work = []
     for mode in ("Front To Back", "First Hit"):
         d.CompositingMode = mode
-        sd.Visibility = 1 if mode == "First Hit" else 0
         if mode == "First Hit":
             otf.Points = [0, 0, 0.5, 0, 150, 0, 0.5, 0, 151, 1, 0.5, 0, 277, 1, 0.5, 0]
             d.FirstHitOpacityThreshold = 0.2
@@ -94,7 +93,10 @@ try:
                 gathered.DeepCopy(local)
             if rank == 0:
                 rows = [[gathered.GetValue(9 * r + i) for i in range(9)] for r in range(ranks)]
-                work.append({"mode": mode, "camera": camera, "ranks": [
+                compositor = rep.GetCompositor()
+                work.append({"mode": mode, "camera": camera,
+                             "exact": bool(compositor.GetLastFrameExact()),
+                             "reason": compositor.GetLastFallbackReason(), "ranks": [
                     {"rank": int(x[0]), "groups": int(x[1]), "group": int(x[2]),
                      "members": int(x[3]), "member": int(x[4]), "rays": int(x[5]),
                      "samples": int(x[6]), "points": int(x[7]), "memory_kib": int(x[8])}

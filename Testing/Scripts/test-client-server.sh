@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # pvserver (1 rank, then 2 under mpirun) with a pvpython client that loads the plugin on both
-# sides and renders remotely; the image must match the builtin one.
+# sides and renders remotely; the images (Front To Back, First Hit with a sphere) must match the
+# builtin ones within 1/255, and the 2-rank servers' log must show every frame composited exactly.
+# A 2-rank tile display (--tdx=2) must render, end, and leave the volume to IceT.
 # Usage: test-client-server.sh <plugin.so> <source dir> <output dir>
 set -euo pipefail
 # A private X server with room for many clients (server ranks and client share it), not
@@ -17,12 +19,15 @@ mkdir -p "$out"
 client="$src/Testing/Python/TestClientServer.py"
 timeout 120 pvpython "$client" "$plugin" "$out/builtin.png"
 
-run_server() { # <ranks> <tag> [ReplicationGroupSize]
-  local n="$1" tag="$2" group="${3:-}" log="$out/server-$2.log" pid port=""
+# The compositor's decision per frame appears in the servers' rendering log at INFO.
+run_server() { # <ranks> <tag> [ReplicationGroupSize [server options]]
+  local n="$1" tag="$2" group="${3:-}" options="${4:-}" log="$out/server-$2.log" pid port=""
   if [ "$n" -eq 1 ]; then
-    pvserver --server-port=0 > "$log" 2>&1 &
+    PARAVIEW_LOG_RENDERING_VERBOSITY=INFO pvserver --server-port=0 > "$log" 2>&1 &
   else
-    mpirun -np "$n" --oversubscribe pvserver --server-port=0 > "$log" 2>&1 &
+    # shellcheck disable=SC2086
+    PARAVIEW_LOG_RENDERING_VERBOSITY=INFO mpirun -np "$n" --oversubscribe pvserver \
+      --server-port=0 $options > "$log" 2>&1 &
   fi
   pid=$!
   # Port 0 lets the server pick a free port; it prints it when ready.
@@ -49,6 +54,21 @@ run_server 2 server2 || { echo "RETRY: 2-rank server run failed; once more"; run
 # Replication groups on the server: one group of 2 (each pixel from one rank), and automatic.
 run_server 2 server2k2 2 || { echo "RETRY: 2-rank group run failed; once more"; run_server 2 server2k2 2; }
 run_server 2 server2k0 0 || { echo "RETRY: 2-rank automatic run failed; once more"; run_server 2 server2k0 0; }
+# A tile display: the server ranks show IceT's tiles, the volume is left to IceT (a fallback).
+run_server 2 server2tile 1 --tdx=2 || { echo "RETRY: tile display run failed; once more"; run_server 2 server2tile 1 --tdx=2; }
+for tag in server2 server2k2 server2k0; do
+  if grep -q "Octree Volume: left to IceT" "$out/server-$tag.log" ||
+    ! grep -q "Octree Volume: exact compositing" "$out/server-$tag.log"; then
+    grep "Octree Volume" "$out/server-$tag.log" | sort | uniq -c | head
+    echo "FAILED: $tag: not every frame was composited exactly"
+    exit 1
+  fi
+done
+if ! grep -q "Octree Volume: left to IceT, not configured: a tile display" "$out/server-server2tile.log"; then
+  grep "Octree Volume" "$out/server-server2tile.log" | sort | uniq -c | head
+  echo "FAILED: the tile display did not leave the volume to IceT"
+  exit 1
+fi
 pvpython - "$out" "$src/Testing/Python" << 'PY'
 import sys
 import numpy as np
@@ -59,11 +79,14 @@ ref = read(out + "/builtin.png")
 visible = float(np.mean(np.abs(ref - np.array([25, 25, 38])).max(axis=2) > 8))
 ok = visible > 0.15
 print("builtin image: %.1f %% of the pixels show the volume" % (100 * visible))
-for tag, worst_allowed in (("server1", 1), ("server2", 3), ("server2k2", 1), ("server2k0", 3)):
-    d = np.abs(read("%s/%s.png" % (out, tag)) - ref).max(axis=2)
-    share = float(np.mean(d > 1))
-    print("%s vs builtin: max %d/255, pixels over 1/255: %.3f %%" % (tag, d.max(), 100 * share))
-    ok = ok and d.max() <= worst_allowed and share <= 0.02
+for suffix in ("", "_FirstHit"):
+    ref = read("%s/builtin%s.png" % (out, suffix))
+    for tag in ("server1", "server2", "server2k2", "server2k0"):
+        d = np.abs(read("%s/%s%s.png" % (out, tag, suffix)) - ref).max(axis=2)
+        share = float(np.mean(d > 1))
+        print("%s%s vs builtin: max %d/255, pixels over 1/255: %.3f %%"
+              % (tag, suffix, d.max(), 100 * share))
+        ok = ok and d.max() <= 1
 print("ok" if ok else "FAILED")
 sys.exit(0 if ok else 1)
 PY
