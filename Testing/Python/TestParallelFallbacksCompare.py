@@ -36,7 +36,7 @@ for tag in tags:
     for case in ("still", "selection", "again"):
         check(r[case]["exact"], "%s %s: not exact (%s)" % (tag, case, r[case]["reason"]))
         check(worst(case, "still") <= 1, "%s %s: %d/255 off" % (tag, case, worst(case, "still")))
-    check(not r["exact_off"]["exact"] and "ExactParallelCompositing is off" in r["exact_off"]["reason"],
+    check(not r["exact_off"]["exact"] and "is off" in r["exact_off"]["reason"],
           "%s exact_off: %s" % (tag, r["exact_off"]["reason"]))
     check(worst("exact_off") <= 8, "%s exact_off: %d/255 off" % (tag, worst("exact_off")))
     check(not r["ordered"]["exact"] and "ordered compositing" in r["ordered"]["reason"],

@@ -49,13 +49,16 @@ run_server() { # <ranks> <tag> [ReplicationGroupSize [server options]]
 
 # A run that fails is retried once (X connections were seen to drop when X servers start at
 # the same moment); a real failure fails twice.
-run_server 1 server1 || { echo "RETRY: 1-rank server run failed; once more"; run_server 1 server1; }
-run_server 2 server2 || { echo "RETRY: 2-rank server run failed; once more"; run_server 2 server2; }
+retried() { # <run_server arguments>: once more if it fails
+  run_server "$@" || { echo "RETRY: server run '$*' failed; once more"; run_server "$@"; }
+}
+retried 1 server1
+retried 2 server2
 # Replication groups on the server: one group of 2 (each pixel from one rank), and automatic.
-run_server 2 server2k2 2 || { echo "RETRY: 2-rank group run failed; once more"; run_server 2 server2k2 2; }
-run_server 2 server2k0 0 || { echo "RETRY: 2-rank automatic run failed; once more"; run_server 2 server2k0 0; }
+retried 2 server2k2 2
+retried 2 server2k0 0
 # A tile display: the server ranks show IceT's tiles, the volume is left to IceT (a fallback).
-run_server 2 server2tile 1 --tdx=2 || { echo "RETRY: tile display run failed; once more"; run_server 2 server2tile 1 --tdx=2; }
+retried 2 server2tile 1 --tdx=2
 for tag in server2 server2k2 server2k0; do
   if grep -q "Octree Volume: left to IceT" "$out/server-$tag.log" ||
     ! grep -q "Octree Volume: exact compositing" "$out/server-$tag.log"; then
@@ -64,8 +67,9 @@ for tag in server2 server2k2 server2k0; do
     exit 1
   fi
 done
-if ! grep -q "Octree Volume: left to IceT, not configured: a tile display" "$out/server-server2tile.log"; then
-  grep "Octree Volume" "$out/server-server2tile.log" | sort | uniq -c | head
+tile_log="$out/server-server2tile.log"
+if ! grep -q "Octree Volume: left to IceT, not configured: a tile display" "$tile_log"; then
+  grep "Octree Volume" "$tile_log" | sort | uniq -c | head
   echo "FAILED: the tile display did not leave the volume to IceT"
   exit 1
 fi
