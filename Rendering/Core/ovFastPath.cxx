@@ -610,10 +610,11 @@ double ValueBound(const Volume& vol, const Octree& tree)
 bool FastPathApplies(Frame& f, const Octree& tree)
 {
   const Volume& vol = *f.Vol;
-  // Ray packets need one stretch per ray: no clip planes, no cropping.
+  // Ray packets need one stretch per ray: no clip planes, no cropping, no piece faces (MPI
+  // pieces take whole steps at shared faces, which the per-ray walker does).
   if (f.Settings.precision != Precision::Auto || vol.centering != Centering::Point ||
     f.Settings.interpolation != Interpolation::Linear || f.NeedGradient || !f.TF ||
-    !f.GridPlanes.empty() || f.Settings.cropping.enabled)
+    !f.GridPlanes.empty() || f.Settings.cropping.enabled || f.Piece)
   {
     return false;
   }

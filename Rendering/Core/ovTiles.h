@@ -27,7 +27,7 @@ namespace ov
 float WindowDepth(const Frame& f, const Vec3& from, const Vec3& dir, double t);
 
 /// The stretches of [0, r.length] that clip planes and cropping leave; returns how many (<= 7).
-int RayIntervals(const Frame& f, const GridRay& r, RayStretches& out);
+int RayIntervals(const Frame& f, GridRay& r, RayStretches& out);
 
 /// The ray through pixel (px, py) in grid coordinates, clipped to the box, the far plane and
 /// the opaque depth; false if it misses. nearP and dir: its world start and unit direction.

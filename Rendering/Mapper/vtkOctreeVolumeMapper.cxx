@@ -407,6 +407,21 @@ public:
   FrameState Frame;
   double StageTime[NumberOfStages] = {};
 
+  // ---- Deferred casting (exact parallel compositing): the frame Render() prepared.
+  struct DeferredFrame
+  {
+    bool Prepared = false;
+    double WorldToClip[16];
+    int Viewport[2] = { 0, 0 };
+    int CastSize[2] = { 0, 0 };
+    double ImageSampleDistance = 1.0;
+    vtkNew<vtkMatrix4x4> DataToWorld;
+    ov::RenderSettings Settings;
+    bool Packed = false;
+  };
+  DeferredFrame Deferred;
+  bool DrawingOtherImage = false; // DrawImage(): Image holds an image given from outside
+
   // Frame bookkeeping: several calls within one renderer frame (depth peeling passes).
   vtkWeakPointer<vtkRenderer> ObservedRenderer; // may die before the mapper
   unsigned long ObserverTag = 0;
@@ -557,6 +572,11 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
     if (!go)
     {
       return;
+    }
+    if (s == SettingsStage && this->DeferCasting)
+    {
+      this->RecordDeferredFrame();
+      return; // CastDeferredFrame() casts it, once the rest of the scene is composited
     }
   }
   in.DrawnFrame = in.FrameNumber;
@@ -923,6 +943,13 @@ bool vtkOctreeVolumeMapper::UpdateSettings()
       this->CroppingRegionPlanes, this->CroppingRegionPlanes + 6, rs.cropping.planes.begin());
     rs.cropping.flags = this->CroppingRegionFlags;
   }
+  if (const double* pb = this->PieceBounds; pb[0] <= pb[1] && pb[2] <= pb[3] && pb[4] <= pb[5])
+  {
+    // Ghost layers beyond the piece supply neighbours only; steps across a face shared with a
+    // neighbouring piece are taken whole by the piece holding their midpoint.
+    rs.piece.enabled = true;
+    std::copy(pb, pb + 6, rs.piece.bounds.begin());
+  }
   rs.clipPlanes = ClipPlanesInData(this->ClippingPlanes, f.DataToWorld);
   rs.shading = ShadingInData(prop, ren, f.DataToWorld);
   if (!f.Packed)
@@ -1177,7 +1204,7 @@ bool vtkOctreeVolumeMapper::Draw()
   program->SetUniformi("colorTexture", in.ColorTexture->GetTextureUnit());
   program->SetUniformi("depthTexture", in.DepthTexture->GetTextureUnit());
   program->SetUniformi("partTexture", in.PartTexture->GetTextureUnit());
-  const bool firstHit = this->CompositingMode == FirstHit;
+  const bool firstHit = this->CompositingMode == FirstHit && !in.DrawingOtherImage;
   program->SetUniformi("writeDepth", firstHit ? 1 : 0);
   const float tileCount[2] = { float(cw) / CastTileSize, float(ch) / CastTileSize };
   program->SetUniform2f("tileCount", tileCount);
@@ -1298,6 +1325,153 @@ std::string vtkOctreeVolumeMapper::DescribeInputProblem(
 }
 
 //------------------------------------------------------------------------------
+void vtkOctreeVolumeMapper::RecordDeferredFrame()
+{
+  vtkInternals& in = *this->Internals;
+  vtkInternals::FrameState& f = in.Frame;
+  vtkInternals::DeferredFrame& d = in.Deferred;
+  // World -> clip as UpdateSettings() made it (the camera as given: IceT's explicit projection).
+  vtkRenderer* ren = f.Renderer;
+  vtkCamera* cam = ren->GetActiveCamera();
+  vtkNew<vtkMatrix4x4> viewProj;
+  vtkMatrix4x4::Multiply4x4(cam->GetProjectionTransformMatrix(ren->GetTiledAspectRatio(), -1, 1),
+    cam->GetViewTransformMatrix(), viewProj);
+  for (int i = 0; i < 16; ++i)
+  {
+    d.WorldToClip[i] = viewProj->GetElement(i / 4, i % 4);
+  }
+  d.Viewport[0] = f.Width;
+  d.Viewport[1] = f.Height;
+  d.CastSize[0] = f.CastWidth;
+  d.CastSize[1] = f.CastHeight;
+  d.ImageSampleDistance = double(f.Width) / f.CastWidth;
+  d.DataToWorld->DeepCopy(f.DataToWorld);
+  d.Settings = f.Settings;
+  d.Packed = f.Packed;
+  d.Prepared = true;
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeMapper::ClearDeferredFrame()
+{
+  this->Internals->Deferred.Prepared = false;
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeMapper::GetDeferredFrame(double worldToClip[16], int viewportSize[2])
+{
+  const vtkInternals::DeferredFrame& d = this->Internals->Deferred;
+  if (!d.Prepared)
+  {
+    return false;
+  }
+  std::copy(d.WorldToClip, d.WorldToClip + 16, worldToClip);
+  viewportSize[0] = d.Viewport[0];
+  viewportSize[1] = d.Viewport[1];
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeMapper::CastDeferredFrame(const double worldToClip[16], int viewportWidth,
+  int viewportHeight, int tileWidth, int tileHeight, const float* opaqueDepth, CastImage& image)
+{
+  vtkInternals& in = *this->Internals;
+  vtkInternals::DeferredFrame& d = in.Deferred;
+  if (!d.Prepared || tileWidth < 1 || tileHeight < 1 || viewportWidth < 1 || viewportHeight < 1)
+  {
+    return false;
+  }
+  // The frame's image sample distance applies to the tile: the frame's own cast size when the
+  // tile is the whole viewport (IceT did not reduce it).
+  const bool whole = tileWidth == d.Viewport[0] && tileHeight == d.Viewport[1];
+  const int castW =
+    whole ? d.CastSize[0] : std::max(1, int(std::lround(tileWidth / d.ImageSampleDistance)));
+  const int castH =
+    whole ? d.CastSize[1] : std::max(1, int(std::lround(tileHeight / d.ImageSampleDistance)));
+  // The tile is the lower left tileWidth x tileHeight pixels of the viewport the frame was drawn
+  // in (IceT renders a reduced image there): map that corner onto the whole clip square.
+  vtkNew<vtkMatrix4x4> tile;
+  const double ax = double(viewportWidth) / tileWidth, ay = double(viewportHeight) / tileHeight;
+  tile->SetElement(0, 0, ax);
+  tile->SetElement(0, 3, ax - 1.0);
+  tile->SetElement(1, 1, ay);
+  tile->SetElement(1, 3, ay - 1.0);
+  vtkNew<vtkMatrix4x4> dataToClip;
+  dataToClip->DeepCopy(worldToClip);
+  vtkMatrix4x4::Multiply4x4(tile, dataToClip, dataToClip);
+  vtkMatrix4x4::Multiply4x4(dataToClip, d.DataToWorld, dataToClip);
+  // The opaque depth at each cast pixel's centre, as ReadOpaqueDepth() samples it.
+  std::vector<float> depth;
+  if (opaqueDepth)
+  {
+    depth.resize(std::size_t(castW) * std::size_t(castH));
+    for (int y = 0; y < castH; ++y)
+    {
+      const int sy = std::min(tileHeight - 1, int((y + 0.5) * tileHeight / castH));
+      for (int x = 0; x < castW; ++x)
+      {
+        const int sx = std::min(tileWidth - 1, int((x + 0.5) * tileWidth / castW));
+        depth[std::size_t(y) * castW + x] = opaqueDepth[std::size_t(sy) * tileWidth + sx];
+      }
+    }
+  }
+  ov::Camera camera;
+  camera.viewProjection = RowMajor(dataToClip);
+  camera.width = castW;
+  camera.height = castH;
+  camera.depthLimit = opaqueDepth ? depth.data() : nullptr;
+  d.Settings.imagePartMargin = castW != tileWidth || castH != tileHeight ? 1 : 0;
+  ov::Image cast;
+  const double t0 = vtkTimerLog::GetUniversalTime();
+  const ov::FrameStats stats =
+    ov::Render(in.Volume, in.Octree, d.Packed ? nullptr : &in.TF, camera, d.Settings, cast);
+  this->LastCastTime = vtkTimerLog::GetUniversalTime() - t0;
+  if (!stats.error.empty())
+  {
+    this->ReportError("cannot render: " + stats.error);
+    return false;
+  }
+  this->LastRaysCast = vtkIdType(stats.raysCast);
+  this->LastSamples = vtkIdType(stats.samples);
+  this->LastImageSize[0] = castW;
+  this->LastImageSize[1] = castH;
+  image.width = castW;
+  image.height = castH;
+  image.rgba.swap(cast.rgba);
+  image.depth.swap(cast.depth);
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeMapper::DrawImage(vtkRenderer* ren, int width, int height, const float* rgba)
+{
+  vtkInternals& in = *this->Internals;
+  vtkInternals::FrameState& f = in.Frame;
+  f.Renderer = ren;
+  f.Window = ren ? vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow()) : nullptr;
+  if (!f.Window || !rgba || width < 1 || height < 1)
+  {
+    return;
+  }
+  ren->GetTiledSizeAndOrigin(&f.Width, &f.Height, &f.X0, &f.Y0);
+  f.CastWidth = width;
+  f.CastHeight = height;
+  f.Settings.imageParts = 1;
+  f.Settings.imagePart = 0;
+  const std::size_t n = std::size_t(width) * std::size_t(height);
+  in.Image.width = width;
+  in.Image.height = height;
+  in.Image.rgba.assign(rgba, rgba + 4 * n);
+  in.Image.depth.assign(n, 1.f);
+  in.ImageValid = false; // Image is not this mapper's cast any more
+  in.TexturesHoldImage = false;
+  in.DrawingOtherImage = true;
+  this->Draw();
+  in.DrawingOtherImage = false;
+  in.TexturesHoldImage = false;
+}
+
+//------------------------------------------------------------------------------
 void vtkOctreeVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
@@ -1323,6 +1497,10 @@ void vtkOctreeVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfImageParts: " << this->NumberOfImageParts << "\n";
   os << indent << "ImagePart: " << this->ImagePart << "\n";
   os << indent << "ClearOtherImageParts: " << this->ClearOtherImageParts << "\n";
+  os << indent << "PieceBounds: " << this->PieceBounds[0] << " " << this->PieceBounds[1] << " "
+     << this->PieceBounds[2] << " " << this->PieceBounds[3] << " " << this->PieceBounds[4] << " "
+     << this->PieceBounds[5] << "\n";
+  os << indent << "DeferCasting: " << this->DeferCasting << "\n";
   os << indent << "NumberOfOctreeBuilds: " << this->NumberOfOctreeBuilds << "\n";
   os << indent << "NumberOfOctreeReclassifications: " << this->NumberOfOctreeReclassifications
      << "\n";

@@ -54,6 +54,7 @@
 
 #include <memory> // for std::unique_ptr
 #include <string> // for std::string
+#include <vector> // for std::vector
 
 class vtkImageData;
 class vtkRenderer;
@@ -228,6 +229,67 @@ public:
   void VoxelsModified(int imin, int imax, int jmin, int jmax, int kmin, int kmax);
   ///@}
 
+  ///@{
+  /**
+   * The part of the input's box that this mapper renders (xmin, xmax, ..., in the image's data
+   * coordinates, as SampleGridBounds). The input beyond it only supplies neighbour values for
+   * interpolation and gradients: the ghost layers of an MPI rank's piece, which its neighbour
+   * renders. A step of point data across a face shared with a neighbour (a face inside
+   * SampleGridBounds) is taken whole by the piece holding its midpoint, so the pieces take
+   * exactly the whole dataset's samples. Default (0, -1, 0, -1, 0, -1): the whole input.
+   */
+  vtkSetVector6Macro(PieceBounds, double);
+  vtkGetVector6Macro(PieceBounds, double);
+  ///@}
+
+  ///@{
+  /**
+   * Deferred casting, for compositing the pieces of a volume across MPI ranks in floating point
+   * (vtkOctreeVolumeCompositor drives it). While on, Render() prepares the frame (input, tables,
+   * octree, settings) and records the camera and viewport it was called with, but neither casts
+   * nor draws; CastDeferredFrame() casts that frame afterwards. Default off.
+   */
+  vtkSetMacro(DeferCasting, bool);
+  vtkGetMacro(DeferCasting, bool);
+  ///@}
+
+  /// Forgets the frame Render() prepared in deferred mode.
+  void ClearDeferredFrame();
+
+  /**
+   * Whether Render() prepared a frame in deferred mode since ClearDeferredFrame(); if so, the
+   * world -> clip matrix (row-major) and viewport size (pixels) it was called with.
+   */
+  bool GetDeferredFrame(double worldToClip[16], int viewportSize[2]);
+
+#ifndef __VTK_WRAP__
+  /// A cast image: premultiplied RGBA and window depth per pixel, rows from the bottom.
+  struct CastImage
+  {
+    int width = 0;
+    int height = 0;
+    std::vector<float> rgba;
+    std::vector<float> depth;
+  };
+
+  /**
+   * Casts the prepared frame with the camera `worldToClip` (row-major) into the lower left
+   * tileWidth x tileHeight pixels of a viewportWidth x viewportHeight viewport (the part IceT
+   * composites; all of it at full resolution), divided by the frame's image sample distance;
+   * rays stop at `opaqueDepth` (tileWidth x tileHeight window depths, or nullptr). False if no
+   * frame was prepared or the kernel failed.
+   */
+  bool CastDeferredFrame(const double worldToClip[16], int viewportWidth, int viewportHeight,
+    int tileWidth, int tileHeight, const float* opaqueDepth, CastImage& image);
+#endif
+
+  /**
+   * Draws a premultiplied RGBA float image (rows from the bottom) over the renderer's viewport,
+   * magnified with linear filtering when it is smaller, blended as the mapper's own translucent
+   * image (no depth). The mapper's cached image is dropped.
+   */
+  void DrawImage(vtkRenderer* ren, int width, int height, const float* rgba);
+
   void Render(vtkRenderer* ren, vtkVolume* vol) override;
   void ReleaseGraphicsResources(vtkWindow* window) override;
 
@@ -283,7 +345,10 @@ public:
    */
   double GetLastStageTime(int stage);
   static const char* GetStageName(int stage);
-  static int GetNumberOfStages() { return NumberOfStages; }
+  static int GetNumberOfStages()
+  {
+    return NumberOfStages;
+  }
   ///@}
 
   /**
@@ -325,6 +390,8 @@ protected:
   int NumberOfImageParts = 1;
   int ImagePart = 0;
   bool ClearOtherImageParts = false;
+  double PieceBounds[6] = { 0, -1, 0, -1, 0, -1 };
+  bool DeferCasting = false;
 
   vtkIdType LastRaysCast = 0;
   vtkIdType LastSamples = 0;
@@ -358,6 +425,9 @@ protected:
   /// Reports `message` with vtkErrorMacro once per distinct problem (again only after a good
   /// frame or a change of the input).
   void ReportError(const std::string& message);
+
+  /// Deferred casting: keeps what the frame's later stages need (after UpdateSettings()).
+  void RecordDeferredFrame();
 
 private:
   vtkOctreeVolumeMapper(const vtkOctreeVolumeMapper&) = delete;

@@ -4,19 +4,24 @@
 #include "vtkCellData.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkDataArray.h"
+#include "vtkGhostCellsGenerator.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkMath.h"
 #include "vtkMultiProcessController.h"
 #include "vtkObjectFactory.h"
+#include "vtkOctreeVolumeCompositor.h"
 #include "vtkOctreeVolumeMapper.h"
 #include "vtkOctreeVolumeReplicationLayout.h"
 #include "vtkPVLODVolume.h"
 #include "vtkPVRenderView.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPointData.h"
+#include "vtkRemotingCoreConfiguration.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkStructuredData.h"
+#include "vtkUnsignedCharArray.h"
 #include "vtkVolumeProperty.h"
 
 #include <algorithm>
@@ -69,6 +74,63 @@ vtkDataArray* FallbackArray(vtkImageData* image, bool& cells)
   }
   return nullptr;
 }
+// One layer of ghost points around each piece: the neighbour's boundary values, so that the
+// gradients of shading and gradient opacity at a piece's faces (central differences one voxel
+// apart) are those of the whole dataset, not one-sided. Interpolation alone needs none (pieces
+// share their boundary points), which is why only shaded images showed seams.
+void RequestGhostLevel(vtkInformationVector* inputs)
+{
+  for (int kk = 0; kk < inputs->GetNumberOfInformationObjects(); ++kk)
+  {
+    vtkInformation* info = inputs->GetInformationObject(kk);
+    const int pieces =
+      info->Has(SDDP::UPDATE_NUMBER_OF_PIECES()) ? info->Get(SDDP::UPDATE_NUMBER_OF_PIECES()) : 1;
+    const int levels = info->Has(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS())
+      ? info->Get(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS())
+      : 0;
+    if (pieces > 1 && levels < 1)
+    {
+      info->Set(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS(), 1);
+    }
+  }
+}
+
+// The point extent of the cells not marked as duplicates (ghosts), or the whole extent.
+void NonGhostExtent(vtkImageData* image, int extent[6])
+{
+  image->GetExtent(extent);
+  vtkUnsignedCharArray* ghosts = image->GetCellGhostArray();
+  if (!ghosts || image->GetNumberOfCells() != ghosts->GetNumberOfTuples())
+  {
+    return;
+  }
+  int cells[6];
+  vtkStructuredData::GetCellExtentFromPointExtent(extent, cells);
+  int lo[3] = { cells[1] + 1, cells[3] + 1, cells[5] + 1 },
+      hi[3] = { cells[0] - 1, cells[2] - 1, cells[4] - 1 };
+  const vtkIdType n = ghosts->GetNumberOfTuples();
+  for (vtkIdType id = 0; id < n; ++id)
+  {
+    if ((ghosts->GetValue(id) & vtkDataSetAttributes::DUPLICATECELL) == 0)
+    {
+      int ijk[3];
+      vtkStructuredData::ComputeCellStructuredCoordsForExtent(id, extent, ijk);
+      for (int a = 0; a < 3; ++a)
+      {
+        lo[a] = std::min(lo[a], ijk[a]);
+        hi[a] = std::max(hi[a], ijk[a]);
+      }
+    }
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    if (lo[a] <= hi[a] && extent[2 * a] < extent[2 * a + 1])
+    {
+      extent[2 * a] = lo[a];
+      extent[2 * a + 1] = hi[a] + 1;
+    }
+  }
+}
 } // namespace
 
 //------------------------------------------------------------------------------
@@ -78,10 +140,81 @@ vtkOctreeVolumeRepresentation::vtkOctreeVolumeRepresentation()
   this->OctreeMapper = mapper;
   this->VolumeMapper = mapper;
   this->Actor->SetMapper(this->VolumeMapper);
+  this->Compositor = vtkSmartPointer<vtkOctreeVolumeCompositor>::New();
+  this->Compositor->SetMapper(mapper);
+  this->Compositor->SetVolume(this->Actor);
 }
 
 //------------------------------------------------------------------------------
-vtkOctreeVolumeRepresentation::~vtkOctreeVolumeRepresentation() = default;
+vtkOctreeVolumeRepresentation::~vtkOctreeVolumeRepresentation()
+{
+  this->Compositor->SetView(nullptr);
+}
+
+//------------------------------------------------------------------------------
+vtkOctreeVolumeCompositor* vtkOctreeVolumeRepresentation::GetCompositor()
+{
+  return this->Compositor;
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::SetExactParallelCompositing(bool v)
+{
+  if (v != this->ExactParallelCompositing)
+  {
+    this->ExactParallelCompositing = v;
+    this->Modified();
+    this->MarkModified(); // the view's compositing (ordered or by depth) follows
+  }
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeRepresentation::AddToView(vtkView* view)
+{
+  if (!this->Superclass::AddToView(view))
+  {
+    return false;
+  }
+  this->Compositor->SetView(vtkPVRenderView::SafeDownCast(view));
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeRepresentation::RemoveFromView(vtkView* view)
+{
+  this->Compositor->SetView(nullptr);
+  this->Compositor->SetConfigured(false);
+  return this->Superclass::RemoveFromView(view);
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeRepresentation::UseExactCompositing()
+{
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  // Tile displays and CAVEs show IceT's tiles on several ranks: the compositor needs the whole
+  // image on the root. (Command-line options, the same on every rank.)
+  vtkRemotingCoreConfiguration* config = vtkRemotingCoreConfiguration::GetInstance();
+  const int* tiles = config ? config->GetTileDimensions() : nullptr;
+  const char* why = nullptr;
+  if (!this->ExactParallelCompositing)
+  {
+    why = "ExactParallelCompositing is off";
+  }
+  else if (!controller || controller->GetNumberOfProcesses() < 2)
+  {
+    why = "one process";
+  }
+  else if (tiles && std::max(tiles[0], 1) * std::max(tiles[1], 1) > 1)
+  {
+    why = "a tile display";
+  }
+  else if (config && config->GetIsInCave())
+  {
+    why = "CAVE mode";
+  }
+  this->Compositor->SetNotConfiguredReason(why ? why : "");
+  return !why;
+}
 
 //------------------------------------------------------------------------------
 void vtkOctreeVolumeRepresentation::SetSampleDistance(double v)
@@ -243,6 +376,7 @@ int vtkOctreeVolumeRepresentation::RequestUpdateExtent(
     this->GroupMembers = 1;
     this->GroupMember = 0;
     this->AutoPhase = this->ReplicationGroupSize == 0 && ranks > 1 ? 1 : 0;
+    RequestGhostLevel(inputVector[0]);
     return 1;
   }
   if (this->ReplicationGroupSize > 0)
@@ -255,6 +389,7 @@ int vtkOctreeVolumeRepresentation::RequestUpdateExtent(
     info->Set(SDDP::UPDATE_PIECE_NUMBER(), this->Group);
     info->Set(SDDP::UPDATE_NUMBER_OF_PIECES(), this->NumberOfGroups);
   }
+  RequestGhostLevel(inputVector[0]);
   return 1;
 }
 
@@ -280,7 +415,79 @@ int vtkOctreeVolumeRepresentation::RequestData(
     request->Remove(SDDP::CONTINUE_EXECUTING());
     this->AutoPhase = 0;
   }
-  return this->Superclass::RequestData(request, inputVector, outputVector);
+  vtkImageData* input = inputVector[0]->GetNumberOfInformationObjects() == 1
+    ? vtkImageData::GetData(inputVector[0], 0)
+    : nullptr;
+  vtkSmartPointer<vtkImageData> keep = input; // the superclass crops its ghost cells away
+  if (!this->Superclass::RequestData(request, inputVector, outputVector))
+  {
+    return 0;
+  }
+  this->KeepGhostLayers(keep);
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::KeepGhostLayers(vtkImageData* input)
+{
+  const double none[6] = { 0, -1, 0, -1, 0, -1 };
+  this->OctreeMapper->SetPieceBounds(none);
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  if (!controller || controller->GetNumberOfProcesses() <= 1 || this->NumberOfGroups <= 1)
+  {
+    return;
+  }
+  // The superclass's cache is the piece without its ghost cells (its non-ghost extent): that is
+  // what this rank renders and reports. The mapper gets the piece with its ghost layers.
+  vtkImageData* cropped = vtkImageData::SafeDownCast(this->Cache);
+  const bool hasPoints = input && input->GetNumberOfPoints() > 0;
+  // A source that ignored the ghost-level request: generate the layers across the ranks. Every
+  // rank takes the same decision (a collective filter), also ranks with an empty piece.
+  // (A piece that is the whole dataset, as non-parallel readers give the first rank, has no
+  // neighbours.)
+  const bool whole =
+    hasPoints && std::equal(this->WholeExtent, this->WholeExtent + 6, input->GetExtent());
+  int lacks = hasPoints && !whole && !input->HasAnyGhostCells() ? 1 : 0;
+  int anyLacks = 0;
+  controller->AllReduce(&lacks, &anyLacks, 1, vtkCommunicator::MAX_OP);
+  vtkSmartPointer<vtkImageData> ghosted = hasPoints && input->HasAnyGhostCells() ? input : nullptr;
+  if (anyLacks)
+  {
+    vtkNew<vtkImageData> copy;
+    if (hasPoints)
+    {
+      copy->ShallowCopy(input);
+    }
+    vtkNew<vtkGhostCellsGenerator> generator;
+    generator->SetController(controller);
+    generator->SetInputData(copy);
+    generator->BuildIfRequiredOff();
+    generator->SetNumberOfGhostLayers(1);
+    generator->Update();
+    vtkImageData* out = vtkImageData::SafeDownCast(generator->GetOutputDataObject(0));
+    ghosted = hasPoints && out && out->GetNumberOfPoints() > 0 ? out : nullptr;
+  }
+  if (!ghosted || !cropped)
+  {
+    return;
+  }
+  int owned[6];
+  NonGhostExtent(ghosted, owned);
+  vtkNew<vtkImageData> cache;
+  cache->ShallowCopy(ghosted);
+  if (this->UseSeparateOpacityArray)
+  {
+    this->AppendOpacityComponent(cache);
+  }
+  double origin[3], spacing[3], bounds[6];
+  cache->GetOrigin(origin);
+  cache->GetSpacing(spacing);
+  for (int q = 0; q < 6; ++q)
+  {
+    bounds[q] = origin[q / 2] + spacing[q / 2] * owned[q];
+  }
+  this->Cache = cache;
+  this->OctreeMapper->SetPieceBounds(bounds);
 }
 
 //------------------------------------------------------------------------------
@@ -291,7 +498,20 @@ int vtkOctreeVolumeRepresentation::ProcessViewRequest(
   {
     return 0;
   }
-  if (request_type == vtkPVView::REQUEST_UPDATE() &&
+  const bool exact = request_type == vtkPVView::REQUEST_UPDATE() && this->UseExactCompositing();
+  if (request_type == vtkPVView::REQUEST_UPDATE())
+  {
+    this->Compositor->SetConfigured(exact);
+  }
+  if (exact)
+  {
+    // The compositor blends the volume's pieces itself, after IceT has composited the rest of
+    // the scene by depth: no ordered compositing for us. The partitioning stays ours, so that a
+    // view that needs ordered compositing for another representation sorts our pieces right
+    // (the compositor then leaves such frames to IceT).
+    outInfo->Remove(vtkPVRenderView::NEED_ORDERED_COMPOSITING());
+  }
+  else if (request_type == vtkPVView::REQUEST_UPDATE() &&
     this->OctreeMapper->GetCompositingMode() == vtkOctreeVolumeMapper::FirstHit)
   {
     // Opaque first hits carry their true depth: IceT's Z-buffer compositing merges them with
@@ -351,7 +571,8 @@ void vtkOctreeVolumeRepresentation::UpdateMapperParameters()
   this->OctreeMapper->SetNumberOfImageParts(this->GroupMembers);
   this->OctreeMapper->SetImagePart(this->GroupMember);
   this->OctreeMapper->SetClearOtherImageParts(this->GroupMembers > 1 &&
-    this->OctreeMapper->GetCompositingMode() != vtkOctreeVolumeMapper::FirstHit);
+    this->OctreeMapper->GetCompositingMode() != vtkOctreeVolumeMapper::FirstHit &&
+    !this->Compositor->GetConfigured());
 
   vtkImageData* image = vtkImageData::SafeDownCast(this->Cache);
   int association;
@@ -400,6 +621,7 @@ void vtkOctreeVolumeRepresentation::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "OctreeMapper: " << this->OctreeMapper << "\n";
   os << indent << "ReplicationGroupSize: " << this->ReplicationGroupSize << "\n";
+  os << indent << "ExactParallelCompositing: " << this->ExactParallelCompositing << "\n";
   os << indent << "NumberOfGroups: " << this->NumberOfGroups << " Group: " << this->Group
      << " GroupMembers: " << this->GroupMembers << " GroupMember: " << this->GroupMember << "\n";
 }

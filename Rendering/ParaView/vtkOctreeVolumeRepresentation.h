@@ -9,8 +9,14 @@
  * - when no colour array is chosen it falls back to the active point scalars (else the first
  *   one-component point array, else cell array) with a default colour and opacity ramp over its
  *   range, so the volume shows as soon as the representation is picked;
- * - in FirstHit mode it asks the view for depth compositing instead of ordered compositing, so
- *   pieces on different ranks, and any other opaque geometry, merge by per-pixel depth.
+ * - on more than one rank (ExactParallelCompositing, default on) its pieces are composited in
+ *   floating point by vtkOctreeVolumeCompositor after IceT has composited the rest of the scene
+ *   by depth, so the image does not depend on the number of ranks; otherwise, in FirstHit mode
+ *   it asks the view for depth compositing, in the translucent modes for ordered compositing;
+ * - each rank's piece keeps one layer of ghost points (requested from the pipeline, generated
+ *   across the ranks where a source delivers none; the superclass would crop them) and renders
+ *   its own box only (vtkOctreeVolumeMapper::PieceBounds), so gradients at the pieces' faces are
+ *   those of the whole dataset.
  * Ranks without data and the client render nothing (ParaView draws the outline there).
  *
  * Replication groups (ReplicationGroupSize, MPI only): the ranks form groups; each group holds
@@ -30,7 +36,8 @@
 
 #include "OctreeVolumeRenderingParaViewModule.h" // for export macro
 #include "vtkImageVolumeRepresentation.h"
-#include "vtkNew.h" // for vtkNew
+#include "vtkNew.h"          // for vtkNew
+#include "vtkSmartPointer.h" // for vtkSmartPointer
 
 #include <string> // for std::string
 #include <vector> // for std::vector
@@ -38,6 +45,7 @@
 class vtkImageData;
 
 class vtkColorTransferFunction;
+class vtkOctreeVolumeCompositor;
 class vtkOctreeVolumeMapper;
 class vtkPiecewiseFunction;
 
@@ -83,17 +91,39 @@ public:
   vtkGetMacro(GroupMember, int);
   ///@}
 
+  ///@{
+  /**
+   * Composite the ranks' pieces in floating point (vtkOctreeVolumeCompositor) instead of IceT's
+   * 8-bit blend, so that the image does not depend on the number of ranks (within 1/255 of the
+   * one-rank image). The rest of the scene is then composited by depth. Default on. No effect on
+   * one rank, on tile displays and in CAVE mode.
+   */
+  void SetExactParallelCompositing(bool);
+  vtkGetMacro(ExactParallelCompositing, bool);
+  ///@}
+
   int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,
     vtkInformation* outInfo) override;
 
   /// The mapper, for tests.
   vtkOctreeVolumeMapper* GetOctreeMapper() { return this->OctreeMapper; }
 
+  /// The compositor, for tests (its last frame's decision and cost).
+  vtkOctreeVolumeCompositor* GetCompositor();
+
 protected:
   vtkOctreeVolumeRepresentation();
   ~vtkOctreeVolumeRepresentation() override;
 
   void UpdateMapperParameters() override;
+  bool AddToView(vtkView* view) override;
+  bool RemoveFromView(vtkView* view) override;
+  /// Whether this view's frames are composited by the compositor (decided at each update, the
+  /// same on every rank), and if not why (told to the compositor).
+  bool UseExactCompositing();
+  /// Hands the mapper the piece with one layer of ghost points (generated across the ranks where
+  /// the source delivered none) and the piece's own box to render. Collective over the ranks.
+  void KeepGhostLayers(vtkImageData* input);
   int RequestUpdateExtent(vtkInformation* request, vtkInformationVector** inputVector,
     vtkInformationVector* outputVector) override;
   int RequestData(vtkInformation* request, vtkInformationVector** inputVector,
@@ -121,6 +151,8 @@ protected:
   int AutoPhase = 0;
 
   vtkOctreeVolumeMapper* OctreeMapper; // the same object as VolumeMapper
+  vtkSmartPointer<vtkOctreeVolumeCompositor> Compositor;
+  bool ExactParallelCompositing = true;
   vtkNew<vtkColorTransferFunction> FallbackColor;
   vtkNew<vtkPiecewiseFunction> FallbackOpacity;
   std::string LastInputError; // bad input the mapper is not called for, reported once
