@@ -196,6 +196,98 @@ private:
   bool Lit;
 };
 
+/// The colour of a multi-component sample whose colour does not come from its scalar
+/// (Volume::color, VTK's IndependentComponents off): the transfer function at component `c0`
+/// (DependentColor::OneComponent), or components c0..c0+2 / 255 (DependentColor::RGB); `at(c)`
+/// gives component c at the sample.
+template <class At>
+inline bool DependentRGB(const Frame& f, At&& at, float rgb[3])
+{
+  if (f.Vol->color == DependentColor::RGB)
+  {
+    for (int q = 0; q < 3; ++q)
+    {
+      const double v = at(q) / 255.0;
+      rgb[q] = float(v > 0 ? (v < 1 ? v : 1) : 0);
+    }
+    return true;
+  }
+  if (const TransferFunction* colors = f.Settings.dependentColors)
+  {
+    const double s = at(0);
+    if (s != s)
+    {
+      return false;
+    }
+    const std::array<float, 3> c = colors->ColorAt(s);
+    std::copy(c.begin(), c.end(), rgb);
+    return true;
+  }
+  float opacity;
+  return RawColor(f.Steps, at(0), rgb, opacity);
+}
+
+/**
+ * Dependent components (Volume::color != None): opacity from the transfer function at the
+ * voxel's scalar, exactly as PostClassifier takes it (whole and partial steps alike), colour from
+ * the other components (DependentRGB); lighting with the scalar's gradient.
+ */
+template <class Field>
+class DependentClassifier
+{
+public:
+  static constexpr bool Cells = false;
+
+  DependentClassifier(const Frame& f, Field& field)
+    : F(f)
+    , Fld(field)
+  {
+  }
+
+  OV_HOT bool Step(const SampleGrid& g, std::int64_t k, double t, float rgba[4])
+  {
+    const auto p = this->Fld.Position(t);
+    float rgb[3], op;
+    if (!RawColor(this->F.Steps, double(this->Fld.Value(p)), rgb, op) || !(op > 0) ||
+      !this->Color(p, rgba))
+    {
+      return false;
+    }
+    if (this->F.NeedGradient)
+    {
+      ApplyLighting(this->F, this->Fld.GetRay(), this->Fld.Gradient(p), rgba, op);
+    }
+    rgba[3] = PathAlpha(op, g.StepLength(k), this->F.UnitDistance);
+    return rgba[3] > 0;
+  }
+
+  OV_HOT bool Raw(double t, float rgb[3], float& opacity)
+  {
+    const auto p = this->Fld.Position(t);
+    float unused[3];
+    if (!RawColor(this->F.Steps, double(this->Fld.Value(p)), unused, opacity) ||
+      !this->Color(p, rgb))
+    {
+      return false;
+    }
+    if (this->F.NeedGradient)
+    {
+      ApplyLighting(this->F, this->Fld.GetRay(), this->Fld.Gradient(p), rgb, opacity);
+    }
+    return true;
+  }
+
+private:
+  bool Color(const std::array<double, 3>& p, float rgb[3]) const
+  {
+    return DependentRGB(
+      this->F, [&](int c) { return double(this->Fld.ComponentValue(p, c)); }, rgb);
+  }
+
+  const Frame& F;
+  Field& Fld;
+};
+
 /// Cell-centred scalars and packed RGBA voxels: one constant material per cell.
 template <typename T>
 class CellClassifier
@@ -239,6 +331,16 @@ public:
     else if (!RawColor(this->F.Steps, double(v), rgb, op) || !(op > 0))
     {
       return false;
+    }
+    if constexpr (IsTuple<T>)
+    {
+      // Dependent components: the colour from the others (the opacity stays the scalar's).
+      if (this->F.Vol->color != DependentColor::None &&
+        !DependentRGB(
+          this->F, [&](int c) { return this->Vox.Component(cell[0], cell[1], cell[2], c); }, rgb))
+      {
+        return false;
+      }
     }
     if (this->F.NeedGradient)
     {

@@ -291,7 +291,7 @@ bool Octree::Build(const Volume& volume, const TransferFunction* tf, int threads
         ChunkedParallelFor(rows, threads, progress, 0.0, 0.3,
           [&](std::int64_t r)
           {
-            const auto* p = vox.Row(r % n[1], r / n[1]);
+            const auto p = vox.Row(r % n[1], r / n[1]); // a pointer, or a view (Tuple)
             double lo = Inf, hi = -Inf;
             for (std::int64_t i = 0; i < n[0]; ++i)
             {

@@ -564,6 +564,14 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
       {
         if (volume.centering == Centering::Point)
         {
+          if constexpr (IsTuple<T>)
+          {
+            if (volume.color != DependentColor::None)
+            {
+              CastTilesInMode<PointKind<T, DependentClassifier>>(f, voxels, grid, image, tileStats);
+              return;
+            }
+          }
           CastTilesInMode<PointKind<T>>(f, voxels, grid, image, tileStats);
           return;
         }

@@ -151,6 +151,11 @@ struct RenderSettings
   /// Half-spaces the rendering is restricted to (all must hold).
   std::vector<ClipPlane> clipPlanes;
   Cropping cropping;
+  /// Two dependent components (Volume::color == DependentColor::OneComponent): the colour comes
+  /// from this function's colour table at component 0 (over its own range, as VTK's mappers
+  /// take the colour function's), the opacity from the opacity table of `tf` at component 1;
+  /// nullptr: both from `tf`. Not owned.
+  const TransferFunction* dependentColors = nullptr;
   Shading shading;
   GradientOpacity gradientOpacity;
   SampleAnchor sampleAnchor;

@@ -209,31 +209,25 @@ public:
   {
     std::int64_t c[3];
     Real w[3];
-    for (int a = 0; a < 3; ++a)
-    {
-      // Positions are finite and within a rounding error of the box, so a truncation with a
-      // correction is floor(); std::floor costs ~18 instructions without SSE4.1.
-      const double pa = p[a];
-      std::int64_t i = static_cast<std::int64_t>(pa);
-      i -= pa < double(i) ? 1 : 0;
-      i = i < 0 ? 0 : i;
-      i = i >= this->F.CellDims[a] ? this->F.CellDims[a] - 1 : i;
-      c[a] = i;
-      const double u = pa - double(i);
-      w[a] = Real(u < 0 ? 0 : (u > 1 ? 1 : u));
-    }
+    this->Locate(p, c, w);
     if (c[0] != this->Cached[0] || c[1] != this->Cached[1] || c[2] != this->Cached[2])
     {
       this->Vox.Corners(c[0], c[1], c[2], this->V);
       this->Cached = { c[0], c[1], c[2] };
     }
-    if (this->Nearest)
-    {
-      const int q =
-        (w[0] >= Real(0.5) ? 1 : 0) | (w[1] >= Real(0.5) ? 2 : 0) | (w[2] >= Real(0.5) ? 4 : 0);
-      return this->V[q];
-    }
-    return Trilinear(this->V, w);
+    return this->Interpolate(this->V, w);
+  }
+
+  /// Component `component` of multi-component voxels (Voxels<Tuple<S>>), interpolated at grid
+  /// position p as Value() interpolates the scalar; for the dependent colours.
+  Real ComponentValue(const std::array<double, 3>& p, int component) const
+  {
+    std::int64_t c[3];
+    Real w[3];
+    this->Locate(p, c, w);
+    Real v[8];
+    this->Vox.ComponentCorners(component, c[0], c[1], c[2], v);
+    return this->Interpolate(v, w);
   }
 
   /// Gradient (scalar units per world unit) at grid position p: central differences one voxel
@@ -256,6 +250,36 @@ public:
   }
 
 private:
+  // The cell of grid position p and the weights inside it.
+  OV_HOT void Locate(const std::array<double, 3>& p, std::int64_t c[3], Real w[3]) const
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      // Positions are finite and within a rounding error of the box, so a truncation with a
+      // correction is floor(); std::floor costs ~18 instructions without SSE4.1.
+      const double pa = p[a];
+      std::int64_t i = static_cast<std::int64_t>(pa);
+      i -= pa < double(i) ? 1 : 0;
+      i = i < 0 ? 0 : i;
+      i = i >= this->F.CellDims[a] ? this->F.CellDims[a] - 1 : i;
+      c[a] = i;
+      const double u = pa - double(i);
+      w[a] = Real(u < 0 ? 0 : (u > 1 ? 1 : u));
+    }
+  }
+
+  // Trilinear or nearest, after the property's interpolation type.
+  OV_HOT Real Interpolate(const Real v[8], const Real w[3]) const
+  {
+    if (this->Nearest)
+    {
+      const int q =
+        (w[0] >= Real(0.5) ? 1 : 0) | (w[1] >= Real(0.5) ? 2 : 0) | (w[2] >= Real(0.5) ? 4 : 0);
+      return v[q];
+    }
+    return Trilinear(v, w);
+  }
+
   // Trilinear value at any grid position, clamped to the box, without the cache.
   double Uncached(std::array<double, 3> p) const
   {

@@ -126,6 +126,24 @@ std::string Volume::Validate() const
   {
     err << "packed RGBA voxels must be cell-centred; ";
   }
+  if (this->components < 1 || (IsPackedRGBA(this->type) && this->components != 1))
+  {
+    err << this->components << " components (at least 1; packed RGBA voxels have 1); ";
+  }
+  if (this->scalarComponent < Magnitude || this->scalarComponent >= this->components)
+  {
+    err << "scalar component " << this->scalarComponent << " of " << this->components << "; ";
+  }
+  if (this->color == DependentColor::OneComponent &&
+    (this->components != 2 || this->scalarComponent != 1))
+  {
+    err << "a colour from component 0 needs two components, the scalar the second; ";
+  }
+  if (this->color == DependentColor::RGB &&
+    (this->components != 4 || this->scalarComponent != 3 || this->type != VoxelType::UInt8))
+  {
+    err << "an RGB colour needs four uint8 components, the scalar the fourth; ";
+  }
   return err.str();
 }
 

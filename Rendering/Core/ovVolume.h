@@ -84,6 +84,14 @@ constexpr std::uint8_t AlphaOf(std::uint32_t v)
   return std::uint8_t(v >> 24);
 }
 
+/// Where the colour of a multi-component voxel comes from (VTK's IndependentComponents off).
+enum class DependentColor : int
+{
+  None,         ///< from the transfer function at the voxel's scalar (the usual case)
+  OneComponent, ///< from the transfer function at component 0 (two components: colour, opacity)
+  RGB           ///< components 0..2 / 255 (four uint8 components: r, g, b, opacity)
+};
+
 struct Volume
 {
   std::array<std::int64_t, 3> dims{ 1, 1, 1 }; ///< values per axis, each >= 1
@@ -92,6 +100,16 @@ struct Volume
   VoxelType type = VoxelType::Float32;
   Centering centering = Centering::Point;
   const void* data = nullptr; ///< dims[0]*dims[1]*dims[2] values, not owned
+
+  /// Multi-component arrays (scalar types only), read in place, never copied: `components`
+  /// values of `type` per voxel, interleaved (VTK's layout). The voxel's scalar, which the
+  /// opacity (and, without a dependent colour, the colour) transfer function and the octree
+  /// read, is component `scalarComponent`, or with scalarComponent == Magnitude the Euclidean
+  /// norm of all components (VTK's vector modes). See ovVoxels.h (Voxels<Tuple<S>>).
+  static constexpr int Magnitude = -1;
+  int components = 1;
+  int scalarComponent = 0;
+  DependentColor color = DependentColor::None;
 
   /// Number of cells per axis: dims-1 (at least 1) for point data, dims for cell data.
   std::array<std::int64_t, 3> CellDims() const;

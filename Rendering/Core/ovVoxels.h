@@ -13,7 +13,9 @@
 
 #include "ovVolume.h"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
@@ -134,7 +136,150 @@ private:
   std::size_t SliceStride;
 };
 
-/// Calls fn(Voxels<T>(v)) with T the storage type of v.type.
+/**
+ * A voxel of a multi-component array (Volume::components > 1, values of type S interleaved) as
+ * the kernel reads it: its scalar, one component or the magnitude of all (Volume::
+ * scalarComponent), as a double. The storage "type" Voxels<Tuple<S>> hands out, so that code
+ * written for Voxels<T> (the octree, the fields, the cell classifier) reads vectors unchanged.
+ */
+template <typename S>
+struct Tuple
+{
+  double value;
+  constexpr explicit operator double() const { return this->value; }
+};
+
+template <typename T>
+constexpr bool IsTuple = false;
+template <typename S>
+constexpr bool IsTuple<Tuple<S>> = true;
+
+/**
+ * Multi-component voxels, read in place: the same interface as Voxels<T> with T = Tuple<S>
+ * (Value, Raw, Corners, Block, Row give the voxel's scalar), plus Component() and
+ * ComponentCorners() for the dependent colours (VTK's IndependentComponents off).
+ */
+template <typename S>
+class Voxels<Tuple<S>>
+{
+public:
+  using Stored = Tuple<S>;
+
+  explicit Voxels(const Volume& v)
+    : Data(static_cast<const S*>(v.data))
+    , N(v.dims)
+    , C(std::size_t(v.components))
+    , Scalar(v.scalarComponent)
+  {
+  }
+
+  const std::array<std::int64_t, 3>& Dims() const { return this->N; }
+
+  Tuple<S> Raw(std::int64_t i, std::int64_t j, std::int64_t k) const
+  {
+    return Tuple<S>{ this->Value(i, j, k) };
+  }
+  double Value(std::int64_t i, std::int64_t j, std::int64_t k) const
+  {
+    return this->ScalarAt(this->Tuple0(i, j, k));
+  }
+  /// Component c of voxel (i, j, k).
+  double Component(std::int64_t i, std::int64_t j, std::int64_t k, int c) const
+  {
+    return double(this->Data[this->Tuple0(i, j, k) + std::size_t(c)]);
+  }
+
+  /// As Voxels<T>::Corners, of the scalar.
+  template <typename R>
+  void Corners(std::int64_t i, std::int64_t j, std::int64_t k, R v[8]) const
+  {
+    std::size_t o[8];
+    this->CornerTuples(i, j, k, o);
+    for (int q = 0; q < 8; ++q)
+    {
+      v[q] = R(this->ScalarAt(o[q]));
+    }
+  }
+  /// As Corners, of component c.
+  template <typename R>
+  void ComponentCorners(int c, std::int64_t i, std::int64_t j, std::int64_t k, R v[8]) const
+  {
+    std::size_t o[8];
+    this->CornerTuples(i, j, k, o);
+    for (int q = 0; q < 8; ++q)
+    {
+      v[q] = R(this->Data[o[q] + std::size_t(c)]);
+    }
+  }
+
+  /// As Voxels<T>::Block, of the scalar.
+  template <int Span>
+  void Block(std::int64_t x0, std::int64_t y0, std::int64_t z0, double (&v)[3][3][3]) const
+  {
+    static_assert(Span >= 1 && Span <= 3, "blocks of at most 3^3 values");
+    for (int dz = 0; dz < Span; ++dz)
+    {
+      for (int dy = 0; dy < Span; ++dy)
+      {
+        for (int dx = 0; dx < Span; ++dx)
+        {
+          v[dz][dy][dx] = this->Value(std::min(x0 + dx, this->N[0] - 1),
+            std::min(y0 + dy, this->N[1] - 1), std::min(z0 + dz, this->N[2] - 1));
+        }
+      }
+    }
+  }
+
+  /// Row (j, k): not consecutive scalars here, a view whose [i] is voxel (i, j, k).
+  struct RowView
+  {
+    const Voxels* V;
+    std::int64_t J, K;
+    Tuple<S> operator[](std::int64_t i) const { return this->V->Raw(i, this->J, this->K); }
+  };
+  RowView Row(std::int64_t j, std::int64_t k) const { return RowView{ this, j, k }; }
+
+private:
+  // Index of the first value of voxel (i, j, k).
+  std::size_t Tuple0(std::int64_t i, std::int64_t j, std::int64_t k) const
+  {
+    return std::size_t((k * this->N[1] + j) * this->N[0] + i) * this->C;
+  }
+  // The first values of the eight voxels around cell (i, j, k) (thin axes repeat).
+  void CornerTuples(std::int64_t i, std::int64_t j, std::int64_t k, std::size_t o[8]) const
+  {
+    const std::size_t base = this->Tuple0(i, j, k);
+    const std::size_t dx = i + 1 < this->N[0] ? this->C : 0;
+    const std::size_t dy = j + 1 < this->N[1] ? std::size_t(this->N[0]) * this->C : 0;
+    const std::size_t dz = k + 1 < this->N[2] ? std::size_t(this->N[0] * this->N[1]) * this->C : 0;
+    for (int q = 0; q < 8; ++q)
+    {
+      o[q] = base + ((q & 1) ? dx : 0) + ((q & 2) ? dy : 0) + ((q & 4) ? dz : 0);
+    }
+  }
+  double ScalarAt(std::size_t first) const
+  {
+    const S* p = this->Data + first;
+    if (this->Scalar >= 0)
+    {
+      return double(p[this->Scalar]);
+    }
+    double sum = 0;
+    for (std::size_t c = 0; c < this->C; ++c)
+    {
+      sum += double(p[c]) * double(p[c]);
+    }
+    return std::sqrt(sum);
+  }
+
+  const S* Data;
+  std::array<std::int64_t, 3> N;
+  std::size_t C;
+  int Scalar;
+};
+
+/// Calls fn(Voxels<T>(v)) with T the storage type of v.type, or with T = Tuple<storage type> for
+/// multi-component volumes.
 template <typename Fn>
 decltype(auto) DispatchVoxels(const Volume& v, Fn&& fn)
 {
@@ -142,6 +287,13 @@ decltype(auto) DispatchVoxels(const Volume& v, Fn&& fn)
     [&](auto* p)
     {
       using T = std::remove_cv_t<std::remove_pointer_t<decltype(p)>>;
+      if constexpr (!IsPackedStorage<T>)
+      {
+        if (v.components > 1 || v.scalarComponent != 0)
+        {
+          return fn(Voxels<Tuple<T>>(v));
+        }
+      }
       return fn(Voxels<T>(v));
     });
 }

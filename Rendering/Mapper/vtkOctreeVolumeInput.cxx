@@ -13,6 +13,7 @@
 #include "vtkPointData.h"
 #include "vtkVolumeProperty.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <new>
@@ -81,31 +82,71 @@ bool IsFinite(const vtkMatrix4x4* m)
 } // namespace
 
 //------------------------------------------------------------------------------
-vtkOctreeVolumeInput::Kind vtkOctreeVolumeInput::Classify(vtkDataArray* a, bool independent)
+vtkOctreeVolumeInput::Reading vtkOctreeVolumeInput::Classify(
+  vtkDataArray* a, bool independent, bool cells, int vectorMode, int vectorComponent)
 {
+  Reading r;
   if (!a)
   {
-    return Kind::Invalid;
+    return r;
   }
   const int nc = a->GetNumberOfComponents();
   const int type = a->GetDataType();
-  if (nc == 4 && !independent && type == VTK_UNSIGNED_CHAR)
+  ov::VoxelType kernelType;
+  const bool readable = KernelScalarType(type, kernelType);
+  if (nc == 1)
   {
-    return Kind::RGBA8;
+    if (!independent && a->GetDataTypeSize() == 4 && IsIntegerType(type))
+    {
+      r.kind = Kind::PackedRGBA32;
+    }
+    else if (!independent && a->GetDataTypeSize() == 8 && IsIntegerType(type))
+    {
+      r.kind = Kind::PackedRGBA64;
+    }
+    else
+    {
+      r.kind = Kind::Scalars;
+    }
+    return r;
   }
-  if (nc != 1)
+  if (!readable)
   {
-    return Kind::Invalid;
+    return r; // multi-component arrays are read in place, never converted
   }
-  if (!independent && a->GetDataTypeSize() == 4 && IsIntegerType(type))
+  if (independent)
   {
-    return Kind::PackedRGBA32;
+    if (vectorMode == 0 || vectorMode == 1)
+    {
+      r.kind = Kind::Scalars;
+      r.components = nc;
+      r.scalarComponent =
+        vectorMode == 0 ? ov::Volume::Magnitude : std::min(std::max(vectorComponent, 0), nc - 1);
+    }
+    return r;
   }
-  if (!independent && a->GetDataTypeSize() == 8 && IsIntegerType(type))
+  if (nc == 2)
   {
-    return Kind::PackedRGBA64;
+    r.kind = Kind::Scalars;
+    r.components = 2;
+    r.scalarComponent = 1;
+    r.color = ov::DependentColor::OneComponent;
   }
-  return Kind::Scalars;
+  else if (nc == 4 && type == VTK_UNSIGNED_CHAR)
+  {
+    if (cells)
+    {
+      r.kind = Kind::RGBA8; // voxels: colour and alpha as they are
+    }
+    else
+    {
+      r.kind = Kind::Scalars;
+      r.components = 4;
+      r.scalarComponent = 3;
+      r.color = ov::DependentColor::RGB;
+    }
+  }
+  return r;
 }
 
 //------------------------------------------------------------------------------
@@ -116,7 +157,7 @@ bool vtkOctreeVolumeInput::HasNoExtentAtAll(vtkImageData* image)
 }
 
 //------------------------------------------------------------------------------
-ov::Volume vtkOctreeVolumeInput::Grid(vtkImageData* image, bool cells, Kind kind)
+ov::Volume vtkOctreeVolumeInput::Grid(vtkImageData* image, bool cells, const Reading& reading)
 {
   ov::Volume v;
   int dims[3], extent[6];
@@ -134,9 +175,9 @@ ov::Volume vtkOctreeVolumeInput::Grid(vtkImageData* image, bool cells, Kind kind
     v.origin[a] = origin[a] + spacing[a] * extent[2 * a];
   }
   v.centering = cells ? ov::Centering::Cell : ov::Centering::Point;
-  if (kind != Kind::Scalars && !cells)
+  if (reading.kind != Kind::Scalars && !cells)
   {
-    // Colours per point: voxels centred on the points.
+    // Packed colours per point: voxels centred on the points.
     v.centering = ov::Centering::Cell;
     for (int a = 0; a < 3; ++a)
     {
@@ -148,9 +189,13 @@ ov::Volume vtkOctreeVolumeInput::Grid(vtkImageData* image, bool cells, Kind kind
 
 //------------------------------------------------------------------------------
 std::string vtkOctreeVolumeInput::View(
-  vtkDataArray* array, Kind kind, ov::Volume& v, std::vector<double>& converted)
+  vtkDataArray* array, const Reading& reading, ov::Volume& v, std::vector<double>& converted)
 {
   converted.clear();
+  const Kind kind = reading.kind;
+  v.components = reading.components;
+  v.scalarComponent = reading.scalarComponent;
+  v.color = reading.color;
   if (kind == Kind::RGBA8 || kind == Kind::PackedRGBA32)
   {
     v.type = ov::VoxelType::RGBA32;
@@ -265,16 +310,25 @@ std::string vtkOctreeVolumeInput::DescribeMissingScalars(
 }
 
 //------------------------------------------------------------------------------
-std::string vtkOctreeVolumeInput::DescribeUnsupportedArray(vtkDataArray* a, bool independent)
+std::string vtkOctreeVolumeInput::DescribeUnsupportedArray(
+  vtkDataArray* a, bool independent, int vectorMode)
 {
   std::ostringstream s;
   s << "array '" << (a->GetName() ? a->GetName() : "") << "' has " << a->GetNumberOfComponents()
     << " components of type " << a->GetDataTypeAsString()
-    << ": supported are 1 component of a numeric type, or 4 unsigned char components (RGBA) "
-       "with IndependentComponents off";
-  if (a->GetNumberOfComponents() == 4 && independent)
+    << ": supported are 1 component of a numeric type; with IndependentComponents on, the "
+       "magnitude or one component of 2 or more (SetVectorMode); with IndependentComponents off, "
+       "2 components (colour, opacity) or 4 unsigned char components (RGBA); several "
+       "components of char, short, int, float or double only";
+  if (a->GetNumberOfComponents() > 1)
   {
-    s << " (IndependentComponents is on)";
+    s << " (IndependentComponents is " << (independent ? "on" : "off");
+    if (independent)
+    {
+      s << ", VectorMode "
+        << (vectorMode == 0 ? "MAGNITUDE" : (vectorMode == 1 ? "COMPONENT" : "DISABLED"));
+    }
+    s << ")";
   }
   return s.str();
 }

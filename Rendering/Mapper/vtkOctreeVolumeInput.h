@@ -37,8 +37,40 @@ public:
     RGBA8         ///< four unsigned char components: RGBA (IndependentComponents off)
   };
 
-  /// The kind of `array` (null: Invalid) given the property's IndependentComponents.
-  static Kind Classify(vtkDataArray* array, bool independentComponents);
+  /// How the kernel reads an array: its kind and, for scalars, which quantity of the tuple is
+  /// the voxel's scalar and where the colour comes from (ov::Volume's fields of the same names).
+  struct Reading
+  {
+    Kind kind = Kind::Invalid;
+    int components = 1;
+    int scalarComponent = 0; // a component, or ov::Volume::Magnitude
+    ov::DependentColor color = ov::DependentColor::None;
+
+    bool operator==(const Reading& o) const
+    {
+      return this->kind == o.kind && this->components == o.components &&
+        this->scalarComponent == o.scalarComponent && this->color == o.color;
+    }
+    bool operator!=(const Reading& o) const { return !(*this == o); }
+  };
+
+  /**
+   * How `array` (null: Invalid) is read, after VTK's rules for vtkVolumeProperty's
+   * IndependentComponents and vtkSmartVolumeMapper's vector modes:
+   * - one component: scalars; with IndependentComponents off a 32- or 64-bit integer is packed
+   *   RGBA (voxels);
+   * - IndependentComponents on, 2 or more components: the magnitude (vectorMode 0) or component
+   *   `vectorComponent` (vectorMode 1) is the scalar; vectorMode -1: Invalid (per-component
+   *   functions are not supported);
+   * - IndependentComponents off, 2 components: colour from the first through the colour
+   *   function, opacity from the second;
+   * - IndependentComponents off, 4 unsigned char components: point data interpolates them,
+   *   colour from the first three, opacity from the fourth through the opacity function (VTK's
+   *   semantics); cell data are RGBA voxels (the voxel model, alpha as is).
+   * Multi-component arrays must be of a type the kernel reads (not unsigned int, 64-bit, ...).
+   */
+  static Reading Classify(vtkDataArray* array, bool independentComponents, bool cells,
+    int vectorMode = -1, int vectorComponent = 0);
 
   /// True when the extent is empty along every axis: VTK's "no data here" (a fresh
   /// vtkImageData, ParaView's client, a rank without a piece), drawn as nothing, silently.
@@ -47,15 +79,15 @@ public:
   /// The grid of the image as the kernel sees it, without data: dims (points, or cells for
   /// cell data), spacing, origin of index (0,0,0) (the first point of the extent), centring.
   /// Packed colours given per point become voxels centred on the points.
-  static ov::Volume Grid(vtkImageData* image, bool cells, Kind kind);
+  static ov::Volume Grid(vtkImageData* image, bool cells, const Reading& reading);
 
   /**
    * Points `volume` at the array's memory (no copy) when the kernel reads its type; otherwise
    * (unsigned int, 64-bit integers, ...) fills `converted` with a double copy and points there.
    * Returns "" or the message (out of memory for the copy).
    */
-  static std::string View(
-    vtkDataArray* array, Kind kind, ov::Volume& volume, std::vector<double>& converted);
+  static std::string View(vtkDataArray* array, const Reading& reading, ov::Volume& volume,
+    std::vector<double>& converted);
 
   ///@{
   /**
@@ -67,7 +99,8 @@ public:
   static std::string DescribeMissingScalars(
     vtkImageData* image, int scalarMode, int accessMode, int arrayId, const char* arrayName);
   /// An array of a shape the kernel does not read.
-  static std::string DescribeUnsupportedArray(vtkDataArray* array, bool independentComponents);
+  static std::string DescribeUnsupportedArray(
+    vtkDataArray* array, bool independentComponents, int vectorMode);
   /// One tuple per value of the grid (counted in 64 bits).
   static std::string CheckTupleCount(vtkDataArray* array, const ov::Volume& volume, bool cells);
   /// Colour and opacity functions without nodes.

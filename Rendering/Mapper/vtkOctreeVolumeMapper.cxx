@@ -44,6 +44,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <new>
 #include <sstream>
 #include <stdexcept>
@@ -95,13 +96,13 @@ struct DataKey
   vtkMTimeType ScalarsTime = 0;
   vtkMTimeType InputTime = 0;
   const void* Pointer = nullptr;
-  Input::Kind Kind = Input::Kind::Invalid;
+  Input::Reading Reading;
   bool Cells = false;
 
   bool operator==(const DataKey& o) const
   {
     return this->Scalars == o.Scalars && this->ScalarsTime == o.ScalarsTime &&
-      this->InputTime == o.InputTime && this->Pointer == o.Pointer && this->Kind == o.Kind &&
+      this->InputTime == o.InputTime && this->Pointer == o.Pointer && this->Reading == o.Reading &&
       this->Cells == o.Cells;
   }
   bool operator!=(const DataKey& o) const { return !(*this == o); }
@@ -112,11 +113,13 @@ struct TableKey
 {
   vtkMTimeType Time = 0; // the property's and its functions' modification times
   double Range[2] = { 0, 0 };
+  double ColorRange[2] = { 0, 0 }; // the colour table of two dependent components
   int Resolution = 0;
 
   bool operator==(const TableKey& o) const
   {
     return this->Time == o.Time && this->Range[0] == o.Range[0] && this->Range[1] == o.Range[1] &&
+      this->ColorRange[0] == o.ColorRange[0] && this->ColorRange[1] == o.ColorRange[1] &&
       this->Resolution == o.Resolution;
   }
 };
@@ -132,26 +135,38 @@ vtkMTimeType TableTime(vtkVolumeProperty* prop)
   return std::max(t, prop->GetRGBTransferFunction(0)->GetMTime());
 }
 
-// The tables span the functions' own nodes (VTK's functions clamp outside them), not the data's
-// range: every piece of a distributed dataset then classifies identically. Only functions whose
-// nodes span nothing fall back to the data's range (computed once per data change by VTK).
-void TableRange(vtkVolumeProperty* prop, vtkDataArray* scalars, double range[2])
+// The range a table spans: the nodes of the functions it samples (VTK's functions clamp outside
+// them), not the data's range, so every piece of a distributed dataset classifies identically.
+// Only functions whose nodes span nothing fall back to the data's range of `component` (-1: the
+// magnitude; VTK computes it once per data change).
+void FunctionRange(vtkVolumeProperty* prop, bool color, bool opacity, vtkDataArray* scalars,
+  int component, double range[2])
 {
-  double colorRange[2], opacityRange[2];
-  if (prop->GetColorChannels(0) == 1)
+  range[0] = std::numeric_limits<double>::infinity();
+  range[1] = -range[0];
+  double r[2];
+  if (color)
   {
-    prop->GetGrayTransferFunction(0)->GetRange(colorRange);
+    if (prop->GetColorChannels(0) == 1)
+    {
+      prop->GetGrayTransferFunction(0)->GetRange(r);
+    }
+    else
+    {
+      prop->GetRGBTransferFunction(0)->GetRange(r);
+    }
+    range[0] = std::min(range[0], r[0]);
+    range[1] = std::max(range[1], r[1]);
   }
-  else
+  if (opacity)
   {
-    prop->GetRGBTransferFunction(0)->GetRange(colorRange);
+    prop->GetScalarOpacity(0)->GetRange(r);
+    range[0] = std::min(range[0], r[0]);
+    range[1] = std::max(range[1], r[1]);
   }
-  prop->GetScalarOpacity(0)->GetRange(opacityRange);
-  range[0] = std::min(colorRange[0], opacityRange[0]);
-  range[1] = std::max(colorRange[1], opacityRange[1]);
   if (!std::isfinite(range[0]) || !std::isfinite(range[1]) || !(range[1] > range[0]))
   {
-    scalars->GetRange(range, 0);
+    scalars->GetRange(range, component);
   }
   if (!std::isfinite(range[0]) || !std::isfinite(range[1]))
   {
@@ -164,7 +179,9 @@ void TableRange(vtkVolumeProperty* prop, vtkDataArray* scalars, double range[2])
 }
 
 // Samples the property's colour (or gray) and scalar opacity functions into the kernel's tables.
-void FillTables(vtkVolumeProperty* prop, const double range[2], int n, ov::TransferFunction& tf)
+// The opacity applies per ScalarOpacityUnitDistance of component `unitComponent`.
+void FillTables(vtkVolumeProperty* prop, const double range[2], int n, int unitComponent,
+  ov::TransferFunction& tf)
 {
   std::vector<float> rgb(3 * std::size_t(n));
   std::vector<float> opacity(static_cast<std::size_t>(n));
@@ -182,8 +199,35 @@ void FillTables(vtkVolumeProperty* prop, const double range[2], int n, ov::Trans
     prop->GetRGBTransferFunction(0)->GetTable(range[0], range[1], n, rgb.data());
   }
   prop->GetScalarOpacity(0)->GetTable(range[0], range[1], n, opacity.data());
-  const double unit = prop->GetScalarOpacityUnitDistance(0);
+  const double unit = prop->GetScalarOpacityUnitDistance(unitComponent);
   tf.SetTables(range[0], range[1], std::move(rgb), std::move(opacity), unit > 0 ? unit : 1.0);
+}
+
+// The kernel's tables for `volume` (VTK's rules for the functions of a vtkVolumeProperty):
+// - the usual case: one table of colour and opacity over both functions' range, at the
+//   voxel's scalar, with component 0's unit distance;
+// - dependent components (IndependentComponents off): the functions of index 0, the opacity
+//   table over the opacity function's range at the opacity component, with that component's
+//   ScalarOpacityUnitDistance (as vtkOpenGLGPUVolumeRayCastMapper takes it; ParaView sets only
+//   component 0's, so 1 applies there, for "Volume" as for us); with two components also a
+//   colour table (`colors`) over the colour function's own range, at component 0.
+void MakeTables(vtkVolumeProperty* prop, vtkDataArray* scalars, const ov::Volume& volume, int n,
+  ov::TransferFunction& tf, ov::TransferFunction* colors, TableKey& key)
+{
+  key.Resolution = n;
+  if (volume.color == ov::DependentColor::None)
+  {
+    FunctionRange(prop, true, true, scalars, volume.scalarComponent, key.Range);
+    FillTables(prop, key.Range, n, 0, tf);
+    return;
+  }
+  FunctionRange(prop, false, true, scalars, volume.scalarComponent, key.Range);
+  FillTables(prop, key.Range, n, volume.scalarComponent, tf);
+  if (volume.color == ov::DependentColor::OneComponent && colors)
+  {
+    FunctionRange(prop, true, false, scalars, 0, key.ColorRange);
+    FillTables(prop, key.ColorRange, n, volume.scalarComponent, *colors);
+  }
 }
 
 // Builds the octree; an allocation failure (a volume too big for the memory left) becomes a
@@ -367,8 +411,9 @@ public:
   DataKey Data;                  // what Volume was made from
   std::vector<double> Converted; // scalars of types the kernel does not read directly
 
-  ov::TransferFunction TF; // colour and opacity tables (scalars only)
-  TableKey Tables;         // what TF was sampled from
+  ov::TransferFunction TF;      // colour and opacity tables (scalars only)
+  ov::TransferFunction ColorTF; // two dependent components: the colour of component 0
+  TableKey Tables;              // what TF was sampled from
 
   ov::Octree Octree;
   bool OctreeValid = false;
@@ -639,12 +684,14 @@ bool vtkOctreeVolumeMapper::UpdateVolumeView()
     f.Input, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
   const bool independent = f.Property->GetIndependentComponents() != 0;
   DataKey key;
-  key.Kind = Input::Classify(f.Scalars, independent);
-  if (key.Kind == Input::Kind::Invalid)
+  key.Reading =
+    Input::Classify(f.Scalars, independent, cellFlag != 0, this->VectorMode, this->VectorComponent);
+  if (key.Reading.kind == Input::Kind::Invalid)
   {
-    this->ReportError(!f.Scalars ? Input::DescribeMissingScalars(f.Input, this->ScalarMode,
-                                     this->ArrayAccessMode, this->ArrayId, this->ArrayName)
-                                 : Input::DescribeUnsupportedArray(f.Scalars, independent));
+    this->ReportError(!f.Scalars
+        ? Input::DescribeMissingScalars(
+            f.Input, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName)
+        : Input::DescribeUnsupportedArray(f.Scalars, independent, this->VectorMode));
     return false;
   }
   key.Scalars = f.Scalars;
@@ -652,13 +699,14 @@ bool vtkOctreeVolumeMapper::UpdateVolumeView()
   key.InputTime = f.Input->GetMTime();
   key.Pointer = f.Scalars->GetVoidPointer(0);
   key.Cells = cellFlag != 0;
-  f.Packed = key.Kind != Input::Kind::Scalars;
+  f.Packed = key.Reading.kind != Input::Kind::Scalars;
   f.DataChanged = key != in.Data;
-  ov::Volume v = Input::Grid(f.Input, key.Cells, key.Kind);
+  ov::Volume v = Input::Grid(f.Input, key.Cells, key.Reading);
   if (f.DataChanged && !in.PendingEdits.empty() && in.OctreeValid &&
-    key.Scalars == in.Data.Scalars && key.Pointer == in.Data.Pointer && key.Kind == in.Data.Kind &&
-    key.Cells == in.Data.Cells && v.dims == in.Volume.dims && v.spacing == in.Volume.spacing &&
-    v.origin == in.Volume.origin && v.centering == in.Volume.centering)
+    key.Scalars == in.Data.Scalars && key.Pointer == in.Data.Pointer &&
+    key.Reading == in.Data.Reading && key.Cells == in.Data.Cells && v.dims == in.Volume.dims &&
+    v.spacing == in.Volume.spacing && v.origin == in.Volume.origin &&
+    v.centering == in.Volume.centering)
   {
     // The same array, written in place, and only where VoxelsModified() said: its modification
     // time moved with the edits. UpdateOctree applies them; the view stands.
@@ -674,7 +722,7 @@ bool vtkOctreeVolumeMapper::UpdateVolumeView()
   std::string bad = Input::CheckTupleCount(f.Scalars, v, key.Cells);
   if (bad.empty())
   {
-    bad = Input::View(f.Scalars, key.Kind, v, in.Converted);
+    bad = Input::View(f.Scalars, key.Reading, v, in.Converted);
   }
   if (bad.empty())
   {
@@ -713,14 +761,17 @@ bool vtkOctreeVolumeMapper::UpdateTransferFunction()
     this->ReportError(noNodes);
     return false;
   }
-  TableKey key;
-  key.Time = TableTime(f.Property);
-  key.Resolution = this->TransferFunctionResolution;
-  TableRange(f.Property, f.Scalars, key.Range);
-  f.TFTime = key.Time;
-  if (!(key == in.Tables) || f.DataChanged)
+  // The tables are made again when the property, a function, the resolution or the data
+  // changed; the ranges depend on nothing else (the functions' nodes, or the data's range).
+  const vtkMTimeType time = TableTime(f.Property);
+  f.TFTime = time;
+  if (time != in.Tables.Time || this->TransferFunctionResolution != in.Tables.Resolution ||
+    f.DataChanged)
   {
-    FillTables(f.Property, key.Range, key.Resolution, in.TF);
+    TableKey key;
+    key.Time = time;
+    MakeTables(
+      f.Property, f.Scalars, in.Volume, this->TransferFunctionResolution, in.TF, &in.ColorTF, key);
     in.Tables = key;
     in.ImageValid = false;
   }
@@ -822,7 +873,7 @@ bool vtkOctreeVolumeMapper::ApplyVoxelEdits()
     if (!in.Converted.empty())
     {
       // Types the kernel reads through a double copy: the whole copy again.
-      Input::View(f.Scalars, in.Data.Kind, in.Volume, in.Converted);
+      Input::View(f.Scalars, in.Data.Reading, in.Volume, in.Converted);
     }
     in.OctreeValid = false;
     return false;
@@ -910,6 +961,10 @@ bool vtkOctreeVolumeMapper::UpdateSettings()
     : ov::Interpolation::Linear;
   const double unit = prop->GetScalarOpacityUnitDistance(0);
   rs.voxelUnitDistance = unit > 0 ? unit : 1.0;
+  if (in.Volume.color == ov::DependentColor::OneComponent)
+  {
+    rs.dependentColors = &in.ColorTF;
+  }
   const double* grid = this->SampleGridBounds;
   if (grid[0] <= grid[1] && grid[2] <= grid[3] && grid[4] <= grid[5])
   {
@@ -1234,29 +1289,29 @@ vtkIdType vtkOctreeVolumeMapper::CountNonEmptyCells(
   int cellFlag = 0;
   vtkDataArray* scalars = vtkAbstractMapper::GetScalars(
     image, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
-  const Input::Kind kind = Input::Classify(scalars, property->GetIndependentComponents() != 0);
-  if (kind == Input::Kind::Invalid)
+  const Input::Reading reading = Input::Classify(scalars, property->GetIndependentComponents() != 0,
+    cellFlag != 0, this->VectorMode, this->VectorComponent);
+  if (reading.kind == Input::Kind::Invalid)
   {
     return -1;
   }
-  ov::Volume volume = Input::Grid(image, cellFlag != 0, kind);
+  ov::Volume volume = Input::Grid(image, cellFlag != 0, reading);
   std::vector<double> converted;
   if (!Input::CheckTupleCount(scalars, volume, cellFlag != 0).empty() ||
-    !Input::View(scalars, kind, volume, converted).empty() || !volume.Validate().empty())
+    !Input::View(scalars, reading, volume, converted).empty() || !volume.Validate().empty())
   {
     return -1;
   }
   ov::TransferFunction tf;
-  const bool packed = kind != Input::Kind::Scalars;
+  const bool packed = reading.kind != Input::Kind::Scalars;
   if (!packed)
   {
     if (!Input::CheckTransferFunctions(property).empty())
     {
       return -1;
     }
-    double range[2];
-    TableRange(property, scalars, range);
-    FillTables(property, range, this->TransferFunctionResolution, tf);
+    TableKey key;
+    MakeTables(property, scalars, volume, this->TransferFunctionResolution, tf, nullptr, key);
   }
   ov::Octree octree;
   if (!BuildOctree(octree, volume, packed ? nullptr : &tf, this->NumberOfThreads, {}).empty())
@@ -1316,6 +1371,8 @@ void vtkOctreeVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "AutoAdjustImageSampleDistance: " << this->AutoAdjustImageSampleDistance << "\n";
   os << indent << "UseOctree: " << this->UseOctree << "\n";
   os << indent << "TransferFunctionResolution: " << this->TransferFunctionResolution << "\n";
+  os << indent << "VectorMode: " << this->VectorMode
+     << " VectorComponent: " << this->VectorComponent << "\n";
   os << indent << "SampleGridBounds: " << this->SampleGridBounds[0] << " "
      << this->SampleGridBounds[1] << " " << this->SampleGridBounds[2] << " "
      << this->SampleGridBounds[3] << " " << this->SampleGridBounds[4] << " "

@@ -7,17 +7,26 @@
  * one ray per pixel, cast on the CPU by OpenMP threads, composited front to back, back to front
  * or to the first hit, and drawn into the render window as one textured quad.
  *
- * Input (scalars chosen with SetScalarMode / SelectScalarArray, point or cell data):
+ * Input (scalars chosen with SetScalarMode / SelectScalarArray, point or cell data), read in
+ * place (only unusual one-component types, such as unsigned int or 64-bit integers, are copied
+ * to double once per data change):
  * - one component of any numeric type, mapped by the volume property's colour and scalar
  *   opacity functions (ScalarOpacityUnitDistance, gradient opacity and shading apply);
- * - four unsigned char components with IndependentComponents off: RGBA taken as is;
+ * - 2 or more components with IndependentComponents on: their magnitude or one component
+ *   (SetVectorMode), mapped like one component;
+ * - 2 components with IndependentComponents off: colour from the first through the colour
+ *   function, opacity from the second through the opacity function (VTK's dependent
+ *   components; ParaView's separate opacity array is such an array);
+ * - 4 unsigned char components with IndependentComponents off: point data is interpolated,
+ *   colour from components 0-2, opacity from component 3 through the scalar opacity function
+ *   (VTK's semantics); cell data are RGBA voxels, colour and alpha as they are;
  * - one 32-bit integer component with IndependentComponents off: packed RGBA, red in the least
  *   significant byte (VTK's RGBA byte order); 0 (alpha 0) is empty;
  * - one 64-bit integer component with IndependentComponents off: packed RGBA in the low half,
  *   the high half left to the application.
  * Cell data renders as constant voxels, integrated exactly. Point data is interpolated as the
- * property's InterpolationType says (linear: trilinear, nearest). Colours given per point
- * (RGBA point data) render as voxels centred on the points.
+ * property's InterpolationType says (linear: trilinear, nearest). Packed colours given per point
+ * render as voxels centred on the points.
  *
  * The opaque geometry already drawn stops the rays (its depth buffer is read back). In FirstHit
  * mode the quad writes the per-pixel depth of the first hit (gl_FragDepth), so later geometry and
@@ -173,6 +182,33 @@ public:
   vtkGetMacro(TransferFunctionResolution, int);
   ///@}
 
+  /// What a multi-component array is rendered by, with IndependentComponents on (as
+  /// vtkSmartVolumeMapper's vector modes, and ParaView's colour map's vector mode).
+  enum VectorModeType
+  {
+    DISABLED = -1,
+    MAGNITUDE = 0,
+    COMPONENT = 1
+  };
+
+  ///@{
+  /**
+   * Arrays of 2 or more components with IndependentComponents on: MAGNITUDE renders the
+   * Euclidean norm of each tuple, COMPONENT the component VectorComponent, both computed per
+   * voxel read, in place (no copy of the array), and the octree classifies on the same quantity.
+   * DISABLED (default) leaves such arrays unrendered (per-component transfer functions are not
+   * supported). One-component arrays ignore it. VectorComponent: range [0, 255], default 0
+   * (clamped to the array's last component).
+   */
+  vtkSetClampMacro(VectorMode, int, DISABLED, COMPONENT);
+  vtkGetMacro(VectorMode, int);
+  void SetVectorModeToMagnitude() { this->SetVectorMode(MAGNITUDE); }
+  void SetVectorModeToComponent() { this->SetVectorMode(COMPONENT); }
+  void SetVectorModeToDisabled() { this->SetVectorMode(DISABLED); }
+  vtkSetClampMacro(VectorComponent, int, 0, 255);
+  vtkGetMacro(VectorComponent, int);
+  ///@}
+
   ///@{
   /**
    * Box (xmin, xmax, ymin, ymax, zmin, zmax, in the image's data coordinates) from whose ray
@@ -321,6 +357,8 @@ protected:
   bool AutoAdjustImageSampleDistance = true;
   bool UseOctree = true;
   int TransferFunctionResolution = 4096;
+  int VectorMode = DISABLED;
+  int VectorComponent = 0;
   double SampleGridBounds[6] = { 0, -1, 0, -1, 0, -1 };
   int NumberOfImageParts = 1;
   int ImagePart = 0;

@@ -353,6 +353,20 @@ void vtkOctreeVolumeRepresentation::UpdateMapperParameters()
   this->OctreeMapper->SetClearOtherImageParts(this->GroupMembers > 1 &&
     this->OctreeMapper->GetCompositingMode() != vtkOctreeVolumeMapper::FirstHit);
 
+  // Vectors: what ParaView's "Volume" gives vtkSmartVolumeMapper, the colour map's vector
+  // mode and component (MAGNITUDE, COMPONENT) with independent components; dependent
+  // components ignore it.
+  if (vtkColorTransferFunction* ctf = this->Property->GetRGBTransferFunction(0))
+  {
+    const bool independent = this->Property->GetIndependentComponents() != 0;
+    const int mode = ctf->GetVectorMode();
+    this->OctreeMapper->SetVectorMode(independent &&
+          (mode == vtkScalarsToColors::MAGNITUDE || mode == vtkScalarsToColors::COMPONENT)
+        ? mode
+        : vtkOctreeVolumeMapper::DISABLED);
+    this->OctreeMapper->SetVectorComponent(ctf->GetVectorComponent());
+  }
+
   vtkImageData* image = vtkImageData::SafeDownCast(this->Cache);
   int association;
   const char* name = ChosenArray(this->GetInputArrayInformation(0), association);

@@ -627,6 +627,68 @@ def case_voxel_edits():
     check(np.array_equal(flipped, fresh), "the rebuilt volume differs from a fresh mapper's")
 
 
+def case_multicomponent():
+    """Multi-component arrays through the mapper in a VTK window: the magnitude of a 3-component
+    float32 array (SetVectorModeToMagnitude) and one component draw as the one-component arrays
+    of those quantities do; without a vector mode such an array draws nothing and says why, once;
+    4 unsigned char components as point data with IndependentComponents off follow VTK's
+    semantics (colour from 0-2, opacity from the opacity function at component 3 with component
+    3's unit distance), as VTK's GPU mapper draws them; as cell data they stay RGBA voxels."""
+    n = 32
+    z, y, x = np.mgrid[0:n, 0:n, 0:n].astype(np.float64) / (n - 1)
+    vec = np.stack([np.sin(3 * x) * (1 - y), np.cos(2 * y + z) * x, z * z - 0.3 * y], axis=3)
+    vec = vec.astype(np.float32)
+    prop = scalar_property(0.0, 1.2, opacity=0.5, threshold=0.3)
+    for mode, quantity in (("magnitude", np.sqrt(np.sum(vec.astype(np.float64) ** 2, axis=3))),
+                           ("component", vec[..., 1].astype(np.float64))):
+        def conf(m, mode=mode):
+            if mode == "magnitude":
+                m.SetVectorModeToMagnitude()
+            else:
+                m.SetVectorModeToComponent()
+                m.SetVectorComponent(1)
+        ours, w2i, *_ = render_case(image_from(vec), prop, conf)
+        reference, *_ = render_case(image_from(quantity), prop)
+        print("%s: RMSE %.4f against the one-component array of it" % (mode, rmse(ours, reference)))
+        check(visible(ours) > 0.05, mode + ": nothing visible")
+        check(np.array_equal(ours, reference), mode + ": differs from its one-component array")
+        compare_baseline("vector_" + mode, ours, w2i)
+    messages = ovtest.Messages()
+    none, *_ = render_case(image_from(vec), prop)
+    check(visible(none) == 0.0, "without a vector mode nothing is drawn")
+    check(len(messages.errors) == 1 and "VectorMode DISABLED" in messages.errors[0],
+          "without a vector mode: one error naming it (%s)" % messages.errors)
+    # RGBA point data, VTK's semantics, against VTK's GPU mapper.
+    rgba = np.zeros((n, n, n, 4), np.uint8)
+    rgba[..., 0] = (255 * x).astype(np.uint8)
+    rgba[..., 1] = (255 * y).astype(np.uint8)
+    rgba[..., 2] = 160
+    rgba[..., 3] = (255 * np.clip(1.5 - 2 * np.sqrt((x - .5) ** 2 + (y - .5) ** 2 + (z - .5) ** 2),
+                                  0, 1)).astype(np.uint8)
+    direct = vtkVolumeProperty()
+    direct.IndependentComponentsOff()
+    otf = vtkPiecewiseFunction()
+    otf.AddPoint(0, 0.0)
+    otf.AddPoint(80, 0.0)
+    otf.AddPoint(255, 0.6)
+    direct.SetScalarOpacity(otf)
+    direct.SetScalarOpacityUnitDistance(3, 2.0)  # the opacity component's
+    direct.SetInterpolationTypeToLinear()
+    ours, w2i, *_ = render_case(image_from(rgba), direct, lambda m: m.SetSampleDistance(0.5))
+    gpu_mapper = vtkOpenGLGPUVolumeRayCastMapper()
+    gpu_mapper.SetSampleDistance(0.5)
+    gpu_mapper.AutoAdjustSampleDistancesOff()
+    ren, rw = make_window(None)
+    ren.AddVolume(volume_for(image_from(rgba), direct, gpu_mapper)[0])
+    standard_view(ren)
+    gpu, _ = capture(rw)
+    e = rmse(ours, gpu)
+    print("RGBA point data: RMSE %.2f against the GPU mapper" % e)
+    check(visible(ours) > 0.1, "RGBA point data: nothing visible")
+    check(e < 1.5, "RGBA point data differs from the GPU mapper (RMSE %.2f)" % e)
+    compare_baseline("rgba8_point", ours, w2i)
+
+
 CASES = {
     "modes": case_modes,
     "input_kinds": case_input_kinds,
@@ -644,6 +706,7 @@ CASES = {
     "contexts": case_contexts,
     "nonempty_cells": case_nonempty_cells,
     "voxel_edits": case_voxel_edits,
+    "multicomponent": case_multicomponent,
 }
 
 os.makedirs(args.out, exist_ok=True)

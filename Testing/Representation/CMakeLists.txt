@@ -14,6 +14,17 @@ endforeach ()
 set_property(TEST TestRepresentation.empty TestRepresentation.modes APPEND PROPERTY
   FAIL_REGULAR_EXPRESSION "ERR\\|" "WARN\\|")
 
+# Data parity with "Volume": each kind of data as "Volume" and as "Octree Volume", image against
+# image (TestParity.py).
+foreach (_case IN ITEMS vector_magnitude vector_component rgba_points separate_opacity
+    two_components)
+  add_test(NAME TestParity.${_case}
+    COMMAND "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestParity.py"
+            "${OCTREEVOLUME_PLUGIN}" ${_case} "${OCTREEVOLUME_TEST_OUTPUT}/parity")
+  set_tests_properties(TestParity.${_case} PROPERTIES LABELS paraview TIMEOUT 300)
+  octreevolume_rendering_test(TestParity.${_case})
+endforeach ()
+
 # A plain vtkRenderWindow with vtkOctreeVolumeMapper beside a ParaView view, .vti files shown and
 # deleted in turn as "Volume" and "Octree Volume": no OpenGL error, no blank frame.
 add_test(NAME TestMixedWindows

@@ -103,9 +103,16 @@ try:
         ColorBy(d, ("POINTS", "names"))
         restore = restore_input
     elif case == "components5":
+        # Five components mapped through the colour map render by magnitude or a component, as
+        # "Volume" renders them; with Map Scalars off (dependent components) five are an error
+        # for both.
         expected = "array 'five' has 5 components of type float"
         ColorBy(d, ("POINTS", "five"))
-        restore = restore_input
+        d.MapScalars = 0
+
+        def restore():
+            d.MapScalars = 1
+            restore_input()
     elif case == "zero_extent":
         expected = "the input image has no points: its extent"
         # What a broken reader or filter might hand on: an extent with no points in z, its

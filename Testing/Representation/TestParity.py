@@ -1,0 +1,151 @@
+"""Data parity with ParaView's "Volume": the same data, view, colour map and opacity drawn as
+"Volume" (vtkSmartVolumeMapper, GPU path on Mesa) and as "Octree Volume", compared image to
+image. One case per run (pvpython, builtin session).
+
+Usage: pvpython TestParity.py <plugin.so> <case> <out dir>
+
+Cases:
+  vector_magnitude  a 3-component float array (Gradient of the wavelet) coloured by Magnitude
+  vector_component  the same coloured by its X component
+  rgba_points       4 unsigned char components as point data with Map Scalars off: colour
+                    from components 0-2, opacity from component 3 through the opacity function
+  separate_opacity  colour by one array, opacity by another (Use Separate Opacity Array)
+  two_components    a 2-component array with Multi Components Mapping on: colour from the first
+                    component, opacity from the second
+"""
+import os
+import sys
+import traceback
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Python"))
+import ovtest  # noqa: E402
+from ovtest import check, finish  # noqa: E402
+
+# Extra arrays on the wavelet (programmable filter script): 'rgba' (4 x uint8: a colour ramp
+# along x and y, alpha from RTData), 'pair' (2 x float32: a smooth field, and RTData).
+ARRAYS_SCRIPT = """
+import numpy as np
+from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+inp = self.GetInputDataObject(0, 0)
+out = self.GetOutputDataObject(0)
+out.ShallowCopy(inp)
+rt = vtk_to_numpy(inp.GetPointData().GetArray('RTData')).astype(np.float64)
+n = inp.GetNumberOfPoints()
+dims = inp.GetDimensions()
+i = np.arange(n) % dims[0]
+j = (np.arange(n) // dims[0]) % dims[1]
+k = np.arange(n) // (dims[0] * dims[1])
+t = np.clip((rt - 37.0) / 240.0, 0, 1)
+rgba = np.zeros((n, 4), np.uint8)
+rgba[:, 0] = (255 * i / (dims[0] - 1)).astype(np.uint8)
+rgba[:, 1] = (255 * j / (dims[1] - 1)).astype(np.uint8)
+rgba[:, 2] = 140
+rgba[:, 3] = (255 * t).astype(np.uint8)
+a = numpy_to_vtk(rgba, deep=1)
+a.SetName('rgba')
+out.GetPointData().AddArray(a)
+other = (0.5 + 0.5 * np.sin(k / 4.0) * np.cos(i / 5.0)).astype(np.float32)
+pair = np.stack([other, rt.astype(np.float32)], axis=1)
+p = numpy_to_vtk(np.ascontiguousarray(pair), deep=1)
+p.SetName('pair')
+out.GetPointData().AddArray(p)
+o = numpy_to_vtk(other, deep=1)
+o.SetName('other')
+out.GetPointData().AddArray(o)
+"""
+
+try:
+    from paraview.simple import *  # noqa: F401,F403
+    plugin, case, out = sys.argv[1:4]
+    os.makedirs(out, exist_ok=True)
+    LoadPlugin(plugin, remote=False, ns=globals())
+    messages = ovtest.Messages()
+
+    wavelet = Wavelet()
+    wavelet.WholeExtent = [-20, 20, -20, 20, -20, 20]
+
+    def parity(source, color_by, configure, max_rmse, name=None):
+        """Draws `source` coloured by `color_by` as "Octree Volume" and as "Volume" in one view
+        (configure(display) sets colour map, opacity and options), and compares."""
+        name = name or case
+        v = ovtest.new_view(240)
+        d = Show(source, v)
+        d.SetRepresentationType("Octree Volume")
+        ColorBy(d, color_by)
+        configure(d)
+        ovtest.frame(v)
+        shots = {}
+        for rep in ("Octree Volume", "Volume"):
+            d.SetRepresentationType(rep)
+            Render(v)
+            path = os.path.join(out, "%s_%s.png" % (name, rep.replace(" ", "_")))
+            SaveScreenshot(path, v)
+            shots[rep] = ovtest.read_png(path)
+            share = ovtest.visible(shots[rep])
+            print("%s as %s: %.1f %% of the view shows the volume" % (name, rep, 100 * share))
+            check(share > 0.1, "%s as %s: nothing visible" % (name, rep))
+        e = ovtest.rmse(shots["Octree Volume"], shots["Volume"])
+        print("%s: Octree Volume vs Volume RMSE %.2f (bound %.1f)" % (name, e, max_rmse))
+        check(e < max_rmse, "%s: Octree Volume differs from Volume (RMSE %.2f)" % (name, e))
+        return d
+
+    if case in ("vector_magnitude", "vector_component"):
+        grad = Gradient(Input=wavelet)
+        grad.ScalarArray = ["POINTS", "RTData"]
+        grad.ResultArrayName = "grad"
+        component = "Magnitude" if case == "vector_magnitude" else "X"
+
+        def configure(d):
+            lut = GetColorTransferFunction("grad")
+            otf = GetOpacityTransferFunction("grad")
+            if component == "Magnitude":
+                lut.RescaleTransferFunction(0.0, 20.0)
+                otf.Points = [0, 0, 0.5, 0, 6, 0, 0.5, 0, 20, 0.4, 0.5, 0]
+            else:
+                lut.RescaleTransferFunction(-15.0, 15.0)
+                otf.Points = [-15, 0.4, 0.5, 0, -4, 0, 0.5, 0, 4, 0, 0.5, 0, 15, 0.4, 0.5, 0]
+        # Measured 0.79 (magnitude), 1.00 (X): the GPU mapper's first-order sampling.
+        parity(grad, ("POINTS", "grad", component), configure, 2.5)
+
+    elif case in ("rgba_points", "separate_opacity", "two_components"):
+        arrays = ProgrammableFilter(Input=wavelet)
+        arrays.Script = ARRAYS_SCRIPT
+        arrays.CopyArrays = 0
+        if case == "rgba_points":
+            def configure(d):
+                d.MapScalars = 0
+                otf = GetOpacityTransferFunction("rgba")
+                otf.Points = [0, 0, 0.5, 0, 60, 0, 0.5, 0, 255, 0.5, 0.5, 0]
+                d.ScalarOpacityFunction = otf
+            parity(arrays, ("POINTS", "rgba"), configure, 1.2)  # measured 0.40
+        elif case == "separate_opacity":
+            def configure(d):
+                lut = GetColorTransferFunction("other")
+                lut.RescaleTransferFunction(0.0, 1.0)
+                d.UseSeparateOpacityArray = 1
+                d.OpacityArrayName = ["POINTS", "RTData"]
+                otf = GetOpacityTransferFunction("other")
+                otf.Points = [0, 0, 0.5, 0, 1, 0, 0.5, 0]  # unused: opacity from RTData below
+                d.ScalarOpacityFunction = CreatePiecewiseFunction(
+                    Points=[37, 0, 0.5, 0, 120, 0, 0.5, 0, 277, 0.4, 0.5, 0])
+            parity(arrays, ("POINTS", "other"), configure, 1.2)  # measured 0.45
+        else:
+            def configure(d):
+                d.MultiComponentsMapping = 1
+                lut = GetColorTransferFunction("pair")
+                lut.VectorMode = "Component"
+                lut.VectorComponent = 0
+                lut.RescaleTransferFunction(0.0, 1.0)
+                d.ScalarOpacityFunction = CreatePiecewiseFunction(
+                    Points=[37, 0, 0.5, 0, 120, 0, 0.5, 0, 277, 0.4, 0.5, 0])
+            parity(arrays, ("POINTS", "pair", "X"), configure, 1.2)  # measured 0.45
+    else:
+        raise RuntimeError("unknown case " + case)
+
+    check(not messages.errors, "errors logged: %s" % messages.errors)
+    ovtest.close_views()
+except Exception:
+    os.write(2, traceback.format_exc().encode())
+    os._exit(1)
+
+finish()
