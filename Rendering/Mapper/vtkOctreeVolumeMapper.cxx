@@ -46,6 +46,7 @@
 #include <functional>
 #include <limits>
 #include <new>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -460,6 +461,7 @@ public:
   bool WarnedAboutPeeling = false;
   std::string LastError;
   vtkMTimeType LastErrorInputTime = 0; // the input as it was when LastError was reported
+  std::set<std::string> Unsupported;   // warnings given (each once)
 
   // ---- OpenGL objects: all made in GLWindow's context. Each registers with that window, which
   // releases it (in its own context) when the window goes; ReleaseGL() does it earlier.
@@ -574,6 +576,15 @@ void vtkOctreeVolumeMapper::ReportError(const std::string& message)
     vtkErrorMacro(<< message);
     in.LastError = message;
     in.LastErrorInputTime = inputTime;
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeMapper::ReportUnsupported(const std::string& message)
+{
+  if (this->Internals->Unsupported.insert(message).second)
+  {
+    vtkWarningMacro(<< message);
   }
 }
 
@@ -938,6 +949,25 @@ bool vtkOctreeVolumeMapper::UpdateSettings()
   {
     this->ReportError(badCamera);
     return false;
+  }
+
+  // ---- What this mapper does not do, said once each (none is silently ignored).
+  if (this->BlendMode != vtkVolumeMapper::COMPOSITE_BLEND)
+  {
+    this->ReportUnsupported("BlendMode " + std::to_string(this->BlendMode) +
+      " (isosurface, slice, maximum/minimum/average/additive intensity) is not supported: the "
+      "volume is composited (COMPOSITE_BLEND); CompositingMode chooses front to back, back to "
+      "front or first hit");
+  }
+  if (f.Property->GetTransferFunctionMode() == vtkVolumeProperty::TF_2D)
+  {
+    this->ReportUnsupported("2-D transfer functions (TF_2D) are not supported: the 1-D colour "
+                            "and opacity functions are used");
+  }
+  if (f.Property->GetScatteringAnisotropy() != 0)
+  {
+    this->ReportUnsupported("volumetric scattering (ScatteringAnisotropy) is not supported: "
+                            "the volume is lit by the Shade settings alone");
   }
 
   // ---- The kernel's settings.

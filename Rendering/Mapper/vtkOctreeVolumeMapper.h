@@ -393,6 +393,9 @@ protected:
   /// (false) marks it for a rebuild when the edits are too many.
   bool ApplyVoxelEdits();
 
+  /// Warns (vtkWarningMacro) once per mapper that a setting it does not honour is in use.
+  void ReportUnsupported(const std::string& message);
+
   /// Reports `message` with vtkErrorMacro once per distinct problem (again only after a good
   /// frame or a change of the input).
   void ReportError(const std::string& message);

@@ -125,6 +125,48 @@ void vtkOctreeVolumeRepresentation::SetInteractiveImageSampleDistance(double v)
 }
 
 //------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::SetRequestedRenderMode(int mode)
+{
+  this->Superclass::SetRequestedRenderMode(mode);
+  if (mode != 0) // vtkSmartVolumeMapper::DefaultRenderMode
+  {
+    this->WarnUnsupported("VolumeRenderingMode picks one of vtkSmartVolumeMapper's mappers and "
+                          "does not apply to \"Octree Volume\"");
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::SetGlobalIlluminationReach(float reach)
+{
+  this->Superclass::SetGlobalIlluminationReach(reach);
+  if (reach != 0)
+  {
+    this->WarnUnsupported("GlobalIlluminationReach (the GPU mapper's volumetric shadows) is not "
+                          "supported by \"Octree Volume\"");
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::SetVolumetricScatteringBlending(float blending)
+{
+  this->Superclass::SetVolumetricScatteringBlending(blending);
+  if (blending != 0)
+  {
+    this->WarnUnsupported("VolumetricScatteringBlending (the GPU mapper's scattering) is not "
+                          "supported by \"Octree Volume\"");
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::WarnUnsupported(const std::string& message)
+{
+  if (this->Warned.insert(message).second)
+  {
+    vtkWarningMacro(<< message);
+  }
+}
+
+//------------------------------------------------------------------------------
 void vtkOctreeVolumeRepresentation::SetReplicationGroupSize(int v)
 {
   v = std::min(std::max(v, 0), 65536);

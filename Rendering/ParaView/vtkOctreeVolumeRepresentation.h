@@ -32,6 +32,7 @@
 #include "vtkImageVolumeRepresentation.h"
 #include "vtkNew.h" // for vtkNew
 
+#include <set>    // for std::set
 #include <string> // for std::string
 #include <vector> // for std::vector
 
@@ -83,6 +84,18 @@ public:
   vtkGetMacro(GroupMember, int);
   ///@}
 
+  ///@{
+  /**
+   * Settings of "Volume" that only ParaView's GPU and smart mappers have. They are passed on
+   * (the properties stay shared with "Volume") and warned about once when set to anything but
+   * their default, since "Octree Volume" does not draw them. (Blend modes, 2-D transfer
+   * functions and scattering are warned about by vtkOctreeVolumeMapper.)
+   */
+  void SetRequestedRenderMode(int mode);
+  void SetGlobalIlluminationReach(float reach);
+  void SetVolumetricScatteringBlending(float blending);
+  ///@}
+
   int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,
     vtkInformation* outInfo) override;
 
@@ -123,7 +136,9 @@ protected:
   vtkOctreeVolumeMapper* OctreeMapper; // the same object as VolumeMapper
   vtkNew<vtkColorTransferFunction> FallbackColor;
   vtkNew<vtkPiecewiseFunction> FallbackOpacity;
-  std::string LastInputError; // bad input the mapper is not called for, reported once
+  std::string LastInputError;   // bad input the mapper is not called for, reported once
+  std::set<std::string> Warned; // settings that do not apply, each warned about once
+  void WarnUnsupported(const std::string& message);
 
 private:
   vtkOctreeVolumeRepresentation(const vtkOctreeVolumeRepresentation&) = delete;

@@ -2,7 +2,7 @@
 # policy, plugin loading and installation.
 
 # The representation in pvpython: each case its own test.
-foreach (_case IN ITEMS modes switching packed bad_state empty)
+foreach (_case IN ITEMS modes switching packed bad_state empty unsupported)
   add_test(NAME TestRepresentation.${_case}
     COMMAND "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestRepresentation.py"
             "${OCTREEVOLUME_PLUGIN}" ${_case} "${OCTREEVOLUME_BASELINES}"

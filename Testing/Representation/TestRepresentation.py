@@ -168,6 +168,35 @@ try:
         SaveScreenshot(path, v)
         check(ovtest.visible(ovtest.read_png(path)) > 0.2, "state file with SampleDistance -1")
 
+    elif case == "unsupported":
+        # Settings of "Volume" that "Octree Volume" does not draw are warned about, once each,
+        # never silently ignored; the volume still draws (composited).
+        messages = ovtest.Messages()
+        v = new_view(160)
+        d = Show(Wavelet(), v)
+        d.SetRepresentationType("Octree Volume")
+        ColorBy(d, ("POINTS", "RTData"))
+        wavelet_tf()
+        frame(v)
+        ref = shot(v, "unsupported_reference", baseline=False)
+        check(not messages.warnings, "defaults warned: %s" % messages.warnings)
+        settings = (("BlendMode", "Isosurface", "BlendMode"),
+                    ("VolumeRenderingMode", "Ray Cast Only", "VolumeRenderingMode"),
+                    ("UseTransfer2D", 1, "2-D transfer functions"),
+                    ("GlobalIlluminationReach", 0.5, "GlobalIlluminationReach"),
+                    ("VolumetricScatteringBlending", 0.5, "VolumetricScatteringBlending"),
+                    ("VolumeAnisotropy", 0.3, "ScatteringAnisotropy"))
+        for prop, value, text in settings:
+            del messages.warnings[:]
+            setattr(d, prop, value)
+            arr = shot(v, "unsupported_%s" % prop, baseline=False)
+            shot(v, "unsupported_%s_again" % prop, baseline=False)
+            hits = [w for w in messages.warnings if text in w]
+            print("%s = %r: %s" % (prop, value, hits))
+            check(len(hits) == 1, "%s: %d warnings naming it, expected one" % (prop, len(hits)))
+            check(ovtest.visible(arr) > 0.2, "%s: the volume is gone" % prop)
+        check(ovtest.rmse(arr, ref) < 0.5, "the ignored settings changed the picture")
+
     elif case == "empty":
         # An empty image and an image without arrays render nothing, silently.
         v = new_view(120)
