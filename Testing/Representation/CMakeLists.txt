@@ -2,7 +2,7 @@
 # policy, plugin loading and installation.
 
 # The representation in pvpython: each case its own test.
-foreach (_case IN ITEMS modes switching packed bad_state empty)
+foreach (_case IN ITEMS modes switching packed bad_state empty unsupported)
   add_test(NAME TestRepresentation.${_case}
     COMMAND "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestRepresentation.py"
             "${OCTREEVOLUME_PLUGIN}" ${_case} "${OCTREEVOLUME_BASELINES}"
@@ -13,6 +13,17 @@ endforeach ()
 # Empty inputs must not even warn.
 set_property(TEST TestRepresentation.empty TestRepresentation.modes APPEND PROPERTY
   FAIL_REGULAR_EXPRESSION "ERR\\|" "WARN\\|")
+
+# Data parity with "Volume": each kind of data as "Volume" and as "Octree Volume", image against
+# image (TestParity.py).
+foreach (_case IN ITEMS vector_magnitude vector_component rgba_points separate_opacity
+    two_components)
+  add_test(NAME TestParity.${_case}
+    COMMAND "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestParity.py"
+            "${OCTREEVOLUME_PLUGIN}" ${_case} "${OCTREEVOLUME_TEST_OUTPUT}/parity")
+  set_tests_properties(TestParity.${_case} PROPERTIES LABELS paraview TIMEOUT 300)
+  octreevolume_rendering_test(TestParity.${_case})
+endforeach ()
 
 # A plain vtkRenderWindow with vtkOctreeVolumeMapper beside a ParaView view, .vti files shown and
 # deleted in turn as "Volume" and "Octree Volume": no OpenGL error, no blank frame.
