@@ -3,6 +3,7 @@
 set(_ov_core_sources
   ovCamera.cxx
   ovOctree.cxx
+  ovPreIntegration.cxx
   ovRay.cxx
   ovRenderer.cxx
   ovTransferFunction.cxx
@@ -12,6 +13,7 @@ set(_ov_core_headers
   ovCamera.h
   ovOctree.h
   ovParallel.h
+  ovPreIntegration.h
   ovRay.h
   ovRenderer.h
   ovTransferFunction.h
