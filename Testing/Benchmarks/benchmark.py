@@ -13,10 +13,12 @@ mapper's image is blank or its error is beyond sanity (RMSE > 20/255), or the re
 converged.
 """
 import argparse
+import atexit
 import json
 import math
 import os
 import platform
+import shutil
 import statistics
 import subprocess
 import sys
@@ -35,6 +37,8 @@ p.add_argument("--labels", default="", help="only rows whose label contains one 
                "comma-separated strings, and no extras (to add rows to an earlier run)")
 p.add_argument("--report", default="", help="write results.md and plots from this results.json "
                "without measuring")
+p.add_argument("--ref-cache", default="", help="folder keeping reference images between runs "
+               "(keyed by a hash of the scene's data and the reference's whole spec)")
 a = p.parse_args()
 sys.path.insert(0, a.python_dir)
 
@@ -54,6 +58,7 @@ MRI = "/usr/share/doc/insighttoolkit5-examples/examples/Data/KmeansTest_T1UCharR
 REF = os.path.join(a.bin_dir, "ovReferenceRender")
 os.makedirs(os.path.join(a.out, "plots"), exist_ok=True)
 tmp = tempfile.mkdtemp(prefix="ovbench-")
+atexit.register(shutil.rmtree, tmp, True)  # scene files and references: hundreds of MiB
 failures = []
 
 
@@ -66,8 +71,10 @@ def log(*args):
 
 class Scene:
     def __init__(self, name, values=None, nodes=None, rgba=None, spacing=(1, 1, 1), what="",
-                 unit=1.0):
+                 unit=1.0, inside=False):
         self.name, self.values, self.nodes, self.rgba = name, values, nodes, rgba
+        self.inside = inside  # cameras inside the box (the near plane cuts it)
+        self.ref_step = 1.0  # the reference's substep, relative to the run's
         self.unit = float(unit)  # ScalarOpacityUnitDistance
         self.spacing = tuple(float(s) for s in spacing)
         self.what = what
@@ -165,6 +172,45 @@ def mri():
                  what="T1 MRI, %dx%dx%d uint8 (insighttoolkit5-examples)" % d)
 
 
+def dense_inside(n):
+    """The dense field seen from inside the volume: the near plane cuts the box."""
+    sc = dense(n)
+    sc.name, sc.inside, sc.what = "dense-inside", True, "dense field, camera inside the volume"
+    return sc
+
+
+def labels(n):
+    """A uint8 label volume (tissue classes 0-5 as a segmentation gives them), point data, and a
+    transfer function with one opacity step per label (each label's range [l - 1/2, l + 1/2]
+    gets its colour and opacity; the steps are 1/100 wide)."""
+    x, y, z = grid(n)
+    lab = np.zeros(x.shape, np.uint8)
+    r = np.sqrt(((x - 0.5) / 0.42) ** 2 + ((y - 0.5) / 0.36) ** 2 + ((z - 0.5) / 0.40) ** 2)
+    lab[r < 1.0] = 1                                  # "skin"
+    lab[r < 0.93] = 2                                 # "fat"
+    lab[(r < 0.80) & (r >= 0.72)] = 3                 # "bone", a shell
+    rng = np.random.default_rng(5)
+    for label in (4, 4, 5, 5, 5):                     # "organs"
+        c = rng.uniform(0.35, 0.65, 3)
+        rad = rng.uniform(0.05, 0.12)
+        lab[((x - c[0]) ** 2 + (y - c[1]) ** 2 + (z - c[2]) ** 2) < rad ** 2] = label
+    colors = {1: (0.9, 0.7, 0.6), 2: (0.9, 0.8, 0.3), 3: (1.0, 1.0, 0.9), 4: (0.8, 0.1, 0.1),
+              5: (0.2, 0.3, 0.9)}
+    opac = {1: 0.02, 2: 0.005, 3: 0.4, 4: 0.25, 5: 0.15}
+    nodes = [(0, 0, 0, 0, 0)]
+    for l in range(1, 6):
+        cr, cg, cb = colors[l]
+        nodes += [(l - 0.5, cr, cg, cb, 0.0), (l - 0.49, cr, cg, cb, opac[l]),
+                  (l + 0.49, cr, cg, cb, opac[l]), (l + 0.5, cr, cg, cb, 0.0)]
+    sc = Scene("labels", lab, nodes, what="uint8 labels 0-5, one opacity step per label",
+               unit=n / 256.0)
+    # Label boundaries are steps of the data and of the transfer function at once: the reference
+    # needs half the usual substep to converge (measured at 48^3: 0.061 -> 0.021 -> 0.005 RMSE
+    # between substeps 1/16, 1/32, 1/64, 1/128).
+    sc.ref_step = 0.5
+    return sc
+
+
 # ---------------------------------------------------------------------------------------------
 # VTK side: data, property, window, cameras.
 
@@ -218,6 +264,9 @@ def vtk_property(scene, nearest=False):
 
 def views(scene):
     """(name, azimuth, elevation, parallel) of the cameras whose images are compared."""
+    if scene.inside:
+        return [("inside 30/20", 30, 20, False), ("inside 120/-25", 120, -25, False),
+                ("inside 250/10", 250, 10, False)]
     return [("persp 30/20", 30, 20, False), ("persp 120/-25", 120, -25, False),
             ("parallel 30/20", 30, 20, True)]
 
@@ -235,6 +284,20 @@ def set_view(ren, scene, view, extra_azimuth=0.0):
     _, az, el, par = view
     b = bounds(scene)
     cam = ren.GetActiveCamera()
+    if scene.inside:
+        # From a point 30 % of the box off its centre, looking at the centre through a wide lens;
+        # VTK's clipping range then puts the near plane just in front of the eye.
+        c = [0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5])]
+        cam.SetFocalPoint(*c)
+        cam.SetPosition(c[0], c[1], c[2] + 0.3 * (b[5] - b[4]))
+        cam.SetViewUp(0, 1, 0)
+        cam.SetParallelProjection(False)
+        cam.SetViewAngle(70)
+        cam.Azimuth(az + extra_azimuth)
+        cam.Elevation(el)
+        cam.OrthogonalizeViewUp()
+        ren.ResetCameraClippingRange(b)
+        return
     cam.SetPosition(0, 0, 1)
     cam.SetFocalPoint(0, 0, 0)
     cam.SetViewUp(0, 1, 0)
@@ -300,9 +363,38 @@ def scene_files(scene):
     return key + ".f64"
 
 
+_data_hashes = {}
+
+
 def reference(scene, matrix, size, step):
     path = scene_files(scene)
     spec = os.path.join(tmp, "spec.txt")
+    out = reference_uncached(scene, path, spec, matrix, size, step) if not a.ref_cache else None
+    if out is not None:
+        return out
+    import hashlib
+    if path not in _data_hashes:
+        h = hashlib.sha1()
+        with open(path, "rb") as f:
+            for chunk in iter(lambda: f.read(1 << 22), b""):
+                h.update(chunk)
+        _data_hashes[path] = h.hexdigest()
+    write_spec(scene, path, spec, matrix, size, step)
+    with open(spec) as f:
+        text = f.read().replace(path, _data_hashes[path])
+    with open(REF, "rb") as f:  # a changed reference renderer invalidates the cache
+        text += hashlib.sha1(f.read()).hexdigest()
+    key = hashlib.sha1(text.encode()).hexdigest()
+    os.makedirs(a.ref_cache, exist_ok=True)
+    cached = os.path.join(a.ref_cache, key + ".f64")
+    if not os.path.exists(cached):
+        img = reference_uncached(scene, path, spec, matrix, size, step)
+        img.tofile(cached + ".tmp")
+        os.replace(cached + ".tmp", cached)
+    return np.fromfile(cached, dtype=np.float64).reshape(size, size, 4)
+
+
+def write_spec(scene, path, spec, matrix, size, step):
     with open(spec, "w") as f:
         f.write("dims %d %d %d\n" % scene.dims)
         f.write("spacing %.17g %.17g %.17g\n" % scene.spacing)
@@ -314,6 +406,10 @@ def reference(scene, matrix, size, step):
         f.write(("colors %s\n" if scene.cells else "values %s\n") % path)
         for node in scene.nodes or []:
             f.write("node " + " ".join("%.17g" % v for v in node) + "\n")
+
+
+def reference_uncached(scene, path, spec, matrix, size, step):
+    write_spec(scene, path, spec, matrix, size, step)
     out = os.path.join(tmp, "ref.f64")
     subprocess.run([REF, spec, out], check=True)
     return np.fromfile(out, dtype=np.float64).reshape(size, size, 4)
@@ -327,14 +423,33 @@ def errors(img, ref):
     return rmse, float(np.max(np.abs(d))), psnr
 
 
+def bias(img, ref):
+    """Sum and count of the signed error (8-bit units, R, G and B) over the pixels the volume
+    covers (reference opacity over 1/255): a uniform darkening shows here, noise averages out."""
+    covered = ref[..., 3] > 1 / 255.0
+    d = (img - 255.0 * np.clip(ref[..., :3], 0, 1))[covered]
+    return float(np.sum(d)), int(d.size)
+
+
 # ---------------------------------------------------------------------------------------------
 # Mappers.
 
-def ours(sd, mode="ftb", threads=0, octree=True, et=None):
+# Mapper settings that restore the kernel's behaviour before issue 13 (where the mapper has them).
+OLD_DEFAULTS = {"PreIntegration": 0, "AdaptiveSteps": 0}
+
+
+def ours(sd, mode="ftb", threads=0, octree=True, et=None, props=None, name=None):
+    """Our mapper; props: more settings by name (e.g. {"PreIntegration": 0}), set where the
+    mapper has them."""
+    props = props or {}
+
     def make():
         m = vtkOctreeVolumeMapper()
         if et is not None:
             m.SetEarlyTerminationOpacity(et)
+        for k, v in props.items():
+            if hasattr(m, "Set" + k):
+                getattr(m, "Set" + k)(v)
         m.SetSampleDistance(sd)
         m.SetAutoAdjustImageSampleDistance(False)
         m.SetImageSampleDistance(1.0)
@@ -345,7 +460,8 @@ def ours(sd, mode="ftb", threads=0, octree=True, et=None):
         return m
     label = "octree " + mode + ("" if octree else " no-octree") + (" %dt" % threads if threads else "")
     label += "" if et is None else " ET %g" % et
-    return dict(mapper="octree", label=label, sd=sd, make=make, mode=mode, points=False)
+    label += "".join(" %s %g" % kv for kv in sorted(props.items()))
+    return dict(mapper="octree", label=name or label, sd=sd, make=make, mode=mode, points=False)
 
 
 def fixed_point(sd):
@@ -432,13 +548,16 @@ def render_row(scene, spec, size, refs, frames, still_frames, data_cache):
     blank = max(float(img.max()) for img in images) < 8
     row["blank"] = blank
     if refs and spec["mode"] != "firsthit":
-        sq, worst, n = 0.0, 0.0, 0
+        sq, worst, n, bsum, bn = 0.0, 0.0, 0, 0.0, 0
         for img, ref in zip(images, refs):
             e, w, _ = errors(img, ref)
             sq += e * e * img.size
             n += img.size
             worst = max(worst, w)
+            bs, bc = bias(img, ref)
+            bsum, bn = bsum + bs, bn + bc
         row["rmse"] = math.sqrt(sq / n)
+        row["bias"] = bsum / bn if bn else 0.0
         row["max"] = worst
         row["psnr"] = 20 * math.log10(255.0 / row["rmse"]) if row["rmse"] > 0 else math.inf
     ren.RemoveVolume(vol)
@@ -450,8 +569,11 @@ def sanity(row):
     where = "%s %s %s sd %s" % (row["scene"], row["size"][0], row["label"], row["sd"])
     if row["blank"]:
         failures.append(where + ": blank image")
-    if row.get("rmse", 0) > 20:
-        failures.append(where + ": RMSE %.2f > 20" % row["rmse"])
+    # Beyond sanity: 20/255 for ours; the fixed-point mapper reaches 24 on the label volume, so
+    # the peers' bound only catches a broken image.
+    limit = 20 if row["mapper"] == "octree" else 60
+    if row.get("rmse", 0) > limit:
+        failures.append(where + ": RMSE %.2f > %d" % (row["rmse"], limit))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -519,7 +641,7 @@ if a.report:
 if not a.report:
     for cfg in configs:
         n, size = cfg["n"], cfg["image"]
-        makers = [dense, blobs, shell, voxels, lambda n_: mri()]
+        makers = [dense, blobs, shell, voxels, lambda n_: mri(), labels, dense_inside]
         for make in makers:
             scene = make(n)
             if scene is None:
@@ -540,7 +662,7 @@ if not a.report:
             dummy.SetInputData(vtk_image(scene, False))
             vol.SetMapper(dummy)
             refs = []
-            step = cfg["step"] * min(scene.spacing)
+            step = cfg["step"] * min(scene.spacing) * scene.ref_step
             for view in views(scene)[:cfg["views"]]:
                 set_view(ren, scene, view)
                 t0 = time.perf_counter()
@@ -563,12 +685,19 @@ if not a.report:
                 failures.append("%s: reference nearly empty" % scene.name)
             del dummy
             specs = [ours(sd) for sd in cfg["sds"]]
+            # The settings that were the defaults before issue 13 (point sampling, early
+            # termination at 0.99): the speed targets compare against these, in the same run.
+            specs += [ours(1.0, et=0.99, props=OLD_DEFAULTS, name="octree ftb old defaults")]
+            specs += [ours(sd, et=0.99, props=OLD_DEFAULTS, name="octree ftb old defaults")
+                      for sd in cfg["sds"] if sd != 1.0]
             if cfg["extra_modes"]:
                 specs += [ours(1.0, "btf"), ours(1.0, "firsthit"), ours(1.0, octree=False),
-                          ours(1.0, et=1.0), ours(1.0, et=0.996), ours(0.5, et=0.996)]
-            specs += [fixed_point(sd) for sd in cfg["sds"]]
-            specs += [gpu(sd) for sd in cfg["sds"]]
-            specs += [smart(sd) for sd in cfg["sds"][1:3]] + [smart(None)]
+                          ours(1.0, et=1.0), ours(1.0, et=0.996), ours(0.5, et=0.996),
+                          ours(1.0, et=1 - 0.5 / 255)]
+            if not (a.quick and scene.name in ("labels", "dense-inside")):  # CI time
+                specs += [fixed_point(sd) for sd in cfg["sds"]]
+                specs += [gpu(sd) for sd in cfg["sds"]]
+                specs += [smart(sd) for sd in cfg["sds"][1:3]] + [smart(None)]
             if a.labels:
                 specs = [sp for sp in specs
                          if any(x in sp["label"] for x in a.labels.split(","))]
@@ -715,12 +844,13 @@ def speed(r, peer):
 
 
 def row_line(r):
-    return "| %s | %s | %d² | %s | %s | %.0f | %.1f | %.1f | %s | %s | %s | %s | %s | %s |" % (
+    return "| %s | %s | %d² | %s | %s | %.0f | %.1f | %.1f | %s | %s | %s | %s | %s | %s | %s |" % (
         r["scene"], "×".join(map(str, r["size"])), r["image"], r["label"],
         "auto" if r["sd"] is None else "%g" % r["sd"], r["first_ms"], r["median_ms"],
         r.get("min_ms", r["median_ms"]),
-        fmt(r.get("still_ms")), fmt(r.get("rmse"), "%.3f"), fmt(r.get("max"), "%.1f"),
-        fmt(r.get("psnr"), "%.1f"), speed(r, "fixedpoint"), speed(r, "gpu"))
+        fmt(r.get("still_ms")), fmt(r.get("rmse"), "%.3f"), fmt(r.get("bias"), "%+.3f"),
+        fmt(r.get("max"), "%.1f"), fmt(r.get("psnr"), "%.1f"), speed(r, "fixedpoint"),
+        speed(r, "gpu"))
 
 
 def find(scene, n, mapper, sd, mode="ftb", label=None):
@@ -766,6 +896,43 @@ def targets():
                         ", ".join("%s %.2f" % (r["scene"], r["rmse"]) for r in d),
                         "met" if worst["rmse"] <= 0.5 else "missed (worst: %s %.2f)"
                         % (worst["scene"], worst["rmse"])))
+    # Issue 13: accuracy at default settings, and the time-error front against the old defaults.
+    dflt = {(r["scene"], r["size"][0]): r for r in rows
+            if r["label"] == "octree ftb" and r["sd"] == 1.0 and "rmse" in r}
+    big256 = [r for (sc, sz), r in dflt.items()
+              if sc in ("dense", "blobs", "shell", "voxels", "mri") and (sz == n or sc == "mri")]
+    if big256:
+        worst = max(big256, key=lambda r: r["rmse"])
+        out.append(("default settings RMSE, %d³ scenes and the MRI" % n, "≤ 0.3",
+                    ", ".join("%s %.3f" % (r["scene"], r["rmse"]) for r in big256),
+                    "met" if worst["rmse"] <= 0.3 else "missed (worst: %s %.3f)"
+                    % (worst["scene"], worst["rmse"])))
+    for (sc, sz), r in sorted(dflt.items()):
+        if sc == "shell" and sz != n:
+            out.append(("default settings RMSE, shell %d³" % sz, "≤ 1", "%.3f" % r["rmse"],
+                        "met" if r["rmse"] <= 1 else "missed"))
+        if sc == "dense-inside":
+            out.append(("default settings RMSE, camera inside the volume (dense %d³)" % sz,
+                        "≤ 0.5", "%.3f (bias %+.3f)" % (r["rmse"], r.get("bias", 0)),
+                        "met" if r["rmse"] <= 0.5 else "missed"))
+        if sc == "labels":
+            out.append(("default settings RMSE, uint8 labels %d³" % sz, "—",
+                        "%.3f (bias %+.3f)" % (r["rmse"], r.get("bias", 0)), ""))
+    for (sc, sz), r in sorted(dflt.items()):
+        old = find(sc, sz, "octree", 1.0, label="octree ftb old defaults")
+        new = [q for q in rows if q["label"] == "octree ftb" and q["scene"] == sc
+               and q["size"][0] == sz and "rmse" in q]
+        if old is None or "rmse" not in old or not new:
+            continue
+        t = peer_time_at(new, old["rmse"])
+        if t is None:
+            out.append(("%s %d³: new defaults' front at the old defaults' error (%.3f)" % (
+                sc, sz, old["rmse"]), "≥ 1.5× faster", "never that inaccurate: —", ""))
+            continue
+        v = old["median_ms"] / t
+        out.append(("%s %d³: new defaults' front at the old defaults' error (%.3f)" % (
+            sc, sz, old["rmse"]), "≥ 1.5× faster", "%.2f× (old %.0f ms, new %.0f ms)" % (
+            v, old["median_ms"], t), "met" if v >= 1.5 else "missed"))
     vox = [r for r in rows if r["scene"] == "voxels" and r["label"] == "octree ftb ET 1"
            and "rmse" in r and r["size"][0] == n]
     if vox:
@@ -790,8 +957,8 @@ def plots():
     files = []
     series = [("octree (ours, front to back, defaults)", "tab:red", "o",
                lambda r: r["label"] == "octree ftb"),
-              ("octree, early termination 0.996", "tab:orange", "D",
-               lambda r: r["label"] == "octree ftb ET 0.996"),
+              ("octree, old defaults (point sampled, early termination 0.99)", "tab:orange", "D",
+               lambda r: r["label"] == "octree ftb old defaults"),
               ("vtkFixedPointVolumeRayCastMapper", "tab:blue", "s",
                lambda r: r["label"] == "fixed point"),
               ("vtkOpenGLGPUVolumeRayCastMapper (llvmpipe)", "tab:green", "^",
@@ -859,8 +1026,8 @@ for t in results["targets"]:
     md.append("| %s | %s | %s | %s |" % t)
 md.append("\n## Time against error\n")
 md.append("| scene | size | image | mapper | sample distance | first ms | median ms | min ms "
-          "| still ms | RMSE | max | PSNR dB | × fixed point | × GPU |")
-md.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "| still ms | RMSE | bias | max | PSNR dB | × fixed point | × GPU |")
+md.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 for r in rows:
     md.append(row_line(r))
 md.append("\n## Reference convergence (halving the reference's step)\n")

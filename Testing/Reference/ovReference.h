@@ -12,7 +12,13 @@
  *   T(t) = exp(-int_0^t sigma),  C = int sigma(s(t)) c(s(t)) T(t) dt,  alpha = 1 - T(end).
  * Each substep of length d treats sigma and c as constant at its midpoint and integrates
  * exactly: alpha_step = 1 - exp(-sigma d). The error is second order in d for point data; for
- * cell data the substeps are also cut at every cell face, which makes it exact.
+ * cell data the substeps are also cut at every cell face, which makes it exact. A transfer
+ * function with steep pieces (a step or a narrow peak: a channel changing faster than 20 per
+ * scalar range) would make point data converge only in the first order (a midpoint misplaces
+ * the step by up to half a substep), so where such a piece exists every substep is also cut
+ * at the cell faces and where the scalar crosses the piece's end values (found on the line
+ * between the substep's end values, error O(d^2)), and a substep inside a steep piece is split
+ * in 8.
  */
 #pragma once
 
@@ -118,6 +124,32 @@ inline double Sample(const Scene& s, const ov::Vec3& p)
   return r;
 }
 
+/// The steep pieces [lo, hi] of the transfer function (see the file comment).
+inline std::vector<std::array<double, 2>> SteepPieces(const Scene& s)
+{
+  std::vector<std::array<double, 2>> out;
+  const auto& n = s.tf;
+  if (n.size() < 2 || !s.colors.empty())
+  {
+    return out;
+  }
+  const double range = n.back()[0] - n.front()[0];
+  for (std::size_t i = 0; i + 1 < n.size(); ++i)
+  {
+    double change = 0;
+    for (int c = 1; c < 5; ++c)
+    {
+      change = std::max(change, std::fabs(n[i + 1][c] - n[i][c]));
+    }
+    const double width = n[i + 1][0] - n[i][0];
+    if (change > 0 && range > 0 && change > 20 * width / range)
+    {
+      out.push_back({ n[i][0], n[i + 1][0] });
+    }
+  }
+  return out;
+}
+
 /// Colour and opacity per unit distance at world position p.
 inline std::array<double, 4> Classify(const Scene& s, const ov::Vec3& p)
 {
@@ -142,6 +174,13 @@ inline void RenderRows(const Scene& s, const ov::Mat4& viewProj, int width, int 
   if (!ov::Invert(viewProj, inv))
   {
     return;
+  }
+  const std::vector<std::array<double, 2>> steepPieces = SteepPieces(s);
+  std::vector<double> breaks;
+  for (const auto& q : steepPieces)
+  {
+    breaks.push_back(q[0]);
+    breaks.push_back(q[1]);
   }
   double lo[3], hi[3];
   for (int a = 0; a < 3; ++a)
@@ -200,7 +239,10 @@ inline void RenderRows(const Scene& s, const ov::Mat4& viewProj, int width, int 
       {
         cuts.push_back(t0 + (t1 - t0) * double(k) / double(steps));
       }
-      if (s.cells)
+      // Point data with steep transfer-function pieces: also at the cell faces, where the
+      // trilinear field's slope jumps, so that a crossing found on a substep's line lies
+      // within O(d^2) of the true one.
+      if (s.cells || !breaks.empty())
       {
         for (int a = 0; a < 3; ++a)
         {
@@ -219,19 +261,19 @@ inline void RenderRows(const Scene& s, const ov::Mat4& viewProj, int width, int 
         }
         std::sort(cuts.begin(), cuts.end());
       }
-      for (std::size_t k = 0; k + 1 < cuts.size() && T > 1e-9; ++k)
+      auto integrate = [&](double ta, double tb)
       {
-        const double h = cuts[k + 1] - cuts[k];
+        const double h = tb - ta;
         if (!(h > 0))
         {
-          continue;
+          return;
         }
-        const double t = 0.5 * (cuts[k] + cuts[k + 1]);
+        const double t = 0.5 * (ta + tb);
         const auto m = Classify(s, { n[0] + t * dir[0], n[1] + t * dir[1], n[2] + t * dir[2] });
         const double a = m[3] >= 1 ? 1 : (m[3] <= 0 ? 0 : m[3]);
         if (a <= 0)
         {
-          continue;
+          return;
         }
         const double stepAlpha = a >= 1 ? 1.0 : -std::expm1(std::log1p(-a) * h / s.unitDistance);
         for (int c = 0; c < 3; ++c)
@@ -239,6 +281,48 @@ inline void RenderRows(const Scene& s, const ov::Mat4& viewProj, int width, int 
           C[c] += T * stepAlpha * m[c];
         }
         T *= 1 - stepAlpha;
+      };
+      auto scalar = [&](double t) {
+        return Sample(s, { n[0] + t * dir[0], n[1] + t * dir[1], n[2] + t * dir[2] });
+      };
+      double sa = breaks.empty() ? 0.0 : scalar(cuts.empty() ? 0.0 : cuts[0]);
+      for (std::size_t k = 0; k + 1 < cuts.size() && T > 1e-9; ++k)
+      {
+        if (breaks.empty())
+        {
+          integrate(cuts[k], cuts[k + 1]);
+          continue;
+        }
+        // Cut where the scalar crosses a steep piece's end; split substeps inside a steep piece.
+        const double ta = cuts[k], tb = cuts[k + 1], sb = scalar(tb);
+        double pieces[64];
+        int count = 0;
+        pieces[count++] = ta;
+        for (double v : breaks)
+        {
+          if ((v - sa) * (v - sb) < 0 && count < 62)
+          {
+            pieces[count++] = ta + (tb - ta) * (v - sa) / (sb - sa);
+          }
+        }
+        pieces[count++] = tb;
+        std::sort(pieces, pieces + count);
+        for (int q = 0; q + 1 < count; ++q)
+        {
+          const double pa = pieces[q], pb = pieces[q + 1];
+          const double sm = sa + (sb - sa) * (0.5 * (pa + pb) - ta) / (tb - ta);
+          bool steep = false;
+          for (const auto& sp : steepPieces)
+          {
+            steep = steep || (sp[0] <= sm && sm <= sp[1]);
+          }
+          const int split = steep ? 8 : 1;
+          for (int r = 0; r < split; ++r)
+          {
+            integrate(pa + (pb - pa) * r / split, pa + (pb - pa) * (r + 1) / split);
+          }
+        }
+        sa = sb;
       }
       double* px = &img[4 * (std::size_t(y) * width + x)];
       px[0] = C[0];
