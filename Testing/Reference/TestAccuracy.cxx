@@ -69,16 +69,60 @@ std::pair<double, double> Error(const std::vector<double>& ref, const ov::Image&
   return { std::sqrt(sum / double(ref.size())), worst };
 }
 
-ov::Image Kernel(const Case& c, const ov::Camera& cam, double sampleDistance)
+ov::Image Kernel(const Case& c, const ov::Camera& cam, ov::RenderSettings rs)
 {
   ov::Octree tree;
   EXPECT_TRUE(tree.Build(c.vol.view, &c.tf));
-  ov::RenderSettings rs;
-  rs.sampleDistance = sampleDistance;
-  rs.earlyTerminationOpacity = 1.0;
   ov::Image img;
   EXPECT_EQ(ov::Render(c.vol.view, tree, &c.tf, cam, rs, img).error, "");
   return img;
+}
+
+// Point sampling at `sampleDistance`, early termination off (the error of sampling alone).
+ov::RenderSettings PointSampled(double sampleDistance)
+{
+  ov::RenderSettings rs;
+  rs.sampleDistance = sampleDistance;
+  rs.earlyTerminationOpacity = 1.0;
+  return rs;
+}
+
+ov::Image Kernel(const Case& c, const ov::Camera& cam, double sampleDistance)
+{
+  return Kernel(c, cam, PointSampled(sampleDistance));
+}
+
+// Scalar v moved onto the nearest entry of a 4096-entry table over [0, 1], so that a step of
+// the transfer function is one table interval wide in the kernel's table and in the reference
+// alike (otherwise the table's own resolution, not the integration, would be measured).
+double OnEntry(double v)
+{
+  return std::round(v * 4095) / 4095;
+}
+
+// Transfer functions that change faster than the data: steps between transparent, red and
+// blue material, and a narrow peak (0.01 of the range, 41 table entries) of bright green.
+std::vector<ovref::Node> SharpStep()
+{
+  const double e = 1.0 / 4095, s1 = OnEntry(0.52), s2 = OnEntry(0.7);
+  return { { 0, 0.9, 0.9, 0.9, 0 }, { s1, 0.9, 0.9, 0.9, 0 }, { s1 + e, 1.0, 0.3, 0.1, 0.3 },
+    { s2, 1.0, 0.3, 0.1, 0.3 }, { s2 + e, 0.1, 0.4, 1.0, 0.8 }, { 1, 0.1, 0.4, 1.0, 0.8 } };
+}
+
+std::vector<ovref::Node> NarrowPeak()
+{
+  const double p = OnEntry(0.6), w = OnEntry(0.005);
+  return { { 0, 0.2, 0.2, 0.2, 0 }, { p - w, 0.2, 0.9, 0.2, 0 }, { p, 1.0, 1.0, 0.3, 0.9 },
+    { p + w, 0.2, 0.2, 0.9, 0 }, { 1, 0.2, 0.2, 0.2, 0 } };
+}
+
+std::vector<Case> SharpCases()
+{
+  const std::array<std::int64_t, 3> d{ 40, 36, 32 };
+  std::vector<Case> cs;
+  cs.push_back(MakeCase("sharp step", d, ovtest::SmoothField(d), SharpStep(), false));
+  cs.push_back(MakeCase("narrow peak", d, ovtest::SmoothField(d), NarrowPeak(), false));
+  return cs;
 }
 
 std::vector<Case> Cases(bool cells)
@@ -101,10 +145,16 @@ std::vector<Case> Cases(bool cells)
 
 } // namespace
 
-// Halving the reference's substep changes its image by < 0.05/255 RMSE.
+// Halving the reference's substep changes its image by < 0.05/255 RMSE, also where the
+// transfer function has steps and a narrow peak (measured: 0.0002 and 0.011).
 TEST(Accuracy, ReferenceHasConverged)
 {
-  for (const Case& c : Cases(false))
+  auto cases = Cases(false);
+  for (Case& c : SharpCases())
+  {
+    cases.push_back(std::move(c));
+  }
+  for (const Case& c : cases)
   {
     const ov::Camera cam = ovtest::OrbitCamera(c.vol.view, 35, 25, 48, 48, true);
     const auto a = ovref::Render(c.ref, cam.viewProjection, cam.width, cam.height, 1.0 / 16);
@@ -114,6 +164,8 @@ TEST(Accuracy, ReferenceHasConverged)
     {
       sum += 255.0 * 255.0 * (a[i] - b[i]) * (a[i] - b[i]);
     }
+    std::printf("reference %s: halving the substep changes %.4f RMSE\n", c.name,
+      std::sqrt(sum / double(a.size())));
     EXPECT_LT(std::sqrt(sum / double(a.size())), 0.05) << c.name;
   }
 }
@@ -152,6 +204,27 @@ TEST(Accuracy, PointDataWithinBounds)
     if (e1 > 0.05)
     {
       EXPECT_GT(e1 / e2, 2.5) << c.name << ": not second order";
+    }
+  }
+}
+
+// Transfer functions sharper than the data at steps of 1, 2 and 4 voxels (early termination
+// off). Point sampling misses a narrow peak between samples and places a step by up to half a
+// step off, so its error grows with the step. Measured (RMSE, 8-bit units) at steps 1, 2, 4:
+// sharp step 3.6, 6.9, 12.4; narrow peak 24.6, 28.8, 30.1.
+TEST(Accuracy, SharpTransferFunctionsAtLargeSteps)
+{
+  for (const Case& c : SharpCases())
+  {
+    const ov::Camera cam = ovtest::OrbitCamera(c.vol.view, 35, 25, 48, 48, true);
+    const auto ref = ovref::Render(c.ref, cam.viewProjection, cam.width, cam.height, 1.0 / 32);
+    double previous = 0;
+    for (double step : { 1.0, 2.0, 4.0 })
+    {
+      const auto [point, worst] = Error(ref, Kernel(c, cam, PointSampled(step)));
+      std::printf("%s, step %g: point sampled RMSE %.3f (max %.2f)\n", c.name, step, point, worst);
+      EXPECT_GT(point, previous) << c.name << " step " << step << ": the case must be sensitive";
+      previous = point;
     }
   }
 }
