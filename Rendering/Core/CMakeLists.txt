@@ -6,6 +6,7 @@ set(_ov_core_sources
   ovPreIntegration.cxx
   ovRay.cxx
   ovRenderer.cxx
+  ovStepField.cxx
   ovTransferFunction.cxx
   ovTraversal.cxx
   ovVolume.cxx)
@@ -20,6 +21,8 @@ set(_ov_core_headers
   ovRenderFrame.h
   ovRenderer.h
   ovSampling.h
+  ovSegmentWalk.h
+  ovStepField.h
   ovTransferFunction.h
   ovTraversal.h
   ovVolume.h

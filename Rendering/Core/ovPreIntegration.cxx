@@ -55,27 +55,18 @@ void MeanExtinction(double a0, double a1, double& mean, double& centroid)
   centroid = i1 != 0 ? std::clamp((i2 - a0 * i1) / (da * i1), 0.0, 1.0) : 0.5;
 }
 
-// G(tau) = (alpha (1 + tau / 2) - tau) / tau^3 with alpha = 1 - e^-tau; its series below 1e-2
-// (the closed form cancels there: relative error eps / tau^2).
-inline double G(double tau, double alpha)
-{
-  if (tau < 1e-2)
-  {
-    return -1.0 / 12 + tau / 24 - tau * tau / 80;
-  }
-  return (alpha * (1 + 0.5 * tau) - tau) / (tau * tau * tau);
-}
-
 } // namespace
 
 //------------------------------------------------------------------------------
-void PreIntegration::Build(const TransferFunction& tf)
+void PreIntegration::Build(const std::vector<float>& op, const std::vector<float>& rgb,
+  double unitDistance, double rangeMin, double scale, double last)
 {
-  const std::vector<float>& op = tf.OpacityTable();
-  const std::vector<float>& rgb = tf.RGB();
   const std::size_t src = std::max<std::size_t>(op.size(), 1);
   const std::size_t n = std::max<std::size_t>(src, 2); // a lone entry is repeated
-  this->Unit = tf.UnitDistance();
+  this->Unit = unitDistance > 0 && std::isfinite(unitDistance) ? unitDistance : 1.0;
+  this->Min = rangeMin;
+  this->Scale = std::isfinite(scale) ? scale : 0.0;
+  (void)last; // the tables' own last entry bounds positions (Locate clamps)
   this->Last = double(n - 1);
   this->A.resize(n);
   this->Rgb.resize(3 * n);
@@ -131,6 +122,29 @@ void PreIntegration::Build(const TransferFunction& tf)
       this->P[3 * (j + 1) + c] = this->P[3 * j + c] + e * (this->T[j] + 0.5 * sigma);
     }
   }
+  // Sensitivity per interval, then its range-maximum levels.
+  std::vector<float> g(n - 1, 0.f);
+  for (std::size_t j = 0; j + 1 < n; ++j)
+  {
+    double dc = 0;
+    for (int c = 0; c < 3; ++c)
+    {
+      dc = std::max(dc, double(std::fabs(this->Rgb[3 * j + 3 + c] - this->Rgb[3 * j + c])));
+    }
+    const double sigma = std::max(this->L[j], this->L[j + 1]) / this->Unit;
+    g[j] = float((std::fabs(this->L[j + 1] - this->L[j]) / this->Unit + sigma * dc) * this->Scale);
+  }
+  this->SensitivityMax.assign(1, std::move(g));
+  for (std::size_t w = 1; 2 * w <= n - 1; w *= 2)
+  {
+    const std::vector<float>& prev = this->SensitivityMax.back();
+    std::vector<float> next(prev.size() - w);
+    for (std::size_t i = 0; i < next.size(); ++i)
+    {
+      next[i] = std::max(prev[i], prev[i + w]);
+    }
+    this->SensitivityMax.push_back(std::move(next));
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -160,39 +174,49 @@ void PreIntegration::Material(int j, double f0, double f1, double& sigma, double
 }
 
 //------------------------------------------------------------------------------
-PreIntegration::Point PreIntegration::Locate(double x) const
+void PreIntegration::SteepPartial(Point& p, double f) const
 {
-  Point p;
-  if (!(x >= 0) || this->D.empty())
+  double sigma, col[3];
+  this->Material(p.j, 0.0, f, sigma, col);
+  p.t = f * sigma;
+  for (int c = 0; c < 3; ++c)
   {
-    return p;
+    p.k[c] = p.t * col[c];
   }
-  p.valid = true;
-  p.x = x > this->Last ? this->Last : x;
-  const int last = int(this->D.size()) - 1;
-  const int j = static_cast<int>(p.x);
-  p.j = j > last ? last : j;
-  const double f = p.x - p.j;
-  const std::size_t i = std::size_t(p.j);
-  if (this->Steep[i])
+}
+
+//------------------------------------------------------------------------------
+double PreIntegration::Sensitivity(double lo, double hi) const
+{
+  if (lo != lo)
   {
-    double sigma, col[3];
-    this->Material(p.j, 0.0, f, sigma, col);
-    p.t = f * sigma;
-    for (int c = 0; c < 3; ++c)
-    {
-      p.k[c] = p.t * col[c];
-    }
+    lo = hi;
   }
-  else
+  if (hi != hi)
   {
-    p.t = f * this->D[i];
-    for (int c = 0; c < 3; ++c)
-    {
-      p.k[c] = f * this->E[3 * i + c];
-    }
+    hi = lo;
   }
-  return p;
+  if (lo != lo || lo > hi || this->D.empty())
+  {
+    return 0.0;
+  }
+  auto position = [&](double s)
+  {
+    const double x = this->Scale == 0 ? 0.0 : (s - this->Min) * this->Scale;
+    return x < 0 ? 0.0 : (x > this->Last ? this->Last : x);
+  };
+  // The intervals floor(x(lo)) .. ceil(x(hi)) - 1 hold every scalar of [lo, hi].
+  const std::size_t last = this->D.size() - 1;
+  const std::size_t i0 = std::min(std::size_t(std::floor(position(lo))), last);
+  const std::size_t i1 =
+    std::max(std::min(std::size_t(std::ceil(position(hi))), last + 1), i0 + 1) - 1;
+  std::size_t q = 0;
+  while ((std::size_t(2) << q) <= i1 - i0 + 1)
+  {
+    ++q;
+  }
+  const std::vector<float>& m = this->SensitivityMax[q];
+  return std::max(m[i0], m[i1 + 1 - (std::size_t(1) << q)]);
 }
 
 //------------------------------------------------------------------------------
@@ -215,18 +239,6 @@ double PreIntegration::OpticalDepth(const Point& front, const Point& back, doubl
   Moments m;
   this->MomentsBetween(lo, hi, m);
   return length * m.dT / (hi.x - lo.x);
-}
-
-//------------------------------------------------------------------------------
-void PreIntegration::Segment(
-  const Point& front, const Point& back, double length, double rgba[4]) const
-{
-  rgba[0] = rgba[1] = rgba[2] = rgba[3] = 0;
-  if (!front.valid || !back.valid || !(length > 0) || this->D.empty())
-  {
-    return;
-  }
-  this->Piece(front, back, length, MaxSplits(), rgba);
 }
 
 //------------------------------------------------------------------------------
@@ -267,7 +279,8 @@ void PreIntegration::MomentsBetween(const Point& lo, const Point& hi, Moments& m
 void PreIntegration::Piece(
   const Point& front, const Point& back, double length, int splits, double rgba[4]) const
 {
-  if (std::abs(front.j - back.j) <= 2)
+  const bool steepEnds = this->Steep[std::size_t(front.j)] || this->Steep[std::size_t(back.j)];
+  if (front.j == back.j || (steepEnds && std::abs(front.j - back.j) <= 2))
   {
     this->Exact(front, back, length, rgba);
     return;
@@ -275,9 +288,23 @@ void PreIntegration::Piece(
   const bool fwd = back.x > front.x;
   const Point& lo = fwd ? front : back;
   const Point& hi = fwd ? back : front;
+  const double dx = hi.x - lo.x;
   Moments m;
-  this->MomentsBetween(lo, hi, m);
-  const double k = length / (hi.x - lo.x);
+  if (dx >= FastSpan())
+  {
+    m.dT = hi.T - lo.T;
+    const double mid = 0.5 * (lo.T + hi.T);
+    for (int c = 0; c < 3; ++c)
+    {
+      m.dK[c] = hi.K[c] - lo.K[c];
+      m.Q[c] = (hi.P[c] - lo.P[c]) - mid * m.dK[c];
+    }
+  }
+  else
+  {
+    this->MomentsBetween(lo, hi, m);
+  }
+  const double k = length / dx;
   const double tau = k * m.dT;
   if (!(tau > 0))
   {
@@ -307,14 +334,7 @@ void PreIntegration::Piece(
     }
     return;
   }
-  const double alpha = -std::expm1(-tau);
-  const double slope = 12 * k * k * G(tau, alpha) * (fwd ? 1.0 : -1.0);
-  for (int c = 0; c < 3; ++c)
-  {
-    const double v = alpha * m.dK[c] / m.dT + slope * m.Q[c];
-    rgba[c] = v > 0 ? (v < alpha ? v : alpha) : 0.0;
-  }
-  rgba[3] = alpha;
+  this->Fit(tau, k, m.dT, m.dK, m.Q, fwd, rgba);
 }
 
 //------------------------------------------------------------------------------

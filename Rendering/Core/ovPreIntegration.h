@@ -42,10 +42,10 @@
  */
 #pragma once
 
-#include "ovTransferFunction.h"
-
 #include <array>
+#include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace ov
@@ -57,28 +57,156 @@ public:
   /// A scalar's place in the tables, with the integrals from the start of its interval.
   struct Point
   {
-    double x = 0;              ///< table position, j + f
-    int j = 0;                 ///< interval, in [0, N-2]
-    double t = 0;              ///< int_j^x sigma
-    double k[3] = { 0, 0, 0 }; ///< int_j^x c sigma
-    bool valid = false;        ///< false for NaN (transparent)
+    double x;           ///< table position, j + f
+    int j;              ///< interval, in [0, N-2]
+    double t;           ///< int_j^x sigma
+    double k[3];        ///< int_j^x c sigma
+    double T;           ///< int_0^x sigma
+    double K[3];        ///< int_0^x c sigma
+    double P[3];        ///< int_0^x c sigma T
+    bool valid = false; ///< false for NaN (transparent); the rest is set only when valid
   };
 
-  /// Builds the tables from the transfer function's tables and unit distance, O(N).
-  void Build(const TransferFunction& tf);
+  /**
+   * Builds the tables, O(N log N) (the sensitivity's range-maximum table) and about 0.3 ms for
+   * N = 4096: opacity per unit distance and colour per entry (N entries, 3 N colours), the unit
+   * distance, and the scalar-to-table mapping x = clamp((s - rangeMin) * scale, 0, last) of
+   * TransferFunction::Position. TransferFunction::SetTables calls it.
+   */
+  void Build(const std::vector<float>& opacity, const std::vector<float>& rgb, double unitDistance,
+    double rangeMin, double scale, double last);
 
   /// Number of table entries (>= 2 once built).
   int Size() const { return static_cast<int>(this->T.size()); }
 
   /// Table point of table position x (TransferFunction::Position; negative = NaN scalar).
-  Point Locate(double x) const;
+  Point Locate(double x) const
+  {
+    Point p;
+    this->LocateInto(x, p);
+    return p;
+  }
+
+  /// Locate() into an existing point (no copy; the walker's hot path).
+  void LocateInto(double x, Point& p) const
+  {
+    if (!(x >= 0) || this->D.empty())
+    {
+      p.valid = false;
+      return;
+    }
+    p.valid = true;
+    p.x = x > this->Last ? this->Last : x;
+    const int last = int(this->D.size()) - 1;
+    const int j = static_cast<int>(p.x);
+    p.j = j > last ? last : j;
+    const std::size_t i = std::size_t(p.j);
+    const double f = p.x - p.j;
+    if (this->Steep[i])
+    {
+      this->SteepPartial(p, f);
+    }
+    else
+    {
+      p.t = f * this->D[i];
+      for (int c = 0; c < 3; ++c)
+      {
+        p.k[c] = f * this->E[3 * i + c];
+      }
+    }
+    // Colour is constant inside the piece, so int_j^x c sigma T = k (T_j + t / 2).
+    const double Tj = this->T[i];
+    p.T = Tj + p.t;
+    const double mid = Tj + 0.5 * p.t;
+    for (int c = 0; c < 3; ++c)
+    {
+      p.K[c] = this->K[3 * i + c] + p.k[c];
+      p.P[c] = this->P[3 * i + c] + p.k[c] * mid;
+    }
+  }
+
+  /// Table point of scalar s (NaN: invalid, i.e. transparent).
+  Point LocateScalar(double s) const
+  {
+    Point p;
+    this->LocateScalarInto(s, p);
+    return p;
+  }
+  void LocateScalarInto(double s, Point& p) const
+  {
+    if (s != s)
+    {
+      p.valid = false;
+      return;
+    }
+    const double x = this->Scale == 0 ? 0.0 : (s - this->Min) * this->Scale;
+    this->LocateInto(x < 0 ? 0.0 : x, p);
+  }
+
+  /**
+   * How fast the classification changes over the scalars [lo, hi]: the largest
+   * |d sigma / ds| + sigma |dc / ds| over the table intervals that cover [lo, hi] (per world
+   * unit per scalar unit; colour in [0, 1]). An error delta in the scalar costs at most about
+   * Sensitivity * delta in optical depth per world unit. O(1). NaN bounds are ignored; 0 for an
+   * empty interval.
+   */
+  double Sensitivity(double lo, double hi) const;
 
   /**
    * Opacity and premultiplied colour (rgba[0..2] <= rgba[3]) of a segment of world length
    * `length` along which the table position moves linearly from `front` to `back`. An invalid
    * (NaN) end makes the segment transparent.
    */
-  void Segment(const Point& front, const Point& back, double length, double rgba[4]) const;
+  void Segment(const Point& front, const Point& back, double length, double rgba[4]) const
+  {
+    rgba[0] = rgba[1] = rgba[2] = rgba[3] = 0;
+    if (!front.valid || !back.valid || !(length > 0))
+    {
+      return;
+    }
+    const std::size_t jf = std::size_t(front.j), jb = std::size_t(back.j);
+    const bool steep = this->Steep[jf] || this->Steep[jb];
+    if (jf == jb && !steep)
+    {
+      // Constant material.
+      const double tau = length * this->D[jf];
+      const double alpha = Alpha(tau);
+      for (int c = 0; c < 3; ++c)
+      {
+        rgba[c] = alpha * double(this->C[3 * jf + c]);
+      }
+      rgba[3] = alpha;
+      return;
+    }
+    const bool fwd = back.x > front.x;
+    const Point& lo = fwd ? front : back;
+    const Point& hi = fwd ? back : front;
+    const double dx = hi.x - lo.x;
+    if (dx >= FastSpan() && !steep)
+    {
+      // The common case: moments from the prefix values at the ends.
+      const double dT = hi.T - lo.T;
+      const double k = length / dx;
+      const double tau = k * dT;
+      if (!(tau > 0))
+      {
+        return;
+      }
+      if (tau <= SplitDepth())
+      {
+        double dK[3], Q[3];
+        const double mid = 0.5 * (lo.T + hi.T);
+        for (int c = 0; c < 3; ++c)
+        {
+          dK[c] = hi.K[c] - lo.K[c];
+          Q[c] = (hi.P[c] - lo.P[c]) - mid * dK[c];
+        }
+        this->Fit(tau, k, dT, dK, Q, fwd, rgba);
+        return;
+      }
+    }
+    this->Piece(front, back, length, MaxSplits(), rgba);
+  }
 
   /// The same integral by brute force: exact composition interval by interval over every
   /// table interval the segment crosses (for tests; O(|x_b - x_f|) work).
@@ -94,6 +222,10 @@ public:
   /// 0.017); 0.25 gains no more in the worst case.
   static constexpr double SplitDepth() { return 0.5; }
   static constexpr int MaxSplits() { return 8; }
+  /// Segments spanning at least this many table intervals take their moments from the prefix
+  /// values at their ends (cheap); shorter ones from table entries and end pieces, which keeps
+  /// Q free of the cancellation a difference of prefix values suffers when k = L / dx is large.
+  static constexpr double FastSpan() { return 8.0; }
   /// Cap of -ln(1 - a): the extinction per unit distance of opacity 1.
   static constexpr double MaxExtinction() { return 40.0; }
   /// Intervals over which -ln(1 - a) changes by more than this are integrated exactly inside;
@@ -108,6 +240,54 @@ public:
   const float* IntervalColor(int j) const { return &this->C[3 * std::size_t(j)]; }
 
 private:
+  // 1 - e^-tau: a polynomial up to SplitDepth() (error below 1e-11), expm1 beyond.
+  static double Alpha(double tau)
+  {
+    if (!(tau <= SplitDepth()))
+    {
+      return tau > 0 ? -std::expm1(-tau) : 0.0;
+    }
+    double a = 1.0 / 3628800;
+    for (double c : { -1.0 / 362880, 1.0 / 40320, -1.0 / 5040, 1.0 / 720, -1.0 / 120, 1.0 / 24,
+           -1.0 / 6, 0.5, -1.0 })
+    {
+      a = a * tau + c;
+    }
+    return tau > 0 ? -(a * tau) : 0.0;
+  }
+  // G(tau) = (alpha (1 + tau / 2) - tau) / tau^3, from its series up to SplitDepth() (the
+  // closed form cancels for small tau): coefficients (-1)^(m+1) (2 - m) / (2 m!) of tau^(m-3).
+  static double G(double tau)
+  {
+    if (!(tau <= SplitDepth()))
+    {
+      const double alpha = -std::expm1(-tau);
+      return (alpha * (1 + 0.5 * tau) - tau) / (tau * tau * tau);
+    }
+    double g = 1.0 / 95800320;
+    for (double c : { -1.0 / 8870400, 1.0 / 907200, -1.0 / 103680, 1.0 / 13440, -1.0 / 2016,
+           1.0 / 360, -1.0 / 80, 1.0 / 24, -1.0 / 12 })
+    {
+      g = g * tau + c;
+    }
+    return g;
+  }
+  // The linear fit of colour in optical depth (file comment), clamped to [0, alpha].
+  void Fit(double tau, double k, double dT, const double dK[3], const double Q[3], bool fwd,
+    double rgba[4]) const
+  {
+    const double alpha = Alpha(tau);
+    const double slope = 12 * k * k * G(tau) * (fwd ? 1.0 : -1.0);
+    const double mean = alpha / dT;
+    for (int c = 0; c < 3; ++c)
+    {
+      const double v = mean * dK[c] + slope * Q[c];
+      rgba[c] = v > 0 ? (v < alpha ? v : alpha) : 0.0;
+    }
+    rgba[3] = alpha;
+  }
+  void SteepPartial(Point& p, double f) const;
+
   struct Moments
   {
     double dT;    // optical depth per unit k (sum of sigma dx)
@@ -124,6 +304,10 @@ private:
 
   double Last = 0;
   double Unit = 1;
+  double Min = 0, Scale = 0; // scalar -> table position
+  // Range maxima of the per-interval sensitivity: level q holds the maximum of intervals
+  // [i, i + 2^q), so any range is the maximum of two overlapping power-of-two ranges.
+  std::vector<std::vector<float>> SensitivityMax;
   std::vector<float> A;             // per entry: opacity per unit distance
   std::vector<float> Rgb;           // per entry, 3 per: colour
   std::vector<double> L;            // per entry: -ln(1 - a), capped

@@ -61,6 +61,13 @@ struct Frame
   std::vector<float> GradientTable;
   double GradientScale = 0;
   double FlatGradient = 0;
+  // Adaptive steps of pre-integrated point data (ovSegmentWalk.h): per block of 2^StepLevel
+  // cells the log2 of its step relative to Settings.sampleDistance, EmptyBlock where the block
+  // is empty; empty vector: fixed steps.
+  static constexpr signed char EmptyBlock = -128;
+  std::vector<signed char> BlockShift;
+  std::array<std::int64_t, 3> BlockDims{ 0, 0, 0 };
+  int StepLevel = 0;
 };
 
 /// A ray in grid coordinates, clipped to the box and re-based to its entry point.

@@ -373,6 +373,44 @@ void ProjectedRect(const Frame& f, int& x0, int& y0, int& x1, int& y1)
   y1 = int(std::clamp(std::ceil(maxY) + 1, 0.0, double(f.Height)));
 }
 
+// Adaptive steps (ovSegmentWalk.h): the step of every block of the step field for this frame's
+// transfer function and nominal step, EmptyBlock where the block is empty. Emptiness comes from
+// the octree whenever it is built (UseOctree on or off alike), else from the block's value range.
+// Left empty (fixed steps) without a matching field or with a sample anchor.
+void PrepareAdaptiveSteps(Frame& f, const Octree& octree, double minSpacing)
+{
+  const StepField* field = f.Settings.adaptiveSteps;
+  const int level = StepField::Level;
+  // A built octree decides emptiness with UseOctree on and off alike; one too small to have the
+  // field's level disables adaptive steps in both cases.
+  const bool built = octree.IsBuilt() && octree.Dimensions(0) == f.CellDims;
+  const bool treeOk = built && octree.NumberOfLevels() > level;
+  if (!field || !field->Matches(*f.Vol) || f.Settings.sampleAnchor.enabled || (built && !treeOk))
+  {
+    return;
+  }
+  const auto& dims = field->BlockDims();
+  f.StepLevel = level;
+  f.BlockDims = dims;
+  f.BlockShift.assign(std::size_t(dims[0] * dims[1] * dims[2]), Frame::EmptyBlock);
+  const PreIntegration& pi = f.TF->PreIntegrated();
+  ParallelFor(dims[2], f.Settings.numberOfThreads,
+    [&](std::int64_t k)
+    {
+      for (std::int64_t j = 0; j < dims[1]; ++j)
+      {
+        for (std::int64_t i = 0; i < dims[0]; ++i)
+        {
+          const std::size_t b = field->Index(i, j, k);
+          const bool empty = treeOk ? octree.Count(level, i, j, k) == 0
+                                    : !f.TF->MayBeVisible(field->Min(b), field->Max(b));
+          f.BlockShift[b] = empty ? Frame::EmptyBlock
+                                  : static_cast<signed char>(field->ShiftFor(b, pi, minSpacing));
+        }
+      }
+    });
+}
+
 RenderSettings Sanitized(RenderSettings s, const Volume& vol)
 {
   const double minSpacing = std::min({ vol.spacing[0], vol.spacing[1], vol.spacing[2] });
@@ -537,6 +575,12 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
     f.GradientScale = span > 0 ? double(f.GradientTable.size() - 1) / span : 0.0;
   }
   const double minSpacing = std::min({ volume.spacing[0], volume.spacing[1], volume.spacing[2] });
+  const bool preIntegrate = f.Settings.preIntegration && tf &&
+    volume.centering == Centering::Point && !IsPackedRGBA(volume.type);
+  if (preIntegrate)
+  {
+    PrepareAdaptiveSteps(f, octree, minSpacing);
+  }
   const double valueSpan =
     IsPackedRGBA(volume.type) || !tf ? 1.0 : std::max(tf->RangeMax() - tf->RangeMin(), 1e-300);
   f.FlatGradient = 1e-12 * valueSpan / minSpacing;
@@ -564,7 +608,15 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
       {
         if (volume.centering == Centering::Point)
         {
-          CastTilesInMode<PointKind<T>>(f, voxels, grid, image, tileStats);
+          if (preIntegrate)
+          {
+            CastTilesInMode<PointKind<T, PreIntegratedClassifier>>(
+              f, voxels, grid, image, tileStats);
+          }
+          else
+          {
+            CastTilesInMode<PointKind<T>>(f, voxels, grid, image, tileStats);
+          }
           return;
         }
       }

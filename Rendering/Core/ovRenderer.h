@@ -32,6 +32,7 @@
 
 #include "ovOctree.h"
 #include "ovRay.h"
+#include "ovStepField.h"
 #include "ovTransferFunction.h"
 #include "ovVolume.h"
 
@@ -145,6 +146,15 @@ struct RenderSettings
   int imagePartMargin = 0;
   /// False walks every cell (the reference for the octree's correctness).
   bool useOctree = true;
+  /// Point data: pre-integrated classification (ovPreIntegration.h, ovSegmentWalk.h): the
+  /// transfer function integrated exactly between consecutive samples, with the scalar linear
+  /// between them, instead of sampled at step midpoints. First hit is unaffected.
+  bool preIntegration = false;
+  /// With preIntegration: the step per block of 8^3 cells from these figures (built for this
+  /// volume; ovStepField.h), between sampleDistance / 4 and 4 sampleDistance. nullptr, or a
+  /// field not built for the volume: fixed steps. Ignored with sampleAnchor (pieces of a
+  /// dataset would choose their steps from different blocks).
+  const StepField* adaptiveSteps = nullptr;
   /// Octree level whose cells bound the sampled stretches of point data (0 = single cells;
   /// samples in empty cells of a non-empty block cost time but add nothing); -1 = automatic.
   int leafLevel = -1;

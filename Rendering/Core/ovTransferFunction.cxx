@@ -76,6 +76,8 @@ void TransferFunction::SetTables(double rangeMin, double rangeMax, std::vector<f
   {
     c = (c > 0.f) ? (c < 1.f ? c : 1.f) : 0.f; // NaN -> 0
   }
+  // Pre-integration's tables change with these and only with these (about 0.3 ms for 4096).
+  this->Pre.Build(this->Opacity, this->Rgb, this->Unit, this->Min, this->Scale, this->Last);
 }
 
 //------------------------------------------------------------------------------

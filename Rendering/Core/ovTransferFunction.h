@@ -12,6 +12,8 @@
  */
 #pragma once
 
+#include "ovPreIntegration.h"
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -97,6 +99,9 @@ public:
   /// The per-step table for samples `stepLength` apart (world units, > 0).
   StepTable Steps(double stepLength) const;
 
+  /// The pre-integration tables of these tables (ovPreIntegration.h), built by SetTables.
+  const PreIntegration& PreIntegrated() const { return this->Pre; }
+
   /// Interpolated opacity per unit distance at scalar s.
   float OpacityAt(double s) const;
   /// Interpolated colour at scalar s.
@@ -124,6 +129,7 @@ private:
   std::vector<float> Rgb{ 1.f, 1.f, 1.f };
   std::vector<float> Opacity{ 0.f };
   std::vector<std::uint32_t> PositivePrefix{ 0, 0 }; // [i] = entries < i with opacity > 0
+  PreIntegration Pre;
 };
 
 } // namespace ov

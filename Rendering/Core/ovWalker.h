@@ -17,6 +17,7 @@
 #include "ovCompositors.h"
 #include "ovRenderFrame.h"
 #include "ovSampling.h"
+#include "ovSegmentWalk.h"
 #include "ovTraversal.h"
 
 #include <array>
@@ -131,6 +132,10 @@ void WalkRay(const Frame& f, const GridRay& r, const RayStretches& stretches, in
     if constexpr (Classifier::Cells)
     {
       WalkCells(f, r, s[0], s[1], cls, comp, n);
+    }
+    else if constexpr (WantsSegments<Classifier>::value && !Compositor::RawOpacity)
+    {
+      WalkSegments(f, r, s[0], s[1], cls, comp, n); // pre-integration: pieces, not samples
     }
     else
     {

@@ -2,6 +2,7 @@
 // The pre-integration tables (ovPreIntegration.h) against brute-force integration of the
 // transfer function's own tables, and a linear ramp through a step against its closed form.
 #include "ovPreIntegration.h"
+#include "ovTransferFunction.h"
 
 #include <gtest/gtest.h>
 
@@ -115,8 +116,7 @@ TEST(PreIntegration, TablesEqualBruteForceIntegration)
 {
   for (const Named& t : TransferFunctions(1024))
   {
-    ov::PreIntegration pi;
-    pi.Build(t.tf);
+    const ov::PreIntegration& pi = t.tf.PreIntegrated();
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> pos(0, t.tf.Size() - 1);
     std::uniform_real_distribution<double> len(0.01, 4);
@@ -154,8 +154,7 @@ TEST(PreIntegration, StableLimitAsTheEndsMeet)
 {
   for (const Named& t : TransferFunctions(4096))
   {
-    ov::PreIntegration pi;
-    pi.Build(t.tf);
+    const ov::PreIntegration& pi = t.tf.PreIntegrated();
     for (double x : { 0.0, 17.25, 1228.5, 2047.999, 2048.0, 3000.75, 4095.0 })
     {
       const double length = 0.7 * t.tf.UnitDistance();
@@ -203,8 +202,7 @@ TEST(PreIntegration, LinearRampThroughAStepIsExact)
       { { 0, X[0], X[1], X[2], a0 }, { s0, X[0], X[1], X[2], a0 }, { s1, Yc[0], Yc[1], Yc[2], a1 },
         { 1, Yc[0], Yc[1], Yc[2], a1 } },
       n, unit);
-    ov::PreIntegration pi;
-    pi.Build(tf);
+    const ov::PreIntegration& pi = tf.PreIntegrated();
     for (double length : { 0.25, 1.0, 4.0 })
     {
       for (bool up : { true, false })
@@ -265,7 +263,9 @@ TEST(PreIntegration, BuildTime)
   const int rounds = 20;
   for (int r = 0; r < rounds; ++r)
   {
-    pi.Build(tfs[std::size_t(r) % tfs.size()].tf);
+    const ov::TransferFunction& tf = tfs[std::size_t(r) % tfs.size()].tf;
+    pi.Build(tf.OpacityTable(), tf.RGB(), tf.UnitDistance(), tf.RangeMin(),
+      (tf.Size() - 1) / (tf.RangeMax() - tf.RangeMin()), tf.Size() - 1);
   }
   const double ms =
     std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /

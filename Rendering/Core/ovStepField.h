@@ -1,0 +1,84 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @file ovStepField.h
+ * @brief Per-block figures of point data from which adaptive steps are chosen.
+ *
+ * Pre-integration (ovPreIntegration.h) takes the scalar as linear between two samples; its error
+ * is then the data's departure from that line, delta <= h^2 |s''| / 8 for a step h, turned into
+ * optical depth by how fast the classification changes there (PreIntegration::Sensitivity).
+ * Per block of 2^Level cells this structure keeps, from the data alone (built when the data
+ * changes):
+ * - the value range of the block's points (its cells' corners), and
+ * - its curvature: the largest absolute second difference of the points in the block, along each
+ *   axis (the jumps of the trilinear field's slope at cell faces) and across each pair of axes
+ *   (the twist of the trilinear field inside a cell), in scalar units per voxel^2.
+ * StepFor() combines them with the transfer function's sensitivity into a step for the block:
+ * the nominal step times 2^m, m in [-2, 2], from the block's error figure
+ *   e = Sensitivity(range) * 3 curvature / 8 * spacing_min
+ * (optical depth per voxel of path at steps of one voxel; the error grows with the square of
+ * the step): long steps where the classification is constant or linear over the block's values
+ * or the data is nearly linear, short ones where both curve. Everything depends on the data and
+ * the transfer function only, never on the ray, the octree or the thread, so the images stay
+ * deterministic.
+ */
+#pragma once
+
+#include "ovPreIntegration.h"
+#include "ovVolume.h"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace ov
+{
+
+class StepField
+{
+public:
+  /// Blocks of 2^Level cells per axis (the octree's level 3).
+  static constexpr int Level = 3;
+  /// Steps grow (m > 0) while the block's figure times 4^m stays under CoarseTolerance and
+  /// shrink (m < 0) until it is under FineTolerance; between the two the nominal step holds.
+  /// Measured on the benchmark's scenes (README, Accuracy): the smooth dense field has figures
+  /// near 3e-5 (steps of 4 voxels cost it 0.01/255), the blobs 0.006 (4 voxels would cost
+  /// 0.24/255, so they keep 1), the 256^3 shell 0.01-0.4 (1 voxel: 0.22/255) and the 64^3 shell
+  /// 10-50 (a quarter voxel: 0.19/255).
+  static constexpr double CoarseTolerance() { return 0.005; }
+  static constexpr double FineTolerance() { return 0.4; }
+  /// Steps range over nominal * 2^[MinShift, MaxShift].
+  static constexpr int MinShift = -2;
+  static constexpr int MaxShift = 2;
+
+  /// Computes the figures of a point-data volume (parallel, `threads` 0 = all); false (and not
+  /// built) for cell data or packed voxels, which need no steps.
+  bool Build(const Volume& volume, int threads = 0);
+  void Clear();
+  bool IsBuilt() const { return !this->Lo.empty(); }
+  /// True if built for a volume of these cells.
+  bool Matches(const Volume& volume) const;
+
+  const std::array<std::int64_t, 3>& BlockDims() const { return this->Blocks; }
+  std::size_t Index(std::int64_t i, std::int64_t j, std::int64_t k) const
+  {
+    return std::size_t((k * this->Blocks[1] + j) * this->Blocks[0] + i);
+  }
+  float Min(std::size_t b) const { return this->Lo[b]; }
+  float Max(std::size_t b) const { return this->Hi[b]; }
+  float Curvature(std::size_t b) const { return this->Curv[b]; }
+
+  /// log2 of the step of block b relative to the nominal step, in [MinShift, MaxShift]: the
+  /// longest with figure * 4^m <= Tolerance(), the figure being the block's error estimate in
+  /// optical depth per voxel of path at steps of one voxel (`minSpacing`: the volume's
+  /// smallest spacing, the unit of SampleDistance). It does not depend on the nominal step:
+  /// SampleDistance scales every block's step alike, so it keeps its meaning.
+  int ShiftFor(std::size_t b, const PreIntegration& pi, double minSpacing) const;
+
+private:
+  std::array<std::int64_t, 3> Blocks{ 0, 0, 0 };
+  std::array<std::int64_t, 3> Cells{ 0, 0, 0 };
+  // Stored in float, widened outwards so that the range still holds every value.
+  std::vector<float> Lo, Hi, Curv;
+};
+
+} // namespace ov
