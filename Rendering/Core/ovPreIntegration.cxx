@@ -242,6 +242,46 @@ double PreIntegration::OpticalDepth(const Point& front, const Point& back, doubl
 }
 
 //------------------------------------------------------------------------------
+void PreIntegration::Clamped(
+  const Point& front, const Point& back, double length, double rgba[4]) const
+{
+  // Cut the piece where its (unclamped) position crosses 0 and Last; each part is either
+  // inside the table (linear between its clamped ends) or outside (the end entry, constant).
+  const double a = front.xr, b = back.xr;
+  double cuts[4] = { 0, 0, 0, 1 };
+  int n = 1;
+  for (double edge : { 0.0, this->Last })
+  {
+    const double u = (edge - a) / (b - a);
+    if (u > 0 && u < 1)
+    {
+      cuts[n++] = u;
+    }
+  }
+  cuts[n++] = 1;
+  if (n == 4 && cuts[2] < cuts[1])
+  {
+    std::swap(cuts[1], cuts[2]);
+  }
+  for (int q = 0; q + 1 < n; ++q)
+  {
+    Point p0, p1;
+    this->LocateInto(a + (b - a) * cuts[q], p0);
+    this->LocateInto(a + (b - a) * cuts[q + 1], p1);
+    // Inside the parts the clamped positions are exact; mark them unclamped for Segment.
+    p0.xr = p0.x;
+    p1.xr = p1.x;
+    double part[4];
+    this->Segment(p0, p1, length * (cuts[q + 1] - cuts[q]), part);
+    const double w = 1 - rgba[3];
+    for (int c = 0; c < 4; ++c)
+    {
+      rgba[c] += w * part[c];
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
 void PreIntegration::MomentsBetween(const Point& lo, const Point& hi, Moments& m) const
 {
   const std::size_t l = std::size_t(lo.j), h = std::size_t(hi.j);

@@ -35,6 +35,9 @@
  * table defines it. The limit x_b -> x_f is stable: it is the material at x, never a ratio of
  * vanishing differences.
  *
+ * Scalars outside the table's range take the end entries' material (TransferFunction clamps):
+ * a piece that leaves the range is cut where it crosses the end, the part outside is constant.
+ *
  * An opacity of 1 (per unit distance) has infinite extinction; -ln(1 - a) is capped at
  * MaxExtinction() (transmission e^-40 per unit distance: a path of 0.16 unit distances through
  * it is opaque to within 0.5/255). The cap also bounds the tables (T <= 40 N / u), which keeps
@@ -57,13 +60,14 @@ public:
   /// A scalar's place in the tables, with the integrals from the start of its interval.
   struct Point
   {
-    double x;           ///< table position, j + f
-    int j;              ///< interval, in [0, N-2]
-    double t;           ///< int_j^x sigma
-    double k[3];        ///< int_j^x c sigma
-    double T;           ///< int_0^x sigma
-    double K[3];        ///< int_0^x c sigma
-    double P[3];        ///< int_0^x c sigma T
+    double x;    ///< table position, j + f, in [0, N-1]
+    double xr;   ///< the position before clamping (outside [0, N-1]: the end entry's material)
+    int j;       ///< interval, in [0, N-2]
+    double t;    ///< int_j^x sigma
+    double k[3]; ///< int_j^x c sigma
+    double T;    ///< int_0^x sigma
+    double K[3]; ///< int_0^x c sigma
+    double P[3]; ///< int_0^x c sigma T
     bool valid = false; ///< false for NaN (transparent); the rest is set only when valid
   };
 
@@ -90,13 +94,14 @@ public:
   /// Locate() into an existing point (no copy; the walker's hot path).
   void LocateInto(double x, Point& p) const
   {
-    if (!(x >= 0) || this->D.empty())
+    if (x != x || this->D.empty())
     {
       p.valid = false;
       return;
     }
     p.valid = true;
-    p.x = x > this->Last ? this->Last : x;
+    p.xr = x;
+    p.x = x < 0 ? 0.0 : (x > this->Last ? this->Last : x);
     const int last = int(this->D.size()) - 1;
     const int j = static_cast<int>(p.x);
     p.j = j > last ? last : j;
@@ -139,8 +144,7 @@ public:
       p.valid = false;
       return;
     }
-    const double x = this->Scale == 0 ? 0.0 : (s - this->Min) * this->Scale;
-    this->LocateInto(x < 0 ? 0.0 : x, p);
+    this->LocateInto(this->Scale == 0 ? 0.0 : (s - this->Min) * this->Scale, p);
   }
 
   /**
@@ -162,6 +166,11 @@ public:
     rgba[0] = rgba[1] = rgba[2] = rgba[3] = 0;
     if (!front.valid || !back.valid || !(length > 0))
     {
+      return;
+    }
+    if (front.xr != front.x || back.xr != back.x)
+    {
+      this->Clamped(front, back, length, rgba); // leaves the table's range
       return;
     }
     const std::size_t jf = std::size_t(front.j), jb = std::size_t(back.j);
@@ -287,6 +296,7 @@ private:
     rgba[3] = alpha;
   }
   void SteepPartial(Point& p, double f) const;
+  void Clamped(const Point& front, const Point& back, double length, double rgba[4]) const;
 
   struct Moments
   {

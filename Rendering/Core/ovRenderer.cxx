@@ -394,6 +394,7 @@ void PrepareAdaptiveSteps(Frame& f, const Octree& octree, double minSpacing)
   f.BlockDims = dims;
   f.BlockShift.assign(std::size_t(dims[0] * dims[1] * dims[2]), Frame::EmptyBlock);
   const PreIntegration& pi = f.TF->PreIntegrated();
+  const double h = f.Settings.sampleDistance;
   ParallelFor(dims[2], f.Settings.numberOfThreads,
     [&](std::int64_t k)
     {
@@ -405,7 +406,7 @@ void PrepareAdaptiveSteps(Frame& f, const Octree& octree, double minSpacing)
           const bool empty = treeOk ? octree.Count(level, i, j, k) == 0
                                     : !f.TF->MayBeVisible(field->Min(b), field->Max(b));
           f.BlockShift[b] = empty ? Frame::EmptyBlock
-                                  : static_cast<signed char>(field->ShiftFor(b, pi, minSpacing));
+                                  : static_cast<signed char>(field->ShiftFor(b, pi, h, minSpacing));
         }
       }
     });

@@ -214,19 +214,24 @@ private:
 };
 
 /// Piece k of `grid` to the classifier and, if it adds something, to the compositor; true when
-/// the ray is done. The cubic midpoint needs equal pieces on both sides (k - 1 and k + 1 whole).
+/// the ray is done. The cubic midpoint takes the samples one piece length before and after the
+/// piece: the grid's own boundaries where pieces k - 1, k and k + 1 are whole (shared with the
+/// neighbours), else ta - L and tb + L; none where those leave the box (values clamp there).
 template <class Compositor, class Classifier>
-OV_HOT bool OfferPiece(
-  const SampleGrid& g, std::int64_t k, Classifier& cls, Compositor& comp, RayCounters& n)
+OV_HOT bool OfferPiece(const SampleGrid& g, std::int64_t k, const GridRay& r, Classifier& cls,
+  Compositor& comp, RayCounters& n)
 {
   ++n.samples;
-  const double ta = g.Boundary(k), tb = g.Boundary(k + 1);
-  const bool cubic = k >= 2 && k + 3 <= g.Count;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double ta = g.Boundary(k), tb = g.Boundary(k + 1), length = tb - ta;
+  const bool inner = k >= 2 && k + 3 <= g.Count;
+  double tPrev = inner ? g.Boundary(k - 1) : ta - length;
+  double tNext = inner ? g.Boundary(k + 2) : tb + length;
+  if (!(tPrev >= 0) || !(tNext <= r.length))
+  {
+    tPrev = tNext = std::numeric_limits<double>::quiet_NaN();
+  }
   float rgba[4];
-  return cls.Piece(ta, tb, cubic ? g.Boundary(k - 1) : nan, cubic ? g.Boundary(k + 2) : nan,
-           tb - ta, rgba) &&
-    comp.Add(rgba, AccumReal(rgba[3]), ta);
+  return cls.Piece(ta, tb, tPrev, tNext, length, rgba) && comp.Add(rgba, AccumReal(rgba[3]), ta);
 }
 
 namespace detail
@@ -294,7 +299,7 @@ bool WalkGridOverlaps(const Frame& f, const GridRay& r, const SampleGrid& grid, 
       k = LastPieceStartingBefore(grid, seg->t1, k);
       for (; k >= 0 && grid.Boundary(k + 1) > seg->t0 && !done; --k)
       {
-        done = OfferPiece(grid, k, cls, comp, n);
+        done = OfferPiece(grid, k, r, cls, comp, n);
       }
       if (k < 0)
       {
@@ -306,7 +311,7 @@ bool WalkGridOverlaps(const Frame& f, const GridRay& r, const SampleGrid& grid, 
       k = FirstPieceEndingAfter(grid, seg->t0, k);
       for (; k < grid.Count && grid.Boundary(k) < seg->t1 && !done; ++k)
       {
-        done = OfferPiece(grid, k, cls, comp, n);
+        done = OfferPiece(grid, k, r, cls, comp, n);
       }
       if (k >= grid.Count)
       {

@@ -159,7 +159,8 @@ bool StepField::Build(const Volume& volume, int threads)
 }
 
 //------------------------------------------------------------------------------
-int StepField::ShiftFor(std::size_t b, const PreIntegration& pi, double minSpacing) const
+int StepField::ShiftFor(
+  std::size_t b, const PreIntegration& pi, double nominal, double minSpacing) const
 {
   const double g = pi.Sensitivity(this->Lo[b], this->Hi[b]);
   // Curvature along a ray: up to three axes' worth per voxel^2 (scalar units per voxel^2),
@@ -169,13 +170,16 @@ int StepField::ShiftFor(std::size_t b, const PreIntegration& pi, double minSpaci
   {
     return MaxShift; // constant or linear classification, or linear data: any step is exact
   }
-  // Longer steps only where clearly safe, shorter ones only where clearly needed.
+  // Longer steps only where clearly safe, judged at the step they would be (in voxels);
+  // shorter ones where clearly needed, relative to the nominal step (so that SampleDistance
+  // still scales the steps of curved regions).
+  const double h = nominal / minSpacing;
   int m = 0;
-  while (m < MaxShift && e * std::ldexp(1.0, 2 * (m + 1)) <= CoarseTolerance())
+  while (m < MaxShift && e * std::ldexp(h * h, 2 * (m + 1)) <= CoarseTolerance())
   {
     ++m;
   }
-  while (m > MinShift && e * std::ldexp(1.0, 2 * m) > FineTolerance())
+  while (m <= 0 && m > MinShift && e * std::ldexp(1.0, 2 * m) > FineTolerance())
   {
     --m;
   }

@@ -38,13 +38,14 @@ class StepField
 public:
   /// Blocks of 2^Level cells per axis (the octree's level 3).
   static constexpr int Level = 3;
-  /// Steps grow (m > 0) while the block's figure times 4^m stays under CoarseTolerance and
-  /// shrink (m < 0) until it is under FineTolerance; between the two the nominal step holds.
-  /// Measured on the benchmark's scenes (README, Accuracy): the smooth dense field has figures
-  /// near 3e-5 (steps of 4 voxels cost it 0.01/255), the blobs 0.006 (4 voxels would cost
-  /// 0.24/255, so they keep 1), the 256^3 shell 0.01-0.4 (1 voxel: 0.22/255) and the 64^3 shell
-  /// 10-50 (a quarter voxel: 0.19/255).
-  static constexpr double CoarseTolerance() { return 0.005; }
+  /// Steps grow (m > 0) while the block's figure times the square of the step they would be
+  /// (in voxels) stays under CoarseTolerance, and shrink (m < 0) while the figure times 4^m is
+  /// over FineTolerance (relative to the nominal step, so SampleDistance scales them too);
+  /// elsewhere the nominal step holds. Measured (README, Accuracy): the 256^3 dense field has
+  /// figures near 3e-6 (4-voxel steps cost it 0.01/255), a 40^3 smooth field 3e-4 (steps of 4
+  /// would cost 0.13/255, 8 cost 0.7), the blobs 0.006, the 256^3 shell 0.01-0.4 (1 voxel:
+  /// 0.22/255) and the 64^3 shell 10-50 (a quarter voxel: 0.19/255).
+  static constexpr double CoarseTolerance() { return 0.002; }
   static constexpr double FineTolerance() { return 0.4; }
   /// Steps range over nominal * 2^[MinShift, MaxShift].
   static constexpr int MinShift = -2;
@@ -67,12 +68,11 @@ public:
   float Max(std::size_t b) const { return this->Hi[b]; }
   float Curvature(std::size_t b) const { return this->Curv[b]; }
 
-  /// log2 of the step of block b relative to the nominal step, in [MinShift, MaxShift]: the
-  /// longest with figure * 4^m <= Tolerance(), the figure being the block's error estimate in
+  /// log2 of the step of block b relative to the nominal step `nominal` (world units), in
+  /// [MinShift, MaxShift] (see CoarseTolerance); the figure is the block's error estimate in
   /// optical depth per voxel of path at steps of one voxel (`minSpacing`: the volume's
-  /// smallest spacing, the unit of SampleDistance). It does not depend on the nominal step:
-  /// SampleDistance scales every block's step alike, so it keeps its meaning.
-  int ShiftFor(std::size_t b, const PreIntegration& pi, double minSpacing) const;
+  /// smallest spacing, the unit of SampleDistance).
+  int ShiftFor(std::size_t b, const PreIntegration& pi, double nominal, double minSpacing) const;
 
 private:
   std::array<std::int64_t, 3> Blocks{ 0, 0, 0 };

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 namespace
 {
@@ -116,6 +117,19 @@ std::vector<ovref::Node> NarrowPeak()
     { p + w, 0.2, 0.2, 0.9, 0 }, { 1, 0.2, 0.2, 0.2, 0 } };
 }
 
+// How much smaller pre-integration's error must be than point sampling's, somewhat below the
+// measured ratios (which the test prints): sharp step 10.9, 4.9, 1.8 and narrow peak 38, 14,
+// 4.8 at steps 1, 2, 4. At 4 voxels (a twelfth of this field's wavelength) the data itself is no
+// longer linear between samples, which pre-integration cannot undo (adaptive steps can).
+double MinRatio(const std::string& name, double step)
+{
+  if (name == "narrow peak")
+  {
+    return step < 2 ? 25.0 : (step < 4 ? 10.0 : 3.5);
+  }
+  return step < 2 ? 7.0 : (step < 4 ? 3.5 : 1.4);
+}
+
 std::vector<Case> SharpCases()
 {
   const std::array<std::int64_t, 3> d{ 40, 36, 32 };
@@ -210,8 +224,9 @@ TEST(Accuracy, PointDataWithinBounds)
 
 // Transfer functions sharper than the data at steps of 1, 2 and 4 voxels (early termination
 // off). Point sampling misses a narrow peak between samples and places a step by up to half a
-// step off, so its error grows with the step. Measured (RMSE, 8-bit units) at steps 1, 2, 4:
-// sharp step 3.6, 6.9, 12.4; narrow peak 24.6, 28.8, 30.1.
+// step off, so its error grows with the step; pre-integration integrates both exactly between
+// samples. Measured (RMSE, 8-bit units) at steps 1, 2, 4: sharp step, point sampled 3.6, 6.9,
+// 12.4, pre-integrated 0.33, 1.40, 6.8; narrow peak 24.6, 28.8, 30.1 against 0.64, 2.06, 6.3.
 TEST(Accuracy, SharpTransferFunctionsAtLargeSteps)
 {
   for (const Case& c : SharpCases())
@@ -222,9 +237,49 @@ TEST(Accuracy, SharpTransferFunctionsAtLargeSteps)
     for (double step : { 1.0, 2.0, 4.0 })
     {
       const auto [point, worst] = Error(ref, Kernel(c, cam, PointSampled(step)));
-      std::printf("%s, step %g: point sampled RMSE %.3f (max %.2f)\n", c.name, step, point, worst);
+      ov::RenderSettings rs = PointSampled(step);
+      rs.preIntegration = true;
+      const auto [pre, preWorst] = Error(ref, Kernel(c, cam, rs));
+      std::printf("%s, step %g: point sampled RMSE %.3f (max %.2f), pre-integrated %.3f (max "
+                  "%.2f), ratio %.1f\n",
+        c.name, step, point, worst, pre, preWorst, point / pre);
       EXPECT_GT(point, previous) << c.name << " step " << step << ": the case must be sensitive";
       previous = point;
+      EXPECT_GT(point / pre, MinRatio(c.name, step)) << c.name << " step " << step;
+    }
+  }
+}
+
+// Adaptive steps choose per 8^3 block between a quarter and four times the nominal step
+// (ovStepField.h). They must never cost more than 0.15/255 RMSE over fixed steps of the
+// nominal length; where the data curves they cut the error.
+TEST(Accuracy, AdaptiveStepsCostAtMostABoundOverFixedSteps)
+{
+  auto cases = Cases(false);
+  for (Case& c : SharpCases())
+  {
+    cases.push_back(std::move(c));
+  }
+  for (const Case& c : cases)
+  {
+    const ov::Camera cam = ovtest::OrbitCamera(c.vol.view, 35, 25, 48, 48, true);
+    const auto ref = ovref::Render(c.ref, cam.viewProjection, cam.width, cam.height, 1.0 / 32);
+    ov::StepField field;
+    ASSERT_TRUE(field.Build(c.vol.view));
+    for (double step : { 1.0, 2.0 })
+    {
+      ov::RenderSettings rs = PointSampled(step);
+      rs.preIntegration = true;
+      const auto [fixed, fixedWorst] = Error(ref, Kernel(c, cam, rs));
+      rs.adaptiveSteps = &field;
+      ov::Octree tree;
+      ASSERT_TRUE(tree.Build(c.vol.view, &c.tf));
+      ov::Image img;
+      const ov::FrameStats st = ov::Render(c.vol.view, tree, &c.tf, cam, rs, img);
+      const auto [adaptive, adaptiveWorst] = Error(ref, img);
+      std::printf("%s, nominal step %g: fixed RMSE %.3f, adaptive %.3f (%llu pieces)\n", c.name,
+        step, fixed, adaptive, static_cast<unsigned long long>(st.samples));
+      EXPECT_LT(adaptive, fixed + 0.15) << c.name << " step " << step;
     }
   }
 }
