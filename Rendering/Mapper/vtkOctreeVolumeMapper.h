@@ -1,0 +1,370 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class   vtkOctreeVolumeMapper
+ * @brief   CPU ray-cast volume mapper that leaps over empty space with a dense octree.
+ *
+ * vtkOctreeVolumeMapper renders vtkImageData with the OctreeVolume kernel (Rendering/Core):
+ * one ray per pixel, cast on the CPU by OpenMP threads, composited front to back, back to front
+ * or to the first hit, and drawn into the render window as one textured quad.
+ *
+ * Input (scalars chosen with SetScalarMode / SelectScalarArray, point or cell data):
+ * - one component of any numeric type, mapped by the volume property's colour and scalar
+ *   opacity functions (ScalarOpacityUnitDistance, gradient opacity and shading apply);
+ * - four unsigned char components with IndependentComponents off: RGBA taken as is;
+ * - one 32-bit integer component with IndependentComponents off: packed RGBA, red in the least
+ *   significant byte (VTK's RGBA byte order); 0 (alpha 0) is empty;
+ * - one 64-bit integer component with IndependentComponents off: packed RGBA in the low half,
+ *   the high half left to the application.
+ * Cell data renders as constant voxels, integrated exactly. Point data is interpolated as the
+ * property's InterpolationType says (linear: trilinear, nearest). Colours given per point
+ * (RGBA point data) render as voxels centred on the points.
+ *
+ * The opaque geometry already drawn stops the rays (its depth buffer is read back). In FirstHit
+ * mode the quad writes the per-pixel depth of the first hit (gl_FragDepth), so later geometry and
+ * depth compositing see the voxels where they are; the translucent modes write no depth.
+ *
+ * Work is skipped where a frame does not need it: only pixels inside the projected box are cast;
+ * the octree is rebuilt only when the data changes, re-derived (not rebuilt) when the transfer
+ * function changes where its opacity is zero, and left alone when only colours or non-zero
+ * opacities change; when camera, data, property, lights, viewport and the depth buffer are all
+ * unchanged, the last image is drawn again without casting a ray.
+ *
+ * Render() runs these stages in order, each its own method (see Stages): the kernel's view of
+ * the input (UpdateVolumeView), the colour and opacity tables (UpdateTransferFunction), the
+ * octree (UpdateOctree), camera, settings and the cache signature (UpdateSettings), the depth of
+ * the opaque geometry (ReadOpaqueDepth), the rays (Cast) and the textured quad (Draw). The time
+ * each took in the last frame is GetLastStageTime().
+ *
+ * OpenGL: the quad, its shader program and the textures belong to the render window they were
+ * made in and are released with it (ReleaseGraphicsResources, or the window's own release);
+ * rendered into another window, the mapper releases them in the first and makes new ones. The
+ * mapper changes OpenGL state only through the window's vtkOpenGLState and restores what it
+ * changed.
+ *
+ * Cropping and clipping planes of vtkVolumeMapper are honoured, in the volume's data coordinates
+ * and world coordinates respectively. The vtkVolume's matrix and the image's direction matrix
+ * may be any affine transforms; shading assumes they preserve angles (rigid plus uniform scale).
+ */
+
+#ifndef vtkOctreeVolumeMapper_h
+#define vtkOctreeVolumeMapper_h
+
+#include "OctreeVolumeRenderingModule.h" // for export macro
+#include "vtkVolumeMapper.h"
+
+#include <memory> // for std::unique_ptr
+#include <string> // for std::string
+
+class vtkImageData;
+class vtkRenderer;
+class vtkVolume;
+class vtkVolumeProperty;
+class vtkWindow;
+
+class OCTREEVOLUMERENDERING_EXPORT vtkOctreeVolumeMapper : public vtkVolumeMapper
+{
+public:
+  static vtkOctreeVolumeMapper* New();
+  vtkTypeMacro(vtkOctreeVolumeMapper, vtkVolumeMapper);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  enum CompositingModes
+  {
+    FrontToBack = 0,
+    BackToFront = 1,
+    FirstHit = 2
+  };
+
+  ///@{
+  /**
+   * Distance between samples of point data along a ray, in units of the smallest voxel spacing.
+   * Range [0.01, 100], default 1. Cell data is integrated exactly and ignores it.
+   */
+  vtkSetClampMacro(SampleDistance, double, 0.01, 100.0);
+  vtkGetMacro(SampleDistance, double);
+  ///@}
+
+  ///@{
+  /**
+   * How samples combine: FrontToBack (default; stops at EarlyTerminationOpacity), BackToFront
+   * (from the far intersection towards the eye, no early termination) or FirstHit (the colour of
+   * the first voxel or sample whose opacity reaches FirstHitOpacityThreshold, drawn opaque with
+   * its true depth).
+   */
+  vtkSetClampMacro(CompositingMode, int, FrontToBack, FirstHit);
+  vtkGetMacro(CompositingMode, int);
+  void SetCompositingModeToFrontToBack() { this->SetCompositingMode(FrontToBack); }
+  void SetCompositingModeToBackToFront() { this->SetCompositingMode(BackToFront); }
+  void SetCompositingModeToFirstHit() { this->SetCompositingMode(FirstHit); }
+  ///@}
+
+  ///@{
+  /**
+   * Front-to-back rays stop once their opacity reaches this. Range [0.01, 1], default 0.99
+   * (1 disables early termination).
+   */
+  vtkSetClampMacro(EarlyTerminationOpacity, double, 0.01, 1.0);
+  vtkGetMacro(EarlyTerminationOpacity, double);
+  ///@}
+
+  ///@{
+  /**
+   * FirstHit mode: the first voxel or sample whose opacity (before correction for the path
+   * length) is at least this, and above 0, is the hit. Range [0, 1], default 0 (the first
+   * non-transparent one).
+   */
+  vtkSetClampMacro(FirstHitOpacityThreshold, double, 0.0, 1.0);
+  vtkGetMacro(FirstHitOpacityThreshold, double);
+  ///@}
+
+  ///@{
+  /**
+   * Threads casting rays. Range [0, 1024], default 0 (all that OpenMP offers). The image is
+   * the same for any count.
+   */
+  vtkSetClampMacro(NumberOfThreads, int, 0, 1024);
+  vtkGetMacro(NumberOfThreads, int);
+  ///@}
+
+  ///@{
+  /**
+   * Pixels per ray along each axis for still frames: 1 casts one ray per pixel, 2 one per 2x2
+   * pixels (the image is magnified with linear filtering). Range [1, 16], default 1.
+   */
+  vtkSetClampMacro(ImageSampleDistance, double, 1.0, 16.0);
+  vtkGetMacro(ImageSampleDistance, double);
+  ///@}
+
+  ///@{
+  /**
+   * Pixels per ray along each axis while the user interacts (the render window asks for a
+   * desired update rate above its still rate, or the volume's allocated render time is short).
+   * Range [1, 16], default 2.
+   */
+  vtkSetClampMacro(InteractiveImageSampleDistance, double, 1.0, 16.0);
+  vtkGetMacro(InteractiveImageSampleDistance, double);
+  ///@}
+
+  ///@{
+  /**
+   * Use InteractiveImageSampleDistance for interactive frames. Default on.
+   */
+  vtkSetMacro(AutoAdjustImageSampleDistance, bool);
+  vtkGetMacro(AutoAdjustImageSampleDistance, bool);
+  vtkBooleanMacro(AutoAdjustImageSampleDistance, bool);
+  ///@}
+
+  ///@{
+  /**
+   * Leap over empty space with the octree. Default on; off walks every cell and exists to show
+   * that skipping changes nothing (the images are bit-identical).
+   */
+  vtkSetMacro(UseOctree, bool);
+  vtkGetMacro(UseOctree, bool);
+  vtkBooleanMacro(UseOctree, bool);
+  ///@}
+
+  ///@{
+  /**
+   * Entries of the colour and opacity tables sampled from the volume property's functions over
+   * the scalar range. Range [2, 65536], default 4096.
+   */
+  vtkSetClampMacro(TransferFunctionResolution, int, 2, 65536);
+  vtkGetMacro(TransferFunctionResolution, int);
+  ///@}
+
+  ///@{
+  /**
+   * Box (xmin, xmax, ymin, ymax, zmin, zmax, in the image's data coordinates) from whose ray
+   * entry the samples of point data are laid. Default (0, -1, 0, -1, 0, -1): the input's own box.
+   * When the input is one piece of a larger dataset (an MPI rank's share), set the whole
+   * dataset's box so that the pieces sample where the whole would, and their ordered composite
+   * equals the single-process image (vtkOctreeVolumeRepresentation does this).
+   */
+  vtkSetVector6Macro(SampleGridBounds, double);
+  vtkGetVector6Macro(SampleGridBounds, double);
+  ///@}
+
+  ///@{
+  /**
+   * The image split between the ranks of a replication group. The mapper casts only part
+   * ImagePart of NumberOfImageParts interleaved parts (diagonal stripes of 16-pixel tiles of the
+   * cast image) and leaves the other pixels empty, so that the ranks' images blend to the whole
+   * image. NumberOfImageParts: range [1, 65536], default 1 (the whole image). ImagePart: range
+   * [0, 65535], default 0; values from NumberOfImageParts up are clamped to the last part.
+   */
+  vtkSetClampMacro(NumberOfImageParts, int, 1, 65536);
+  vtkGetMacro(NumberOfImageParts, int);
+  vtkSetClampMacro(ImagePart, int, 0, 65535);
+  vtkGetMacro(ImagePart, int);
+  ///@}
+
+  ///@{
+  /**
+   * With more than one image part: also clear the viewport's colour to transparent black outside
+   * this mapper's part, erasing whatever other geometry was drawn there, so that geometry every
+   * rank of a group holds is counted once when their images are blended (ordered compositing).
+   * Default off. Leave it off in FirstHit mode: depth compositing needs no clearing.
+   */
+  vtkSetMacro(ClearOtherImageParts, bool);
+  vtkGetMacro(ClearOtherImageParts, bool);
+  vtkBooleanMacro(ClearOtherImageParts, bool);
+  ///@}
+
+  ///@{
+  /**
+   * Tells the mapper that the application changed the input array's values inside `extent`
+   * (imin, imax, jmin, jmax, kmin, kmax in the input's structured coordinates, as
+   * vtkImageData::GetExtent: points for point data; for cell data the cells, each named by its
+   * lowest point), writing into the array's memory in place. The next frame updates the octree
+   * for those voxels (each re-classifies the octree cells that read it, O(octree levels)) instead
+   * of rebuilding it, and casts again; the image equals a rebuild's. Calling Modified() on the
+   * array as well is allowed (other consumers of the data need it). Edits that add up to more
+   * than 1/64 of the voxels before a frame rebuild instead (cheaper then). The array (pointer,
+   * type, length) and the image's geometry must stay as they were; if they changed, the mapper
+   * rebuilds. Parts of the extent outside the image are ignored.
+   */
+  void VoxelsModified(const int extent[6]);
+  void VoxelsModified(int imin, int imax, int jmin, int jmax, int kmin, int kmax);
+  ///@}
+
+  void Render(vtkRenderer* ren, vtkVolume* vol) override;
+  void ReleaseGraphicsResources(vtkWindow* window) override;
+
+  ///@{
+  /**
+   * What the last Render() did, for tests and benchmarks: rays cast and samples taken (both 0
+   * when the cached image was drawn again), whether the cached image was used, the image size
+   * cast, and the time spent casting.
+   */
+  vtkGetMacro(LastRaysCast, vtkIdType);
+  vtkGetMacro(LastSamples, vtkIdType);
+  vtkGetMacro(LastFrameWasCached, bool);
+  vtkGetVector2Macro(LastImageSize, int);
+  vtkGetMacro(LastCastTime, double);
+  ///@}
+
+  ///@{
+  /**
+   * How often the octree was built from scratch and re-derived after a transfer-function change
+   * since this mapper was created.
+   */
+  vtkGetMacro(NumberOfOctreeBuilds, int);
+  vtkGetMacro(NumberOfOctreeReclassifications, int);
+  ///@}
+
+  ///@{
+  /**
+   * Frames that updated the octree from VoxelsModified() edits instead of rebuilding it, and the
+   * voxels those frames updated, since this mapper was created.
+   */
+  vtkGetMacro(NumberOfOctreeUpdates, int);
+  vtkGetMacro(NumberOfUpdatedVoxels, vtkIdType);
+  ///@}
+
+  /**
+   * The stages of Render(), in order (see the class documentation).
+   */
+  enum Stages
+  {
+    VolumeViewStage = 0,   ///< the kernel's view of the input array (no copy for most types)
+    TransferFunctionStage, ///< colour and opacity tables from the volume property
+    OctreeStage,           ///< octree built, re-derived or kept
+    SettingsStage,         ///< camera matrices, kernel settings, cache signature
+    DepthStage,            ///< read-back of the opaque geometry's depth
+    CastStage,             ///< the rays (nothing when the cached image is drawn again)
+    DrawStage,             ///< texture upload and the quad
+    NumberOfStages
+  };
+
+  ///@{
+  /**
+   * Seconds each stage took in the last Render() (0 for stages it did not reach), and its name.
+   */
+  double GetLastStageTime(int stage);
+  static const char* GetStageName(int stage);
+  static int GetNumberOfStages() { return NumberOfStages; }
+  ///@}
+
+  /**
+   * The number of non-empty octree cells (cells whose voxels the transfer function makes
+   * visible: the octree's own definition of empty) of `image`, with this mapper's array
+   * selection (scalar mode, array) and `property`'s transfer functions. Builds a temporary
+   * octree and leaves this mapper's state alone. -1 when the image cannot be rendered. For
+   * load balancing (vtkOctreeVolumeRepresentation's automatic replication groups).
+   */
+  vtkIdType CountNonEmptyCells(vtkImageData* image, vtkVolumeProperty* property);
+
+#ifndef __VTK_WRAP__
+  /**
+   * The message Render() would report for `image` with the array `arrayName` of the given
+   * association (vtkDataObject::FIELD_ASSOCIATION_POINTS or _CELLS): an extent empty along some
+   * axis, or an array that is not numeric; "" when neither applies (an absent array or a name
+   * that is empty are not reported). For callers that must report the problem themselves because
+   * the mapper is never called for such input (ParaView skips the volume).
+   */
+  static std::string DescribeInputProblem(
+    vtkImageData* image, const char* arrayName, int association);
+#endif
+
+protected:
+  vtkOctreeVolumeMapper();
+  ~vtkOctreeVolumeMapper() override;
+
+  double SampleDistance = 1.0;
+  int CompositingMode = FrontToBack;
+  double EarlyTerminationOpacity = 0.99;
+  double FirstHitOpacityThreshold = 0.0;
+  int NumberOfThreads = 0;
+  double ImageSampleDistance = 1.0;
+  double InteractiveImageSampleDistance = 2.0;
+  bool AutoAdjustImageSampleDistance = true;
+  bool UseOctree = true;
+  int TransferFunctionResolution = 4096;
+  double SampleGridBounds[6] = { 0, -1, 0, -1, 0, -1 };
+  int NumberOfImageParts = 1;
+  int ImagePart = 0;
+  bool ClearOtherImageParts = false;
+
+  vtkIdType LastRaysCast = 0;
+  vtkIdType LastSamples = 0;
+  bool LastFrameWasCached = false;
+  int LastImageSize[2] = { 0, 0 };
+  double LastCastTime = 0.0;
+  int NumberOfOctreeBuilds = 0;
+  int NumberOfOctreeReclassifications = 0;
+  int NumberOfOctreeUpdates = 0;
+  vtkIdType NumberOfUpdatedVoxels = 0;
+
+  ///@{
+  /**
+   * The stages of Render(), called in this order. Each returns false when the frame draws
+   * nothing (after reporting why, when that is a mistake); the frame's state is in Internals.
+   */
+  bool BeginFrame(vtkRenderer* ren, vtkVolume* vol);
+  bool UpdateVolumeView();
+  bool UpdateTransferFunction();
+  bool UpdateOctree();
+  bool UpdateSettings();
+  bool ReadOpaqueDepth();
+  bool Cast();
+  bool Draw();
+  ///@}
+
+  /// UpdateOctree()'s part for VoxelsModified() edits: updates the octree voxel by voxel, or
+  /// (false) marks it for a rebuild when the edits are too many.
+  bool ApplyVoxelEdits();
+
+  /// Reports `message` with vtkErrorMacro once per distinct problem (again only after a good
+  /// frame or a change of the input).
+  void ReportError(const std::string& message);
+
+private:
+  vtkOctreeVolumeMapper(const vtkOctreeVolumeMapper&) = delete;
+  void operator=(const vtkOctreeVolumeMapper&) = delete;
+
+  class vtkInternals;
+  std::unique_ptr<vtkInternals> Internals;
+};
+
+#endif

@@ -1,0 +1,133 @@
+// SPDX-License-Identifier: BSD-3-Clause
+/**
+ * @class   vtkOctreeVolumeRepresentation
+ * @brief   ParaView's image volume representation, drawn by vtkOctreeVolumeMapper.
+ *
+ * The "Octree Volume" entry of the Representation menu for image data. It is ParaView's
+ * vtkImageVolumeRepresentation (so colour map, opacity map, unit distance, shading, cropping and
+ * interpolation behave as for "Volume") with the mapper replaced, plus:
+ * - when no colour array is chosen it falls back to the active point scalars (else the first
+ *   one-component point array, else cell array) with a default colour and opacity ramp over its
+ *   range, so the volume shows as soon as the representation is picked;
+ * - in FirstHit mode it asks the view for depth compositing instead of ordered compositing, so
+ *   pieces on different ranks, and any other opaque geometry, merge by per-pixel depth.
+ * Ranks without data and the client render nothing (ParaView draws the outline there).
+ *
+ * Replication groups (ReplicationGroupSize, MPI only): the ranks form groups; each group holds
+ * one sub-volume (piece g of G, requested from the input), every rank of a group holds a copy of
+ * it and casts an interleaved share of the image, leaving the other pixels empty, so ParaView's
+ * ordered blend of the group's images adds up to the group's image. Group members report the
+ * same bounds, snapped to a dyadic grid so that ParaView's visibility sort handles the identical
+ * boxes. With ReplicationGroupSize 0 the groups follow the content: the ranks first load the
+ * usual one piece each, measure its cost (the octree's non-empty cells under the current
+ * transfer function), and then choose the number of sub-volumes and the ranks given to each from
+ * those costs. The rules are vtkOctreeVolumeReplicationLayout's; this class only gathers the
+ * measurements and asks the pipeline for the pieces.
+ */
+
+#ifndef vtkOctreeVolumeRepresentation_h
+#define vtkOctreeVolumeRepresentation_h
+
+#include "OctreeVolumeRenderingParaViewModule.h" // for export macro
+#include "vtkImageVolumeRepresentation.h"
+#include "vtkNew.h" // for vtkNew
+
+#include <string> // for std::string
+#include <vector> // for std::vector
+
+class vtkImageData;
+
+class vtkColorTransferFunction;
+class vtkOctreeVolumeMapper;
+class vtkPiecewiseFunction;
+
+class OCTREEVOLUMERENDERINGPARAVIEW_EXPORT vtkOctreeVolumeRepresentation
+  : public vtkImageVolumeRepresentation
+{
+public:
+  static vtkOctreeVolumeRepresentation* New();
+  vtkTypeMacro(vtkOctreeVolumeRepresentation, vtkImageVolumeRepresentation);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /**
+   * Forwarded to vtkOctreeVolumeMapper (see there for ranges and defaults).
+   */
+  void SetSampleDistance(double);
+  void SetCompositingMode(int);
+  void SetEarlyTerminationOpacity(double);
+  void SetFirstHitOpacityThreshold(double);
+  void SetNumberOfThreads(int);
+  void SetInteractiveImageSampleDistance(double);
+  ///@}
+
+  ///@{
+  /**
+   * Ranks per replication group. 1 (default): one piece per rank, ParaView's usual data
+   * parallelism. K > 1: groups of K ranks (N / K groups of N ranks; the remainder is spread
+   * over the groups), each holding one sub-volume and splitting its image. 0: automatic, group
+   * sizes proportional to each sub-volume's cost. Range [0, 65536]. No effect on one rank.
+   */
+  void SetReplicationGroupSize(int);
+  vtkGetMacro(ReplicationGroupSize, int);
+  ///@}
+
+  ///@{
+  /**
+   * This rank's place in the replication layout chosen by the last update: the number of groups
+   * (sub-volumes), this rank's group, the group's number of ranks, and this rank's index in it.
+   */
+  vtkGetMacro(NumberOfGroups, int);
+  vtkGetMacro(Group, int);
+  vtkGetMacro(GroupMembers, int);
+  vtkGetMacro(GroupMember, int);
+  ///@}
+
+  int ProcessViewRequest(vtkInformationRequestKey* request_type, vtkInformation* inInfo,
+    vtkInformation* outInfo) override;
+
+  /// The mapper, for tests.
+  vtkOctreeVolumeMapper* GetOctreeMapper() { return this->OctreeMapper; }
+
+protected:
+  vtkOctreeVolumeRepresentation();
+  ~vtkOctreeVolumeRepresentation() override;
+
+  void UpdateMapperParameters() override;
+  int RequestUpdateExtent(vtkInformation* request, vtkInformationVector** inputVector,
+    vtkInformationVector* outputVector) override;
+  int RequestData(vtkInformation* request, vtkInformationVector** inputVector,
+    vtkInformationVector* outputVector) override;
+
+  /// The whole dataset's box (from the whole extent), false if unknown.
+  bool GetWholeBounds(double bounds[6]);
+  /// This rank's group from each group's number of (consecutive) ranks.
+  void SetLayout(int rank, const std::vector<int>& members);
+  /// Automatic mode, after the probe pass: gathers every rank's cost and extent, picks a layout.
+  bool ComputeContentLayout(vtkInformation* inInfo, vtkDataObject* input);
+  /// This rank's cost: the octree's non-empty cells under the current transfer function.
+  double EstimateCost(vtkDataObject* input);
+  /// Tells the mapper which array of `image` to render: the chosen colour array, else (no
+  /// colour array chosen, as for every type but "Volume") the fallback's. True if there is one.
+  bool SelectMapperArray(vtkImageData* image);
+
+  int ReplicationGroupSize = 1;
+  int NumberOfGroups = 1;
+  int Group = 0;
+  int GroupMembers = 1;
+  int GroupMember = 0;
+  // Automatic mode: 0 = the next update measures, 1 = this pass loads the usual piece to
+  // measure its cost, 2 = the layout is chosen and this pass loads the group's sub-volume.
+  int AutoPhase = 0;
+
+  vtkOctreeVolumeMapper* OctreeMapper; // the same object as VolumeMapper
+  vtkNew<vtkColorTransferFunction> FallbackColor;
+  vtkNew<vtkPiecewiseFunction> FallbackOpacity;
+  std::string LastInputError; // bad input the mapper is not called for, reported once
+
+private:
+  vtkOctreeVolumeRepresentation(const vtkOctreeVolumeRepresentation&) = delete;
+  void operator=(const vtkOctreeVolumeRepresentation&) = delete;
+};
+
+#endif
