@@ -37,14 +37,40 @@
           true depth (composited across ranks by depth).
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="PreIntegration"
+                         command="SetPreIntegration"
+                         number_of_elements="1"
+                         default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Point data: integrate the transfer function exactly between consecutive samples
+          (pre-integrated classification) instead of sampling it at each step's middle, so
+          sharp steps and narrow peaks of the transfer function need no smaller Sample Distance.
+          Cell data is exact either way.
+        </Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="AdaptiveSteps"
+                         command="SetAdaptiveSteps"
+                         number_of_elements="1"
+                         default_values="1"
+                         panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          With Pre Integration: choose the step per block of 8x8x8 voxels between a quarter and
+          four times Sample Distance, shorter where the data curves and the transfer function
+          changes fast over it, longer on smooth fields.
+        </Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="EarlyTerminationOpacity"
                             command="SetEarlyTerminationOpacity"
                             number_of_elements="1"
-                            default_values="0.99"
+                            default_values="0.998039"
                             panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0.01" max="1" />
         <Documentation>
           Front To Back rays stop once their opacity reaches this (1 disables early termination).
+          The default, 1 - 0.5/255, leaves out less than half an 8-bit level of light; 0.99 is
+          faster on dense data but darkens it by up to 2.5/255.
         </Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="FirstHitOpacityThreshold"
@@ -103,6 +129,8 @@
           <PropertyGroup label="Octree Volume">
             <Property name="CompositingMode" />
             <Property name="SampleDistance" />
+            <Property name="PreIntegration" />
+            <Property name="AdaptiveSteps" />
             <Property name="EarlyTerminationOpacity" />
             <Property name="FirstHitOpacityThreshold" />
             <Property name="NumberOfThreads" />

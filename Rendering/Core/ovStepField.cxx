@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 namespace ov
 {
@@ -64,70 +65,108 @@ bool StepField::Build(const Volume& volume, int threads)
   this->Lo.assign(count, std::numeric_limits<float>::infinity());
   this->Hi.assign(count, -std::numeric_limits<float>::infinity());
   this->Curv.assign(count, 0.f);
+  this->Compute(
+    volume, { 0, this->Blocks[0] - 1, 0, this->Blocks[1] - 1, 0, this->Blocks[2] - 1 }, threads);
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void StepField::Update(const Volume& volume, const std::array<std::int64_t, 6>& box, int threads)
+{
+  if (!this->Matches(volume))
+  {
+    return;
+  }
+  // A point's value enters the blocks holding it and, through second differences, those of its
+  // neighbours: the blocks of the box widened by one point.
+  const std::int64_t B = std::int64_t(1) << Level;
+  std::array<std::int64_t, 6> blocks;
+  for (int a = 0; a < 3; ++a)
+  {
+    blocks[2 * a] = std::clamp((box[2 * a] - 2) / B, std::int64_t(0), this->Blocks[a] - 1);
+    blocks[2 * a + 1] = std::clamp((box[2 * a + 1] + 1) / B, std::int64_t(0), this->Blocks[a] - 1);
+  }
+  this->Compute(volume, blocks, threads);
+}
+
+//------------------------------------------------------------------------------
+void StepField::Compute(
+  const Volume& volume, const std::array<std::int64_t, 6>& blocks, int threads)
+{
+  const std::int64_t B = std::int64_t(1) << Level;
   DispatchVoxels(volume,
     [&](const auto& vox)
     {
       const auto& n = vox.Dims();
+      const std::int64_t bi0 = blocks[0], bi1 = blocks[1], bj0 = blocks[2], bj1 = blocks[3];
+      const std::int64_t wi = bi1 - bi0 + 1, wj = bj1 - bj0 + 1;
       // One slab of blocks per task: its points k in [B bk, B bk + B] update only its blocks.
-      ParallelFor(this->Blocks[2], threads,
-        [&](std::int64_t bk)
+      ParallelFor(blocks[5] - blocks[4] + 1, threads,
+        [&](std::int64_t slab)
         {
+          const std::int64_t bk = blocks[4] + slab;
           const std::int64_t k0 = bk * B, k1 = std::min(k0 + B, n[2] - 1);
-          std::vector<double> lo(std::size_t(this->Blocks[0] * this->Blocks[1]),
-            std::numeric_limits<double>::infinity());
+          std::vector<double> lo(std::size_t(wi * wj), std::numeric_limits<double>::infinity());
           std::vector<double> hi(lo.size(), -std::numeric_limits<double>::infinity());
           std::vector<double> curv(lo.size(), 0.0);
-          auto at = [&](std::int64_t i, std::int64_t j, std::int64_t k)
-          { return vox.Value(i, j, k); };
+          using T = typename std::decay_t<decltype(vox)>::Stored;
           for (std::int64_t k = k0; k <= k1; ++k)
           {
-            for (std::int64_t j = 0; j < n[1]; ++j)
+            for (std::int64_t j = bj0 * B; j <= std::min(bj1 * B + B, n[1] - 1); ++j)
             {
               // The blocks this point row belongs to along y (two where j is on a boundary).
-              const std::int64_t bj0 = std::min(j / B, this->Blocks[1] - 1);
-              const std::int64_t bj1 = (j % B == 0 && j > 0) ? j / B - 1 : bj0;
-              for (std::int64_t i = 0; i < n[0]; ++i)
+              const std::int64_t bjA = std::min(j / B, this->Blocks[1] - 1);
+              const std::int64_t bjB = (j % B == 0 && j > 0) ? j / B - 1 : bjA;
+              // This row and its neighbours (nullptr beyond the box).
+              const bool yf = j + 1 < n[1], zf = k + 1 < n[2];
+              const T* r0 = vox.Row(j, k);
+              const T* ym = j > 0 ? vox.Row(j - 1, k) : nullptr;
+              const T* yp = yf ? vox.Row(j + 1, k) : nullptr;
+              const T* zm = k > 0 ? vox.Row(j, k - 1) : nullptr;
+              const T* zp = zf ? vox.Row(j, k + 1) : nullptr;
+              const T* yzp = yf && zf ? vox.Row(j + 1, k + 1) : nullptr;
+              auto d = [](T x) { return AsDouble(x); };
+              for (std::int64_t i = bi0 * B; i <= std::min(bi1 * B + B, n[0] - 1); ++i)
               {
-                const double v = at(i, j, k);
+                const double v = d(r0[i]);
                 double c = 0;
                 // Second differences along each axis, twists across each pair (forward cell).
-                const bool xi = i > 0 && i + 1 < n[0], yi = j > 0 && j + 1 < n[1],
-                           zi = k > 0 && k + 1 < n[2];
-                if (xi)
+                const bool xf = i + 1 < n[0];
+                if (i > 0 && xf)
                 {
-                  c = std::max(c, std::fabs(at(i + 1, j, k) - 2 * v + at(i - 1, j, k)));
+                  c = std::max(c, std::fabs(d(r0[i + 1]) - 2 * v + d(r0[i - 1])));
                 }
-                if (yi)
+                if (ym && yp)
                 {
-                  c = std::max(c, std::fabs(at(i, j + 1, k) - 2 * v + at(i, j - 1, k)));
+                  c = std::max(c, std::fabs(d(yp[i]) - 2 * v + d(ym[i])));
                 }
-                if (zi)
+                if (zm && zp)
                 {
-                  c = std::max(c, std::fabs(at(i, j, k + 1) - 2 * v + at(i, j, k - 1)));
+                  c = std::max(c, std::fabs(d(zp[i]) - 2 * v + d(zm[i])));
                 }
-                const bool xf = i + 1 < n[0], yf = j + 1 < n[1], zf = k + 1 < n[2];
-                if (xf && yf)
+                if (xf && yp)
                 {
-                  c = std::max(
-                    c, std::fabs(at(i + 1, j + 1, k) - at(i + 1, j, k) - at(i, j + 1, k) + v));
+                  c = std::max(c, std::fabs(d(yp[i + 1]) - d(r0[i + 1]) - d(yp[i]) + v));
                 }
-                if (yf && zf)
+                if (yzp)
                 {
-                  c = std::max(
-                    c, std::fabs(at(i, j + 1, k + 1) - at(i, j + 1, k) - at(i, j, k + 1) + v));
+                  c = std::max(c, std::fabs(d(yzp[i]) - d(yp[i]) - d(zp[i]) + v));
                 }
-                if (xf && zf)
+                if (xf && zp)
                 {
-                  c = std::max(
-                    c, std::fabs(at(i + 1, j, k + 1) - at(i + 1, j, k) - at(i, j, k + 1) + v));
+                  c = std::max(c, std::fabs(d(zp[i + 1]) - d(r0[i + 1]) - d(zp[i]) + v));
                 }
-                const std::int64_t bi0 = std::min(i / B, this->Blocks[0] - 1);
-                const std::int64_t bi1 = (i % B == 0 && i > 0) ? i / B - 1 : bi0;
-                for (std::int64_t bj : { bj0, bj1 })
+                const std::int64_t biA = std::min(i / B, this->Blocks[0] - 1);
+                const std::int64_t biB = (i % B == 0 && i > 0) ? i / B - 1 : biA;
+                for (std::int64_t bj : { bjA, bjB })
                 {
-                  for (std::int64_t bi : { bi0, bi1 })
+                  for (std::int64_t bi : { biA, biB })
                   {
-                    const std::size_t b = std::size_t(bj * this->Blocks[0] + bi);
+                    if (bi < bi0 || bi > bi1 || bj < bj0 || bj > bj1)
+                    {
+                      continue;
+                    }
+                    const std::size_t b = std::size_t((bj - bj0) * wi + (bi - bi0));
                     // NaN fails every comparison: it widens nothing.
                     if (v < lo[b])
                     {
@@ -146,16 +185,19 @@ bool StepField::Build(const Volume& volume, int threads)
               }
             }
           }
-          const std::size_t base = std::size_t(bk * this->Blocks[0] * this->Blocks[1]);
-          for (std::size_t b = 0; b < lo.size(); ++b)
+          for (std::int64_t bj = bj0; bj <= bj1; ++bj)
           {
-            this->Lo[base + b] = Down(lo[b]);
-            this->Hi[base + b] = Up(hi[b]);
-            this->Curv[base + b] = Up(curv[b]);
+            for (std::int64_t bi = bi0; bi <= bi1; ++bi)
+            {
+              const std::size_t src = std::size_t((bj - bj0) * wi + (bi - bi0));
+              const std::size_t dst = this->Index(bi, bj, bk);
+              this->Lo[dst] = Down(lo[src]);
+              this->Hi[dst] = Up(hi[src]);
+              this->Curv[dst] = Up(curv[src]);
+            }
           }
         });
     });
-  return true;
 }
 
 //------------------------------------------------------------------------------

@@ -54,6 +54,9 @@ public:
   /// Computes the figures of a point-data volume (parallel, `threads` 0 = all); false (and not
   /// built) for cell data or packed voxels, which need no steps.
   bool Build(const Volume& volume, int threads = 0);
+  /// Recomputes the blocks that voxels in `box` (i0, i1, j0, j1, k0, k1, point indices,
+  /// inclusive) take part in, after those voxels changed. O(box + blocks around it).
+  void Update(const Volume& volume, const std::array<std::int64_t, 6>& box, int threads = 0);
   void Clear();
   bool IsBuilt() const { return !this->Lo.empty(); }
   /// True if built for a volume of these cells.
@@ -75,6 +78,8 @@ public:
   int ShiftFor(std::size_t b, const PreIntegration& pi, double nominal, double minSpacing) const;
 
 private:
+  void Compute(const Volume& volume, const std::array<std::int64_t, 6>& blocks, int threads);
+
   std::array<std::int64_t, 3> Blocks{ 0, 0, 0 };
   std::array<std::int64_t, 3> Cells{ 0, 0, 0 };
   // Stored in float, widened outwards so that the range still holds every value.

@@ -372,6 +372,7 @@ public:
 
   ov::Octree Octree;
   bool OctreeValid = false;
+  ov::StepField Steps; // adaptive steps' per-block figures (point data), made with the octree
   ov::TransferFunction OctreeTF; // the tables the octree was classified with
   // VoxelsModified() extents not yet applied to the octree (input structured coordinates).
   std::vector<std::array<int, 6>> PendingEdits;
@@ -745,6 +746,7 @@ bool vtkOctreeVolumeMapper::UpdateOctree()
     }
     ++this->NumberOfOctreeBuilds;
     in.OctreeValid = true;
+    in.Steps.Clear(); // made again below when needed
     in.PendingEdits.clear();
     if (!packed)
     {
@@ -755,6 +757,10 @@ bool vtkOctreeVolumeMapper::UpdateOctree()
   else if (!in.PendingEdits.empty() && !this->ApplyVoxelEdits())
   {
     return this->UpdateOctree(); // too many edits: rebuilt instead
+  }
+  if (!packed && this->PreIntegration && this->AdaptiveSteps && !in.Steps.Matches(in.Volume))
+  {
+    in.Steps.Build(in.Volume, this->NumberOfThreads); // point data only (false for cells)
   }
   if (!packed && !in.TF.SameVisibility(in.OctreeTF))
   {
@@ -846,6 +852,7 @@ bool vtkOctreeVolumeMapper::ApplyVoxelEdits()
         }
       }
     }
+    in.Steps.Update(in.Volume, b, this->NumberOfThreads);
   }
   ++this->NumberOfOctreeUpdates;
   this->NumberOfUpdatedVoxels += vtkIdType(voxels);
@@ -905,6 +912,10 @@ bool vtkOctreeVolumeMapper::UpdateSettings()
   rs.imageParts = this->NumberOfImageParts;
   rs.imagePart = std::min(this->ImagePart, this->NumberOfImageParts - 1);
   rs.useOctree = this->UseOctree;
+  rs.preIntegration = this->PreIntegration;
+  rs.adaptiveSteps = this->PreIntegration && this->AdaptiveSteps && in.Steps.Matches(in.Volume)
+    ? &in.Steps
+    : nullptr;
   rs.interpolation = prop->GetInterpolationType() == VTK_NEAREST_INTERPOLATION
     ? ov::Interpolation::Nearest
     : ov::Interpolation::Linear;
@@ -1315,6 +1326,8 @@ void vtkOctreeVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
      << "\n";
   os << indent << "AutoAdjustImageSampleDistance: " << this->AutoAdjustImageSampleDistance << "\n";
   os << indent << "UseOctree: " << this->UseOctree << "\n";
+  os << indent << "PreIntegration: " << this->PreIntegration << "\n";
+  os << indent << "AdaptiveSteps: " << this->AdaptiveSteps << "\n";
   os << indent << "TransferFunctionResolution: " << this->TransferFunctionResolution << "\n";
   os << indent << "SampleGridBounds: " << this->SampleGridBounds[0] << " "
      << this->SampleGridBounds[1] << " " << this->SampleGridBounds[2] << " "

@@ -100,8 +100,11 @@ public:
 
   ///@{
   /**
-   * Front-to-back rays stop once their opacity reaches this. Range [0.01, 1], default 0.99
-   * (1 disables early termination).
+   * Front-to-back rays stop once their opacity reaches this. Range [0.01, 1], default
+   * 1 - 0.5/255 = 0.998039: the light a stopped ray leaves out is then below half an 8-bit
+   * level. What it costs (256^3 benchmark scenes, README): at 0.99 a uniform darkening of up to
+   * 2.55/255 (0.1-0.3/255 RMSE on dense data); at the default at most 0.5/255 (1 disables early
+   * termination).
    */
   vtkSetClampMacro(EarlyTerminationOpacity, double, 0.01, 1.0);
   vtkGetMacro(EarlyTerminationOpacity, double);
@@ -152,6 +155,32 @@ public:
   vtkSetMacro(AutoAdjustImageSampleDistance, bool);
   vtkGetMacro(AutoAdjustImageSampleDistance, bool);
   vtkBooleanMacro(AutoAdjustImageSampleDistance, bool);
+  ///@}
+
+  ///@{
+  /**
+   * Point data: pre-integrated classification. Between two samples the scalar is taken as a
+   * curve through its neighbouring samples and the transfer function is integrated exactly along
+   * it, so steps, peaks and steep ramps of the transfer function cost no extra samples; off
+   * samples the transfer function at the middle of each step (VTK's mappers do that). Default
+   * on. Cell data is integrated exactly either way; First Hit looks for samples and ignores it.
+   */
+  vtkSetMacro(PreIntegration, bool);
+  vtkGetMacro(PreIntegration, bool);
+  vtkBooleanMacro(PreIntegration, bool);
+  ///@}
+
+  ///@{
+  /**
+   * With PreIntegration: the step per block of 8^3 voxels between a quarter and four times
+   * SampleDistance, from how much the data curves there and how fast the transfer function
+   * changes over the block's values (shorter on thin features, longer on smooth fields);
+   * SampleDistance keeps scaling every step. Default on. Off, or with a sample grid shared
+   * between pieces of a dataset (SetSampleGridBounds), every step is SampleDistance.
+   */
+  vtkSetMacro(AdaptiveSteps, bool);
+  vtkGetMacro(AdaptiveSteps, bool);
+  vtkBooleanMacro(AdaptiveSteps, bool);
   ///@}
 
   ///@{
@@ -313,13 +342,15 @@ protected:
 
   double SampleDistance = 1.0;
   int CompositingMode = FrontToBack;
-  double EarlyTerminationOpacity = 0.99;
+  double EarlyTerminationOpacity = 1.0 - 0.5 / 255.0;
   double FirstHitOpacityThreshold = 0.0;
   int NumberOfThreads = 0;
   double ImageSampleDistance = 1.0;
   double InteractiveImageSampleDistance = 2.0;
   bool AutoAdjustImageSampleDistance = true;
   bool UseOctree = true;
+  bool PreIntegration = true;
+  bool AdaptiveSteps = true;
   int TransferFunctionResolution = 4096;
   double SampleGridBounds[6] = { 0, -1, 0, -1, 0, -1 };
   int NumberOfImageParts = 1;

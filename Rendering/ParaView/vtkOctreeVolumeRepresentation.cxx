@@ -107,6 +107,18 @@ void vtkOctreeVolumeRepresentation::SetEarlyTerminationOpacity(double v)
 }
 
 //------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::SetPreIntegration(int v)
+{
+  this->OctreeMapper->SetPreIntegration(v != 0);
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::SetAdaptiveSteps(int v)
+{
+  this->OctreeMapper->SetAdaptiveSteps(v != 0);
+}
+
+//------------------------------------------------------------------------------
 void vtkOctreeVolumeRepresentation::SetFirstHitOpacityThreshold(double v)
 {
   this->OctreeMapper->SetFirstHitOpacityThreshold(v);

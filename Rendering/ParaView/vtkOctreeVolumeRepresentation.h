@@ -56,6 +56,8 @@ public:
   void SetSampleDistance(double);
   void SetCompositingMode(int);
   void SetEarlyTerminationOpacity(double);
+  void SetPreIntegration(int);
+  void SetAdaptiveSteps(int);
   void SetFirstHitOpacityThreshold(double);
   void SetNumberOfThreads(int);
   void SetInteractiveImageSampleDistance(double);

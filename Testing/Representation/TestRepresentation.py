@@ -49,7 +49,7 @@ try:
         wavelet_tf()
         frame(v)
         check(d.CompositingMode == "Front To Back", "default mode")
-        check(abs(d.SampleDistance - 1.0) < 1e-12 and abs(d.EarlyTerminationOpacity - 0.99) < 1e-12,
+        check(abs(d.SampleDistance - 1.0) < 1e-12 and abs(d.EarlyTerminationOpacity - 0.998039) < 1e-12,
               "defaults of SampleDistance / EarlyTerminationOpacity")
         for mode in ("Front To Back", "Back To Front", "First Hit"):
             d.CompositingMode = mode
