@@ -4,8 +4,10 @@ set(_ov_core_sources
   ovCamera.cxx
   ovFastPath.cxx
   ovOctree.cxx
+  ovPreIntegration.cxx
   ovRay.cxx
   ovRenderer.cxx
+  ovStepField.cxx
   ovTransferFunction.cxx
   ovTraversal.cxx
   ovVolume.cxx)
@@ -17,10 +19,13 @@ set(_ov_core_headers
   ovFastPath.h
   ovOctree.h
   ovParallel.h
+  ovPreIntegration.h
   ovRay.h
   ovRenderFrame.h
   ovRenderer.h
   ovSampling.h
+  ovSegmentWalk.h
+  ovStepField.h
   ovTiles.h
   ovTransferFunction.h
   ovTraversal.h

@@ -614,6 +614,7 @@ bool FastPathApplies(Frame& f, const Octree& tree)
   // pieces take whole steps at shared faces, which the per-ray walker does).
   if (f.Settings.precision != Precision::Auto || vol.centering != Centering::Point ||
     vol.components != 1 || vol.color != DependentColor::None ||
+    (f.Settings.preIntegration && f.Settings.mode != CompositingMode::FirstHit) ||
     f.Settings.interpolation != Interpolation::Linear || f.NeedGradient || !f.TF ||
     !f.GridPlanes.empty() || f.Settings.cropping.enabled || f.Piece)
   {

@@ -35,6 +35,30 @@ inline std::int64_t FirstMidpointAtOrAfter(double a, double h, double t)
   return static_cast<std::int64_t>(j);
 }
 
+/// A stretch [t0, t1] of ray r that starts or ends on a face shared with a neighbouring piece
+/// (RenderSettings::piece): moves that end to the grid point that gives this piece the whole
+/// steps whose midpoints it holds (the step across the face is not split between two pieces),
+/// within the ray's other limits. For walkers on the step grid (not midpoint grids): the point
+/// walker and the pre-integrated one. False if nothing of the stretch is left.
+inline bool WholeStepsAtPieceFaces(const Frame& f, const GridRay& r, double& t0, double& t1)
+{
+  if (!(t0 == r.pieceStart || t1 == r.pieceEnd))
+  {
+    return true;
+  }
+  const double h = f.Settings.sampleDistance;
+  const double a = std::min(r.anchor, t0);
+  if (t0 == r.pieceStart)
+  {
+    t0 = std::max(a + h * double(FirstMidpointAtOrAfter(a, h, t0)), r.freeStart);
+  }
+  if (t1 == r.pieceEnd)
+  {
+    t1 = std::min(a + h * double(FirstMidpointAtOrAfter(a, h, t1)), r.freeEnd);
+  }
+  return t1 > t0;
+}
+
 // Sample positions over one stretch [T0, T1] of a ray, on a grid of steps H laid from an
 // anchor A <= T0 (grid points A + jH): the stretch is cut at every grid point inside it, and
 // each piece gets one sample at its midpoint. Inner pieces are full steps; the first and last

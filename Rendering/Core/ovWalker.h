@@ -17,6 +17,7 @@
 #include "ovCompositors.h"
 #include "ovRenderFrame.h"
 #include "ovSampling.h"
+#include "ovSegmentWalk.h"
 #include "ovTraversal.h"
 
 #include <algorithm>
@@ -134,23 +135,9 @@ void WalkSamples(const Frame& f, const GridRay& r, double t0, double t1, Classif
 {
   constexpr bool rev = Compositor::Reverse;
   const double h = f.Settings.sampleDistance;
-  if (!Compositor::MidpointGrid && (t0 == r.pieceStart || t1 == r.pieceEnd))
+  if (!Compositor::MidpointGrid && !WholeStepsAtPieceFaces(f, r, t0, t1))
   {
-    // A face shared with a neighbouring piece: the steps whose midpoints lie on this side, whole
-    // (the one across the face is not split), within the ray's other limits.
-    const double a = std::min(r.anchor, t0);
-    if (t0 == r.pieceStart)
-    {
-      t0 = std::max(a + h * double(FirstMidpointAtOrAfter(a, h, t0)), r.freeStart);
-    }
-    if (t1 == r.pieceEnd)
-    {
-      t1 = std::min(a + h * double(FirstMidpointAtOrAfter(a, h, t1)), r.freeEnd);
-    }
-    if (!(t1 > t0))
-    {
-      return;
-    }
+    return;
   }
   const SampleGrid grid(t0, t1, h, r.anchor, Compositor::MidpointGrid);
   SampleRuns runs(f, r, grid, rev);
@@ -215,6 +202,10 @@ void WalkRay(const Frame& f, const GridRay& r, const RayStretches& stretches, in
     if constexpr (Classifier::Cells)
     {
       WalkCells(f, r, s[0], s[1], cls, comp, n);
+    }
+    else if constexpr (WantsSegments<Classifier>::value && !Compositor::RawOpacity)
+    {
+      WalkSegments(f, r, s[0], s[1], cls, comp, n); // pre-integration: pieces, not samples
     }
     else
     {

@@ -1,0 +1,232 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "ovStepField.h"
+
+#include "ovParallel.h"
+#include "ovVoxels.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <type_traits>
+
+namespace ov
+{
+
+namespace
+{
+
+// The next float below / above a double (ranges stored in float must still hold the values).
+inline float Down(double v)
+{
+  const float f = float(v);
+  return double(f) > v ? std::nextafter(f, -std::numeric_limits<float>::infinity()) : f;
+}
+inline float Up(double v)
+{
+  const float f = float(v);
+  return double(f) < v ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
+}
+
+} // namespace
+
+//------------------------------------------------------------------------------
+void StepField::Clear()
+{
+  this->Lo.clear();
+  this->Hi.clear();
+  this->Curv.clear();
+  this->Blocks = { 0, 0, 0 };
+  this->Cells = { 0, 0, 0 };
+}
+
+//------------------------------------------------------------------------------
+bool StepField::Matches(const Volume& volume) const
+{
+  return this->IsBuilt() && this->Cells == volume.CellDims();
+}
+
+//------------------------------------------------------------------------------
+bool StepField::Build(const Volume& volume, int threads)
+{
+  this->Clear();
+  if (volume.centering != Centering::Point || IsPackedRGBA(volume.type) ||
+    !volume.Validate().empty())
+  {
+    return false;
+  }
+  const auto cells = volume.CellDims();
+  const std::int64_t B = std::int64_t(1) << Level;
+  for (int a = 0; a < 3; ++a)
+  {
+    this->Blocks[a] = (cells[a] + B - 1) / B;
+  }
+  this->Cells = cells;
+  const std::size_t count = std::size_t(this->Blocks[0] * this->Blocks[1] * this->Blocks[2]);
+  this->Lo.assign(count, std::numeric_limits<float>::infinity());
+  this->Hi.assign(count, -std::numeric_limits<float>::infinity());
+  this->Curv.assign(count, 0.f);
+  this->Compute(
+    volume, { 0, this->Blocks[0] - 1, 0, this->Blocks[1] - 1, 0, this->Blocks[2] - 1 }, threads);
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void StepField::Update(const Volume& volume, const std::array<std::int64_t, 6>& box, int threads)
+{
+  if (!this->Matches(volume))
+  {
+    return;
+  }
+  // A point's value enters the blocks holding it and, through second differences, those of its
+  // neighbours: the blocks of the box widened by one point.
+  const std::int64_t B = std::int64_t(1) << Level;
+  std::array<std::int64_t, 6> blocks;
+  for (int a = 0; a < 3; ++a)
+  {
+    blocks[2 * a] = std::clamp((box[2 * a] - 2) / B, std::int64_t(0), this->Blocks[a] - 1);
+    blocks[2 * a + 1] = std::clamp((box[2 * a + 1] + 1) / B, std::int64_t(0), this->Blocks[a] - 1);
+  }
+  this->Compute(volume, blocks, threads);
+}
+
+//------------------------------------------------------------------------------
+void StepField::Compute(
+  const Volume& volume, const std::array<std::int64_t, 6>& blocks, int threads)
+{
+  const std::int64_t B = std::int64_t(1) << Level;
+  DispatchVoxels(volume,
+    [&](const auto& vox)
+    {
+      const auto& n = vox.Dims();
+      const std::int64_t bi0 = blocks[0], bi1 = blocks[1], bj0 = blocks[2], bj1 = blocks[3];
+      const std::int64_t wi = bi1 - bi0 + 1, wj = bj1 - bj0 + 1;
+      // One slab of blocks per task: its points k in [B bk, B bk + B] update only its blocks.
+      ParallelFor(blocks[5] - blocks[4] + 1, threads,
+        [&](std::int64_t slab)
+        {
+          const std::int64_t bk = blocks[4] + slab;
+          const std::int64_t k0 = bk * B, k1 = std::min(k0 + B, n[2] - 1);
+          std::vector<double> lo(std::size_t(wi * wj), std::numeric_limits<double>::infinity());
+          std::vector<double> hi(lo.size(), -std::numeric_limits<double>::infinity());
+          std::vector<double> curv(lo.size(), 0.0);
+          using T = typename std::decay_t<decltype(vox)>::Stored;
+          for (std::int64_t k = k0; k <= k1; ++k)
+          {
+            for (std::int64_t j = bj0 * B; j <= std::min(bj1 * B + B, n[1] - 1); ++j)
+            {
+              // The blocks this point row belongs to along y (two where j is on a boundary).
+              const std::int64_t bjA = std::min(j / B, this->Blocks[1] - 1);
+              const std::int64_t bjB = (j % B == 0 && j > 0) ? j / B - 1 : bjA;
+              // This row and its neighbours (a pointer, or a view for multi-component data;
+              // a neighbour beyond the box is the row itself and not read).
+              const bool hasYm = j > 0, hasYp = j + 1 < n[1], hasZm = k > 0, hasZp = k + 1 < n[2];
+              const auto r0 = vox.Row(j, k);
+              const auto ym = vox.Row(hasYm ? j - 1 : j, k);
+              const auto yp = vox.Row(hasYp ? j + 1 : j, k);
+              const auto zm = vox.Row(j, hasZm ? k - 1 : k);
+              const auto zp = vox.Row(j, hasZp ? k + 1 : k);
+              const auto yzp = vox.Row(hasYp ? j + 1 : j, hasZp ? k + 1 : k);
+              auto d = [](T x) { return AsDouble(x); };
+              for (std::int64_t i = bi0 * B; i <= std::min(bi1 * B + B, n[0] - 1); ++i)
+              {
+                const double v = d(r0[i]);
+                double c = 0;
+                // Second differences along each axis, twists across each pair (forward cell).
+                const bool xf = i + 1 < n[0];
+                if (i > 0 && xf)
+                {
+                  c = std::max(c, std::fabs(d(r0[i + 1]) - 2 * v + d(r0[i - 1])));
+                }
+                if (hasYm && hasYp)
+                {
+                  c = std::max(c, std::fabs(d(yp[i]) - 2 * v + d(ym[i])));
+                }
+                if (hasZm && hasZp)
+                {
+                  c = std::max(c, std::fabs(d(zp[i]) - 2 * v + d(zm[i])));
+                }
+                if (xf && hasYp)
+                {
+                  c = std::max(c, std::fabs(d(yp[i + 1]) - d(r0[i + 1]) - d(yp[i]) + v));
+                }
+                if (hasYp && hasZp)
+                {
+                  c = std::max(c, std::fabs(d(yzp[i]) - d(yp[i]) - d(zp[i]) + v));
+                }
+                if (xf && hasZp)
+                {
+                  c = std::max(c, std::fabs(d(zp[i + 1]) - d(r0[i + 1]) - d(zp[i]) + v));
+                }
+                const std::int64_t biA = std::min(i / B, this->Blocks[0] - 1);
+                const std::int64_t biB = (i % B == 0 && i > 0) ? i / B - 1 : biA;
+                for (std::int64_t bj : { bjA, bjB })
+                {
+                  for (std::int64_t bi : { biA, biB })
+                  {
+                    if (bi < bi0 || bi > bi1 || bj < bj0 || bj > bj1)
+                    {
+                      continue;
+                    }
+                    const std::size_t b = std::size_t((bj - bj0) * wi + (bi - bi0));
+                    // NaN fails every comparison: it widens nothing.
+                    if (v < lo[b])
+                    {
+                      lo[b] = v;
+                    }
+                    if (v > hi[b])
+                    {
+                      hi[b] = v;
+                    }
+                    if (c > curv[b])
+                    {
+                      curv[b] = c;
+                    }
+                  }
+                }
+              }
+            }
+          }
+          for (std::int64_t bj = bj0; bj <= bj1; ++bj)
+          {
+            for (std::int64_t bi = bi0; bi <= bi1; ++bi)
+            {
+              const std::size_t src = std::size_t((bj - bj0) * wi + (bi - bi0));
+              const std::size_t dst = this->Index(bi, bj, bk);
+              this->Lo[dst] = Down(lo[src]);
+              this->Hi[dst] = Up(hi[src]);
+              this->Curv[dst] = Up(curv[src]);
+            }
+          }
+        });
+    });
+}
+
+//------------------------------------------------------------------------------
+int StepField::ShiftFor(
+  std::size_t b, const PreIntegration& pi, double nominal, double minSpacing) const
+{
+  const double g = pi.Sensitivity(this->Lo[b], this->Hi[b]);
+  // Curvature along a ray: up to three axes' worth per voxel^2 (scalar units per voxel^2),
+  // and the figure in optical depth per voxel of path at steps of one voxel.
+  const double e = g * 3.0 * double(this->Curv[b]) / 8 * minSpacing;
+  if (!(e > 0))
+  {
+    return MaxShift; // constant or linear classification, or linear data: any step is exact
+  }
+  // Longer steps only where clearly safe, judged at the step they would be (in voxels);
+  // shorter ones where clearly needed, relative to the nominal step (so that SampleDistance
+  // still scales the steps of curved regions).
+  const double h = nominal / minSpacing;
+  int m = 0;
+  while (m < MaxShift && e * std::ldexp(h * h, 2 * (m + 1)) <= CoarseTolerance())
+  {
+    ++m;
+  }
+  while (m <= 0 && m > MinShift && e * std::ldexp(1.0, 2 * m) > FineTolerance())
+  {
+    --m;
+  }
+  return m;
+}
+
+} // namespace ov
