@@ -40,13 +40,15 @@
       <IntVectorProperty name="PreIntegration"
                          command="SetPreIntegration"
                          number_of_elements="1"
-                         default_values="1">
+                         default_values="0">
         <BooleanDomain name="bool" />
         <Documentation>
           Point data: integrate the transfer function exactly between consecutive samples
           (pre-integrated classification) instead of sampling it at each step's middle, so
           sharp steps and narrow peaks of the transfer function need no smaller Sample Distance.
-          Cell data is exact either way.
+          Off by default: on smooth transfer functions point sampling is as accurate and several
+          times faster; turn it on for label maps, narrow peaks and opacity steps. Cell data is
+          exact either way.
         </Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="AdaptiveSteps"

@@ -172,8 +172,12 @@ public:
    * Point data: pre-integrated classification. Between two samples the scalar is taken as a
    * curve through its neighbouring samples and the transfer function is integrated exactly along
    * it, so steps, peaks and steep ramps of the transfer function cost no extra samples; off
-   * samples the transfer function at the middle of each step (VTK's mappers do that). Default
-   * on. Cell data is integrated exactly either way; First Hit looks for samples and ignores it.
+   * samples the transfer function at the middle of each step (VTK's mappers do that) on the
+   * SIMD single-precision path. Default off: on the benchmark's smooth transfer functions (256^3
+   * dense, blobs, shell, T1 MRI) point sampling reaches the same error 2-10x faster (README,
+   * Benchmark); turn it on for sharp ones (label maps, narrow peaks, opacity steps), where it is
+   * 5-40x more accurate at the same step. Cell data is integrated exactly either way; First Hit
+   * looks for samples and ignores it.
    */
   vtkSetMacro(PreIntegration, bool);
   vtkGetMacro(PreIntegration, bool);
@@ -450,7 +454,7 @@ protected:
   double InteractiveImageSampleDistance = 2.0;
   bool AutoAdjustImageSampleDistance = true;
   bool UseOctree = true;
-  bool PreIntegration = true;
+  bool PreIntegration = false;
   bool AdaptiveSteps = true;
   int TransferFunctionResolution = 4096;
   int VectorMode = DISABLED;

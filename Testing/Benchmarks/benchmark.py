@@ -35,6 +35,8 @@ p.add_argument("--skip-large", action="store_true", help="no 512^3 volumes")
 p.add_argument("--skip-small", action="store_true", help="no 64^3 volumes (full mode)")
 p.add_argument("--labels", default="", help="only rows whose label contains one of these "
                "comma-separated strings, and no extras (to add rows to an earlier run)")
+p.add_argument("--exclude", default="", help="leave out rows whose label contains one of these "
+               "comma-separated strings")
 p.add_argument("--report", default="", help="write results.md and plots from this results.json "
                "without measuring")
 p.add_argument("--ref-cache", default="", help="folder keeping reference images between runs "
@@ -690,6 +692,10 @@ if not a.report:
             specs += [ours(1.0, et=0.99, props=OLD_DEFAULTS, name="octree ftb old defaults")]
             specs += [ours(sd, et=0.99, props=OLD_DEFAULTS, name="octree ftb old defaults")
                       for sd in cfg["sds"] if sd != 1.0]
+            # Pre-integration (off by default since it measured slower at equal error on
+            # these scenes): what the PreIntegration default is weighed against.
+            specs += [ours(sd, props={"PreIntegration": 1}, name="octree ftb pre-integrated")
+                      for sd in cfg["sds"]]
             if cfg["extra_modes"]:
                 specs += [ours(1.0, "btf"), ours(1.0, "firsthit"), ours(1.0, octree=False),
                           ours(1.0, et=1.0), ours(1.0, et=0.996), ours(0.5, et=0.996),
@@ -701,6 +707,9 @@ if not a.report:
             if a.labels:
                 specs = [sp for sp in specs
                          if any(x in sp["label"] for x in a.labels.split(","))]
+            if a.exclude:
+                specs = [sp for sp in specs
+                         if not any(x in sp["label"] for x in a.exclude.split(","))]
             cache = {}
             for spec in specs:
                 row = render_row(scene, spec, size, refs, cfg["frames"],
@@ -957,6 +966,8 @@ def plots():
     files = []
     series = [("octree (ours, front to back, defaults)", "tab:red", "o",
                lambda r: r["label"] == "octree ftb"),
+              ("octree, pre-integrated with adaptive steps", "tab:pink", "P",
+               lambda r: r["label"] == "octree ftb pre-integrated"),
               ("octree, old defaults (point sampled, early termination 0.99)", "tab:orange", "D",
                lambda r: r["label"] == "octree ftb old defaults"),
               ("vtkFixedPointVolumeRayCastMapper", "tab:blue", "s",
