@@ -122,6 +122,23 @@ inline bool RawColor(const StepTable& t, double s, float rgb[3], float& opacity)
   return true;
 }
 
+/// Colour and opacity per unit distance of a point field at distance t, lit if `lit`: the
+/// post-classified sample that First Hit reads (PostClassifier and PreIntegratedClassifier).
+template <class Field>
+OV_HOT bool PointRaw(const Frame& f, Field& field, bool lit, double t, float rgb[3], float& opacity)
+{
+  const auto p = field.Position(t);
+  if (!RawColor(f.Steps, double(field.Value(p)), rgb, opacity))
+  {
+    return false;
+  }
+  if (lit)
+  {
+    ApplyLighting(f, field.GetRay(), field.Gradient(p), rgb, opacity);
+  }
+  return true;
+}
+
 /**
  * Post-classification (the default for point data): the transfer function at the sample's
  * interpolated value. Whole steps take the step table's corrected opacity, partial steps (a
@@ -178,16 +195,7 @@ public:
 
   OV_HOT bool Raw(double t, float rgb[3], float& opacity)
   {
-    const auto p = this->Fld.Position(t);
-    if (!RawColor(this->F.Steps, double(this->Fld.Value(p)), rgb, opacity))
-    {
-      return false;
-    }
-    if (this->Lit)
-    {
-      ApplyLighting(this->F, this->Fld.GetRay(), this->Fld.Gradient(p), rgb, opacity);
-    }
-    return true;
+    return PointRaw(this->F, this->Fld, this->Lit, t, rgb, opacity);
   }
 
 private:

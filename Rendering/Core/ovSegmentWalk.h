@@ -149,16 +149,7 @@ public:
   /// Colour and opacity per unit distance at t (first hit), as post-classification.
   OV_HOT bool Raw(double t, float rgb[3], float& opacity)
   {
-    const auto p = this->Fld.Position(t);
-    if (!RawColor(this->F.Steps, double(this->Fld.Value(p)), rgb, opacity))
-    {
-      return false;
-    }
-    if (this->Lit)
-    {
-      ApplyLighting(this->F, this->Fld.GetRay(), this->Fld.Gradient(p), rgb, opacity);
-    }
-    return true;
+    return PointRaw(this->F, this->Fld, this->Lit, t, rgb, opacity);
   }
 
   /// Unused by WalkSegments; present so that the point walker's interface is complete.

@@ -25,6 +25,25 @@ ov::Image Draw(const OwnedVolume& v, const ov::TransferFunction* tf, const ov::C
   return img;
 }
 
+// The worst channel difference between `all` and pieces a, b (split on x) blended in visibility
+// order; the camera's x (sin(azimuth) > 0: the +x side) decides which piece is in front.
+double WorstBlendError(const ov::Image& all, const ov::Image& a, const ov::Image& b, double azimuth)
+{
+  const bool hiInFront = std::sin(azimuth * M_PI / 180) > 0;
+  const ov::Image& front = hiInFront ? b : a;
+  const ov::Image& back = hiInFront ? a : b;
+  double worst = 0;
+  for (std::size_t p = 0; p < all.rgba.size(); p += 4)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      const double blended = front.rgba[p + c] + (1 - front.rgba[p + 3]) * back.rgba[p + c];
+      worst = std::max(worst, std::fabs(blended - all.rgba[p + c]));
+    }
+  }
+  return worst;
+}
+
 } // namespace
 
 using ovtest::MaxAlpha;
@@ -248,19 +267,7 @@ TEST(RendererOptions, AnchoredPiecesCompositeToTheWhole)
     const ov::Image all = Draw(whole, &tf, cam, rs);
     const ov::Image a = Draw(lo, &tf, cam, rs);
     const ov::Image b = Draw(hi, &tf, cam, rs);
-    // The camera's x (sin(azimuth) > 0: +x side) decides which piece is in front.
-    const bool hiInFront = std::sin(azimuth * M_PI / 180) > 0;
-    const ov::Image& front = hiInFront ? b : a;
-    const ov::Image& back = hiInFront ? a : b;
-    double worst = 0;
-    for (std::size_t p = 0; p < all.rgba.size(); p += 4)
-    {
-      for (int c = 0; c < 4; ++c)
-      {
-        const double blended = front.rgba[p + c] + (1 - front.rgba[p + 3]) * back.rgba[p + c];
-        worst = std::max(worst, std::fabs(blended - all.rgba[p + c]));
-      }
-    }
+    const double worst = WorstBlendError(all, a, b, azimuth);
     ASSERT_GT(MaxAlpha(all), 0.3);
     EXPECT_LT(worst, 0.5 / 255) << "azimuth " << azimuth;
   }
@@ -303,31 +310,28 @@ TEST(RendererOptions, PiecesWithGhostLayersCompositeToTheWholeExactly)
   rsLo.piece.enabled = rsHi.piece.enabled = true;
   rsLo.piece.bounds = { bmin[0], face, bmin[1], bmax[1], bmin[2], bmax[2] };
   rsHi.piece.bounds = { face, bmax[0], bmin[1], bmax[1], bmin[2], bmax[2] };
-  for (auto mode : { ov::CompositingMode::FrontToBack, ov::CompositingMode::BackToFront })
+  // Point samples and pre-integrated pieces alike (WholeStepsAtPieceFaces).
+  for (bool pre : { false, true })
   {
-    rs.mode = rsLo.mode = rsHi.mode = mode;
-    for (double azimuth : { 70.0, 250.0 })
+    rs.preIntegration = rsLo.preIntegration = rsHi.preIntegration = pre;
+    for (auto mode : { ov::CompositingMode::FrontToBack, ov::CompositingMode::BackToFront })
     {
-      const ov::Camera cam = ovtest::OrbitCamera(whole.view, azimuth, 15, 48, 48, true);
-      const ov::Image all = Draw(whole, &tf, cam, rs);
-      const ov::Image a = Draw(lo, &tf, cam, rsLo);
-      const ov::Image b = Draw(hi, &tf, cam, rsHi);
-      const bool hiInFront = std::sin(azimuth * M_PI / 180) > 0;
-      const ov::Image& front = hiInFront ? b : a;
-      const ov::Image& back = hiInFront ? a : b;
-      double worst = 0;
-      for (std::size_t p = 0; p < all.rgba.size(); p += 4)
+      rs.mode = rsLo.mode = rsHi.mode = mode;
+      for (double azimuth : { 70.0, 250.0 })
       {
-        for (int c = 0; c < 4; ++c)
-        {
-          const double blended = front.rgba[p + c] + (1 - front.rgba[p + 3]) * back.rgba[p + c];
-          worst = std::max(worst, std::fabs(blended - all.rgba[p + c]));
-        }
+        const ov::Camera cam = ovtest::OrbitCamera(whole.view, azimuth, 15, 48, 48, true);
+        const ov::Image all = Draw(whole, &tf, cam, rs);
+        const ov::Image a = Draw(lo, &tf, cam, rsLo);
+        const ov::Image b = Draw(hi, &tf, cam, rsHi);
+        const double worst = WorstBlendError(all, a, b, azimuth);
+        ASSERT_GT(MaxAlpha(all), 0.3);
+        ASSERT_GT(MaxAlpha(a), 0.1);
+        ASSERT_GT(MaxAlpha(b), 0.1);
+        // Pre-integrated pieces: 2.9e-4 measured (the cubic correction of a piece at a stretch
+        // end sees one side only); before pieces took whole steps at the face, 2/255 in pvbatch.
+        EXPECT_LT(worst, pre ? 0.25 / 255 : 1e-5)
+          << "pre-integration " << pre << " mode " << int(mode) << " azimuth " << azimuth;
       }
-      ASSERT_GT(MaxAlpha(all), 0.3);
-      ASSERT_GT(MaxAlpha(a), 0.1);
-      ASSERT_GT(MaxAlpha(b), 0.1);
-      EXPECT_LT(worst, 1e-5) << "mode " << int(mode) << " azimuth " << azimuth;
     }
   }
 }
