@@ -7,14 +7,14 @@
 add_test(NAME TestParallelPvbatch
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/test-parallel.sh" "${OCTREEVOLUME_PLUGIN}"
           "${PROJECT_SOURCE_DIR}" "${OCTREEVOLUME_TEST_OUTPUT}/parallel")
-set_tests_properties(TestParallelPvbatch PROPERTIES LABELS "paraview;mpi" TIMEOUT 1800)
+set_tests_properties(TestParallelPvbatch PROPERTIES LABELS "paraview;mpi" TIMEOUT 1800 RUN_SERIAL TRUE)
 
 # pvserver (1 and 2 ranks, replication groups, a 2-rank tile display) with a pvpython client
 # rendering remotely.
 add_test(NAME TestClientServer
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/test-client-server.sh" "${OCTREEVOLUME_PLUGIN}"
           "${PROJECT_SOURCE_DIR}" "${OCTREEVOLUME_TEST_OUTPUT}/client-server")
-set_tests_properties(TestClientServer PROPERTIES LABELS "paraview;mpi" TIMEOUT 1200)
+set_tests_properties(TestClientServer PROPERTIES LABELS "paraview;mpi" TIMEOUT 1200 RUN_SERIAL TRUE)
 
 # The per-pixel arithmetic of exact parallel compositing (no MPI).
 add_executable(TestExactCompositing TestExactCompositing.cxx)
@@ -27,6 +27,6 @@ gtest_discover_tests(TestExactCompositing PROPERTIES LABELS "paraview;mpi")
 add_test(NAME TestReplicationGroups
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/test-replication.sh" "${OCTREEVOLUME_PLUGIN}"
           "${PROJECT_SOURCE_DIR}" "${OCTREEVOLUME_TEST_OUTPUT}/replication")
-set_tests_properties(TestReplicationGroups PROPERTIES LABELS "paraview;mpi" TIMEOUT 1500)
+set_tests_properties(TestReplicationGroups PROPERTIES LABELS "paraview;mpi" TIMEOUT 1500 RUN_SERIAL TRUE)
 
 octreevolume_rendering_test(TestParallelPvbatch TestClientServer TestReplicationGroups)

@@ -17,9 +17,11 @@ lap "dependencies"
 bash "$here/build.sh"
 lap "build"
 # Rendering tests need a display: one Xvfb for the whole run (the MPI tests start their own),
-# kept from resetting between clients (see mpi-common.sh).
+# kept from resetting between clients (see mpi-common.sh). Tests run two at a time (each
+# renders into its own window; the MPI tests, which start several ranks, run alone: RUN_SERIAL).
 cd "$build"
-xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" ctest --output-on-failure --timeout 900 "$@"
+xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" ctest --output-on-failure --timeout 900 \
+  --parallel "${CTEST_PARALLEL_LEVEL:-2}" "$@"
 lap "ctest"
 # Without a label filter (the full suite, as CI runs it): the kernel again under sanitizers
 # (ASan+UBSan, TSan) and a minute of libFuzzer.
