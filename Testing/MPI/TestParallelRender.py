@@ -45,7 +45,9 @@ try:
         if not os.path.exists(path):
             w = Wavelet()
             w.WholeExtent = [-20, 20, -18, 18, -14, 14] if kind == "vti" else [-12, 12] * 3
-            SaveData(path, proxy=w)
+            # Inline binary: Debian 12's expat security updates (2.5.0-1+deb12u2 and later)
+            # break VTK 9.2's reading of appended data, the XML writers' default.
+            SaveData(path, proxy=w, **({"DataMode": "Binary"} if kind == "vti" else {}))
             Delete(w)
         if kind == "vti":
             return XMLImageDataReader(FileName=[path])

@@ -46,6 +46,9 @@ try:
         r = np.sqrt((x - c) ** 2 + (y - c) ** 2 + (z - c) ** 2) / (0.5 * n)
         v = np.clip(255 * (1 - r), 0, 255).astype(np.uint8)
         writer = vtkXMLImageDataWriter()
+        # Inline binary: Debian 12's expat security updates (2.5.0-1+deb12u2 and later) break
+        # VTK 9.2's reading of appended data, VTK's default ("junk after document element").
+        writer.SetDataModeToBinary()
         writer.SetFileName(os.path.join(out, "volume%d.vti" % i))
         writer.SetInputData(ovtest.image_from(v, name="values"))
         writer.Write()
