@@ -10,6 +10,8 @@ src="$2"
 out="$3"
 source "$(dirname "${BASH_SOURCE[0]}")/mpi-common.sh"
 mkdir -p "$out"
+# The data files are written by the first run (np1) and read by all: none left from earlier runs.
+rm -f "$out/volume.vti" "$out/volume.vtk"
 # Each run gets its own X server, and one rank's abort would leave the others waiting in MPI,
 # hence the time limit: a run takes 20-40 s on an idle 2-core machine (26 scenes), several times
 # that when other jobs load it; a hang is caught here and fails both attempts.
