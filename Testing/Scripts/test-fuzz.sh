@@ -13,8 +13,11 @@ seconds="${1:-60}"
 build="${2:-$root/build-fuzz}"
 command -v clang++-14 > /dev/null || { echo "test-fuzz: clang++-14 missing (install clang-14)"; exit 1; }
 mkdir -p "$build/objects" "$build/artifacts" "$build/corpus"
+# HWY_COMPILE_ONLY_STATIC: the SIMD path for the baseline target only (compiled for every
+# target, ovFastPath.cxx alone takes over 6 minutes under the sanitizers on 2 cores).
 flags=(-std=c++17 -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer,address,undefined
-  -fno-sanitize-recover=undefined -Wno-unknown-pragmas -I"$root/Rendering/Core")
+  -fno-sanitize-recover=undefined -Wno-unknown-pragmas -DHWY_COMPILE_ONLY_STATIC=1
+  -I"$root/Rendering/Core")
 # One object per source, in parallel; the target links them with libFuzzer's main.
 objects=()
 for src in "$root"/Rendering/Core/*.cxx "$root/Testing/Fuzz/ovFuzzRender.cxx"; do
@@ -24,7 +27,7 @@ for src in "$root"/Rendering/Core/*.cxx "$root/Testing/Fuzz/ovFuzzRender.cxx"; d
   while [ "$(jobs -rp | wc -l)" -ge "$(nproc)" ]; do wait -n; done
 done
 wait
-clang++-14 "${flags[@]}" "${objects[@]}" -o "$build/ovFuzzRender"
+clang++-14 "${flags[@]}" "${objects[@]}" -lhwy -o "$build/ovFuzzRender"
 echo "test-fuzz: replaying the regressions and the corpus"
 "$build/ovFuzzRender" -runs=0 "$root/Testing/Fuzz/regressions" "$root/Testing/Fuzz/corpus" \
   > "$build/replay.log" 2>&1 || { tail -40 "$build/replay.log"; exit 1; }

@@ -16,9 +16,13 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 build="${1:-$root/build-sanitizers}"
 jobs="$(nproc)"
 
+# The SIMD path for the baseline target only: compiled for every target, ovFastPath.cxx alone
+# takes over 6 minutes under the sanitizers on 2 cores.
+hwy_static="-DHWY_COMPILE_ONLY_STATIC=1"
+
 echo "== ASan + LSan + UBSan (GCC): core, accuracy, stress"
 cmake -S "$root" -B "$build" -G Ninja -DOCTREEVOLUME_CORE_ONLY=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" \
+  -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all $hwy_static" \
   > /dev/null
 cmake --build "$build" --parallel "$jobs" --target ovCoreTests ovAccuracyTests ovStressTests
 (cd "$build" &&
@@ -35,7 +39,7 @@ done
 mkdir -p "$tsan"
 tsan_env=(TSAN_OPTIONS="halt_on_error=1:exitcode=66:ignore_noninstrumented_modules=1:second_deadlock_stack=1"
   OMP_TOOL_LIBRARIES="$archer" ARCHER_OPTIONS="verbose=0" LD_LIBRARY_PATH="$libomp_dir")
-tsan_flags="-fsanitize=thread -fno-omit-frame-pointer -g"
+tsan_flags="-fsanitize=thread -fno-omit-frame-pointer -g $hwy_static"
 # The canary: must be caught.
 cat > "$tsan/canary.cxx" <<'EOF'
 #include <cstdio>
