@@ -13,10 +13,11 @@ seconds="${1:-60}"
 build="${2:-$root/build-fuzz}"
 command -v clang++-14 > /dev/null || { echo "test-fuzz: clang++-14 missing (install clang-14)"; exit 1; }
 mkdir -p "$build/objects" "$build/artifacts" "$build/corpus"
-# HWY_COMPILE_ONLY_STATIC: the SIMD path for the baseline target only (compiled for every
-# target, ovFastPath.cxx alone takes over 6 minutes under the sanitizers on 2 cores).
+# HWY_DISABLED_TARGETS: the SIMD path for AVX2, SSE4 and the emulated baseline only (AVX3_DL,
+# AVX3, SSSE3 = 128 + 256 + 4096 left out; for every target, ovFastPath.cxx alone takes over 6
+# minutes under the sanitizers on 2 cores).
 flags=(-std=c++17 -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer,address,undefined
-  -fno-sanitize-recover=undefined -Wno-unknown-pragmas -DHWY_COMPILE_ONLY_STATIC=1
+  -fno-sanitize-recover=undefined -Wno-unknown-pragmas -DHWY_DISABLED_TARGETS=4480
   -I"$root/Rendering/Core")
 # One object per source, in parallel; the target links them with libFuzzer's main.
 objects=()

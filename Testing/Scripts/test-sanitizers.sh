@@ -16,9 +16,10 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 build="${1:-$root/build-sanitizers}"
 jobs="$(nproc)"
 
-# The SIMD path for the baseline target only: compiled for every target, ovFastPath.cxx alone
-# takes over 6 minutes under the sanitizers on 2 cores.
-hwy_static="-DHWY_COMPILE_ONLY_STATIC=1"
+# The SIMD path for AVX2, SSE4 and the emulated baseline only (HWY_DISABLED_TARGETS: AVX3_DL,
+# AVX3 and SSSE3 = 128 + 256 + 4096): for every target, ovFastPath.cxx alone takes over 6
+# minutes under the sanitizers on 2 cores. AVX-512 runs in the ordinary build's tests.
+hwy_static="-DHWY_DISABLED_TARGETS=4480"
 
 echo "== ASan + LSan + UBSan (GCC): core, accuracy, stress"
 cmake -S "$root" -B "$build" -G Ninja -DOCTREEVOLUME_CORE_ONLY=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
