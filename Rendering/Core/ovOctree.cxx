@@ -62,6 +62,7 @@ void Octree::Clear()
   this->Counts.clear();
   this->RangeLo.clear();
   this->RangeHi.clear();
+  this->RowNoValue.clear();
 }
 
 //------------------------------------------------------------------------------
@@ -96,11 +97,13 @@ void Octree::Allocate(const std::array<std::int64_t, 3>& cellDims, bool withRang
   {
     this->RangeLo.assign(this->Mask.size(), 0);
     this->RangeHi.assign(this->Mask.size(), 0);
+    this->RowNoValue.assign(std::size_t(this->LevelDims[1][1] * this->LevelDims[1][2]), 0);
   }
   else
   {
     this->RangeLo.clear();
     this->RangeHi.clear();
+    this->RowNoValue.clear();
   }
 }
 
@@ -115,17 +118,34 @@ void Octree::QuantizeRange(double lo, double hi, std::uint8_t& qlo, std::uint8_t
     qhi = 0;
     return;
   }
-  const double w = (this->ValueMax - this->ValueMin) / 255.0;
-  if (!(w > 0) || !std::isfinite(w))
+  if (!(this->QuantInverse > 0))
   {
     qlo = 0;
     qhi = 255;
     return;
   }
-  const double ulo = (lo - this->ValueMin) / w;
-  const double uhi = (hi - this->ValueMin) / w;
-  qlo = (ulo >= 2) ? std::uint8_t(std::min(std::floor(ulo) - 1, 254.0)) : std::uint8_t(0);
-  qhi = (uhi <= 253) ? std::uint8_t(std::max(std::ceil(uhi) + 1, 1.0)) : std::uint8_t(255);
+  // The inverse bin width instead of a division per block: a rounding error of far less than
+  // the bin of slack on each side.
+  const double ulo = (lo - this->ValueMin) * this->QuantInverse;
+  const double uhi = (hi - this->ValueMin) * this->QuantInverse;
+  // floor and ceil of non-negative values by truncation (a libm call each without SSE4.1).
+  if (ulo >= 2)
+  {
+    qlo = ulo >= 255 ? std::uint8_t(254) : std::uint8_t(int(ulo) - 1);
+  }
+  else
+  {
+    qlo = 0;
+  }
+  if (uhi <= 253)
+  {
+    const int t = uhi > 0 ? int(uhi) : 0;
+    qhi = std::uint8_t(std::max(t + (double(t) < uhi ? 1 : 0) + 1, 1));
+  }
+  else
+  {
+    qhi = 255;
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -144,7 +164,7 @@ void Octree::DequantizeRange(std::uint8_t qlo, std::uint8_t qhi, double& lo, dou
 
 //------------------------------------------------------------------------------
 std::uint8_t Octree::ClassifyBlock(const Volume& volume, const TransferFunction* tf,
-  std::int64_t bx, std::int64_t by, std::int64_t bz, bool storeRange)
+  std::int64_t bx, std::int64_t by, std::int64_t bz, bool storeRange, bool* noValue)
 {
   const auto& cd = this->LevelDims[0];
   std::uint8_t mask = 0;
@@ -192,6 +212,10 @@ std::uint8_t Octree::ClassifyBlock(const Volume& volume, const TransferFunction*
               {
                 Widen(v[cz][cy][cx], lo, hi);
               }
+              if (noValue && !(lo <= hi))
+              {
+                *noValue = true;
+              }
               Widen(lo, blockLo, blockHi);
               Widen(hi, blockLo, blockHi);
               nonEmpty = tf && tf->MayBeVisible(lo, hi);
@@ -210,6 +234,181 @@ std::uint8_t Octree::ClassifyBlock(const Volume& volume, const TransferFunction*
     this->QuantizeRange(blockLo, blockHi, this->RangeLo[b], this->RangeHi[b]);
   }
   return mask;
+}
+
+//------------------------------------------------------------------------------
+std::uint8_t Octree::ChildrenInside(std::int64_t bx, std::int64_t by, std::int64_t bz) const
+{
+  const auto& cd = this->LevelDims[0];
+  // Bits x | y << 1 | z << 2 of the children that exist along each axis.
+  const unsigned x = 2 * bx + 1 < cd[0] ? 0x55u * 3u : 0x55u; // 0xff or 0x55
+  const unsigned y = 2 * by + 1 < cd[1] ? 0xffu : 0x33u;
+  const unsigned z = 2 * bz + 1 < cd[2] ? 0xffu : 0x0fu;
+  return std::uint8_t(x & y & z);
+}
+
+//------------------------------------------------------------------------------
+std::vector<std::uint8_t> Octree::CodeVisibility(const TransferFunction* tf) const
+{
+  std::vector<std::uint8_t> table;
+  if (!tf || this->Mask.size() < (std::size_t(1) << 16))
+  {
+    return table;
+  }
+  table.assign(std::size_t(1) << 16, 0);
+  for (int lo = 0; lo < 256; ++lo)
+  {
+    for (int hi = lo; hi < 256; ++hi)
+    {
+      double a, b;
+      this->DequantizeRange(std::uint8_t(lo), std::uint8_t(hi), a, b);
+      table[std::size_t(lo * 256 + hi)] = std::uint8_t(tf->Visibility(a, b));
+    }
+  }
+  return table; // lo > hi (no value): 0
+}
+
+//------------------------------------------------------------------------------
+template <typename V>
+bool Octree::ClassifyRow(const V& vox, bool point, const TransferFunction* tf, std::int64_t row,
+  const std::uint8_t* codeVisibility)
+{
+  const auto& n = vox.Dims();
+  const auto& cd = this->LevelDims[0];
+  const auto& d1 = this->LevelDims[1];
+  const std::int64_t by = row % d1[1], bz = row / d1[1];
+  const std::int64_t ncx = cd[0];
+  // Values in single precision where every value of the type is a float (twice the vector
+  // width), else in double.
+  using T = typename V::Stored;
+  using R =
+    std::conditional_t<std::is_same_v<T, float> || (std::is_integral_v<T> && sizeof(T) <= 2), float,
+      double>;
+  constexpr R inf = std::numeric_limits<R>::infinity();
+  // Value ranges of the cells of the (up to) four cell rows of this block row: q = cy + 2 cz.
+  thread_local std::vector<R> scratch;
+  scratch.resize(std::size_t(8 * ncx + 2 * n[0]));
+  R* const lo = scratch.data();
+  R* const hi = lo + 4 * ncx;
+  R* const colLo = hi + 4 * ncx;
+  R* const colHi = colLo + n[0];
+  bool present[4];
+  for (int q = 0; q < 4; ++q)
+  {
+    const std::int64_t cy = 2 * by + (q & 1), cz = 2 * bz + (q >> 1);
+    present[q] = cy < cd[1] && cz < cd[2];
+    if (!present[q])
+    {
+      continue;
+    }
+    R* const l = lo + q * ncx;
+    R* const h = hi + q * ncx;
+    if (point)
+    {
+      // A cell's range spans its eight corners: first across the four point rows around the
+      // cell row (NaN never wins a comparison, so it is left out as Widen leaves it out), then
+      // across each pair of neighbouring columns.
+      const std::int64_t y1 = std::min(cy + 1, n[1] - 1), z1 = std::min(cz + 1, n[2] - 1);
+      const auto r0 = vox.Row(cy, cz);
+      const auto r1 = vox.Row(y1, cz);
+      const auto r2 = vox.Row(cy, z1);
+      const auto r3 = vox.Row(y1, z1);
+      for (std::int64_t x = 0; x < n[0]; ++x)
+      {
+        const R a = R(r0[x]), b = R(r1[x]), c = R(r2[x]), d = R(r3[x]);
+        R mn = inf, mx = -inf;
+        mn = a < mn ? a : mn;
+        mx = a > mx ? a : mx;
+        mn = b < mn ? b : mn;
+        mx = b > mx ? b : mx;
+        mn = c < mn ? c : mn;
+        mx = c > mx ? c : mx;
+        mn = d < mn ? d : mn;
+        mx = d > mx ? d : mx;
+        colLo[x] = mn;
+        colHi[x] = mx;
+      }
+      const std::int64_t last = n[0] - 1;
+      for (std::int64_t x = 0; x < ncx; ++x)
+      {
+        const std::int64_t x1 = x < last ? x + 1 : last;
+        l[x] = std::min(colLo[x], colLo[x1]);
+        h[x] = std::max(colHi[x], colHi[x1]);
+      }
+    }
+    else
+    {
+      const auto r = vox.Row(cy, cz);
+      for (std::int64_t x = 0; x < ncx; ++x)
+      {
+        const R v = R(r[x]);
+        const bool value = v == v;
+        l[x] = value ? v : inf;
+        h[x] = value ? v : -inf;
+      }
+    }
+  }
+
+  bool noValue = false;
+  for (std::int64_t bx = 0; bx < d1[0]; ++bx)
+  {
+    std::uint8_t valued = 0;
+    double blockLo = Inf, blockHi = -Inf;
+    for (int c = 0; c < 8; ++c)
+    {
+      const int q = c >> 1;
+      const std::int64_t cx = 2 * bx + (c & 1);
+      if (!present[q] || cx >= ncx)
+      {
+        continue;
+      }
+      const double cl = double(lo[q * ncx + cx]), ch = double(hi[q * ncx + cx]);
+      if (cl <= ch)
+      {
+        valued |= std::uint8_t(1u << c);
+        blockLo = std::min(blockLo, cl);
+        blockHi = std::max(blockHi, ch);
+      }
+      else
+      {
+        noValue = true;
+      }
+    }
+    // One test per block decides all its cells where the block's range lies entirely in the
+    // visible or in the transparent part of the function; only the blocks on the edge test each
+    // cell.
+    const std::size_t b = this->MaskIndex(bx, by, bz);
+    this->QuantizeRange(blockLo, blockHi, this->RangeLo[b], this->RangeHi[b]);
+    std::uint8_t mask = 0;
+    // The stored range holds the block's: where it is transparent or visible throughout, so is
+    // the block's (else each cell decides).
+    const int visibility = !tf || !valued ? 0
+      : codeVisibility ? codeVisibility[this->RangeLo[b] * 256 + this->RangeHi[b]]
+                       : tf->Visibility(blockLo, blockHi);
+    if (visibility > 0)
+    {
+      if (visibility == 2)
+      {
+        mask = valued;
+      }
+      else
+      {
+        for (int c = 0; c < 8; ++c)
+        {
+          if ((valued >> c) & 1u)
+          {
+            const std::size_t i = std::size_t((c >> 1) * ncx + 2 * bx + (c & 1));
+            if (tf->MayBeVisible(double(lo[i]), double(hi[i])))
+            {
+              mask |= std::uint8_t(1u << c);
+            }
+          }
+        }
+      }
+    }
+    this->Mask[b] = mask;
+  }
+  return noValue;
 }
 
 //------------------------------------------------------------------------------
@@ -311,19 +510,41 @@ bool Octree::Build(const Volume& volume, const TransferFunction* tf, int threads
     {
       this->ValueMin = this->ValueMax = 0.0;
     }
+    const double w = (this->ValueMax - this->ValueMin) / 255.0;
+    this->QuantInverse = w > 0 && std::isfinite(w) ? 1.0 / w : 0.0;
   }
 
   const auto d1 = this->LevelDims[1];
-  ChunkedParallelFor(d1[1] * d1[2], threads, progress, 0.3, 0.95,
-    [&](std::int64_t row)
+  const bool point = volume.centering == Centering::Point;
+  const std::vector<std::uint8_t> codes = this->CodeVisibility(tf);
+  DispatchVoxels(volume,
+    [&](const auto& vox)
     {
-      const std::int64_t by = row % d1[1];
-      const std::int64_t bz = row / d1[1];
-      for (std::int64_t bx = 0; bx < d1[0]; ++bx)
-      {
-        this->Mask[this->MaskIndex(bx, by, bz)] =
-          this->ClassifyBlock(volume, tf, bx, by, bz, /*storeRange=*/true);
-      }
+      using Stored = typename std::decay_t<decltype(vox)>::Stored;
+      ChunkedParallelFor(d1[1] * d1[2], threads, progress, 0.3, 0.95,
+        [&](std::int64_t row)
+        {
+          if constexpr (std::is_arithmetic_v<Stored> && !IsPackedStorage<Stored>)
+          {
+            this->RowNoValue[std::size_t(row)] =
+              this->ClassifyRow(vox, point, tf, row, codes.empty() ? nullptr : codes.data());
+          }
+          else
+          {
+            const std::int64_t by = row % d1[1];
+            const std::int64_t bz = row / d1[1];
+            bool noValue = false;
+            for (std::int64_t bx = 0; bx < d1[0]; ++bx)
+            {
+              this->Mask[this->MaskIndex(bx, by, bz)] =
+                this->ClassifyBlock(volume, tf, bx, by, bz, /*storeRange=*/true, &noValue);
+            }
+            if (!this->Packed)
+            {
+              this->RowNoValue[std::size_t(row)] = noValue;
+            }
+          }
+        });
     });
   this->BuildCounts(threads);
   if (progress)
@@ -341,19 +562,41 @@ void Octree::Reclassify(const Volume& volume, const TransferFunction& tf, int th
     return;
   }
   const auto d1 = this->LevelDims[1];
+  const std::vector<std::uint8_t> codes = this->CodeVisibility(&tf);
   ParallelFor(d1[1] * d1[2], threads,
     [&](std::int64_t row)
     {
       const std::int64_t by = row % d1[1];
       const std::int64_t bz = row / d1[1];
+      // A block whose range is visible throughout holds only non-empty cells, unless one of
+      // them has no value at all (NaN only).
+      const bool full = !this->RowNoValue[std::size_t(row)];
       for (std::int64_t bx = 0; bx < d1[0]; ++bx)
       {
         const std::size_t b = this->MaskIndex(bx, by, bz);
-        double lo, hi;
-        this->DequantizeRange(this->RangeLo[b], this->RangeHi[b], lo, hi);
-        this->Mask[b] = tf.MayBeVisible(lo, hi)
-          ? this->ClassifyBlock(volume, &tf, bx, by, bz, /*storeRange=*/false)
-          : std::uint8_t(0);
+        int visibility;
+        if (!codes.empty())
+        {
+          visibility = codes[this->RangeLo[b] * 256 + this->RangeHi[b]];
+        }
+        else
+        {
+          double lo, hi;
+          this->DequantizeRange(this->RangeLo[b], this->RangeHi[b], lo, hi);
+          visibility = tf.Visibility(lo, hi);
+        }
+        if (visibility == 0)
+        {
+          this->Mask[b] = 0;
+        }
+        else if (full && visibility == 2)
+        {
+          this->Mask[b] = this->ChildrenInside(bx, by, bz);
+        }
+        else
+        {
+          this->Mask[b] = this->ClassifyBlock(volume, &tf, bx, by, bz, /*storeRange=*/false);
+        }
       }
     });
   this->BuildCounts(threads);
@@ -386,8 +629,13 @@ void Octree::UpdateVoxel(
       {
         const std::size_t b = this->MaskIndex(bx, by, bz);
         const std::uint8_t before = this->Mask[b];
-        const std::uint8_t after = this->ClassifyBlock(volume, tf, bx, by, bz, true);
+        bool noValue = false;
+        const std::uint8_t after = this->ClassifyBlock(volume, tf, bx, by, bz, true, &noValue);
         this->Mask[b] = after;
+        if (noValue && !this->Packed)
+        {
+          this->RowNoValue[std::size_t(bz * this->LevelDims[1][1] + by)] = 1;
+        }
         const int delta = PopCount8(after) - PopCount8(before);
         if (delta == 0)
         {
@@ -418,7 +666,8 @@ std::uint64_t Octree::NumberOfNonEmptyCells() const
 //------------------------------------------------------------------------------
 std::size_t Octree::MemoryBytes() const
 {
-  std::size_t bytes = this->Mask.size() + this->RangeLo.size() + this->RangeHi.size();
+  std::size_t bytes =
+    this->Mask.size() + this->RangeLo.size() + this->RangeHi.size() + this->RowNoValue.size();
   for (const auto& c : this->Counts)
   {
     bytes += c.Bytes.size();

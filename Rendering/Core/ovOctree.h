@@ -19,7 +19,9 @@
  * - levels >= 2: counts of 1 byte (level 2), 2 bytes (levels 3..5) or 4 bytes, n/64 + ... bytes;
  * - scalar volumes only: the value range of every level-1 cell quantised to two bytes over the
  *   volume's value range (n/4 bytes). It lets Reclassify() decide most cells after a transfer
- *   function change without reading the voxels.
+ *   function change without reading the voxels: a block whose range is transparent is empty, a
+ *   block whose range lies where every table entry is visible is full; only blocks that straddle
+ *   the edge of the visible part are classified from their voxels.
  * In all about 0.145 bytes per cell for packed RGBA (3.6 % of 4-byte voxels) and 0.395 bytes per
  * cell for scalars (9.9 % of 4-byte voxels); MemoryBytes() reports the exact figure.
  */
@@ -151,8 +153,22 @@ private:
   void Allocate(const std::array<std::int64_t, 3>& cellDims, bool withRanges);
   void BuildCounts(int threads);
   // Classifies the level-1 cell b (linear index) and, if storeRange, records its value range.
+  // Sets *noValue when one of its cells has no value but NaN.
   std::uint8_t ClassifyBlock(const Volume& volume, const TransferFunction* tf, std::int64_t bx,
-    std::int64_t by, std::int64_t bz, bool storeRange);
+    std::int64_t by, std::int64_t bz, bool storeRange, bool* noValue = nullptr);
+  // Build()'s streaming path for one-component scalar voxels: classifies and records the value
+  // ranges of the level-1 cells of block row `row` from the volume's rows (each value read once
+  // per cell row that uses it, no per-block gathers). Returns true when one of the row's cells
+  // has no value but NaN.
+  template <typename V>
+  bool ClassifyRow(const V& vox, bool point, const TransferFunction* tf, std::int64_t row,
+    const std::uint8_t* codeVisibility);
+  // TransferFunction::Visibility of every pair of quantised range codes (lo * 256 + hi), so that
+  // a block's range is judged with one load; empty when the volume has too few blocks to repay
+  // the 2^15 tests.
+  std::vector<std::uint8_t> CodeVisibility(const TransferFunction* tf) const;
+  // The children of level-1 cell (bx, by, bz) inside the grid, as mask bits.
+  std::uint8_t ChildrenInside(std::int64_t bx, std::int64_t by, std::int64_t bz) const;
   void QuantizeRange(double lo, double hi, std::uint8_t& qlo, std::uint8_t& qhi) const;
   void DequantizeRange(std::uint8_t qlo, std::uint8_t qhi, double& lo, double& hi) const;
 
@@ -160,8 +176,13 @@ private:
   std::vector<std::uint8_t> Mask;                     // level-1 cells, one bit per child
   std::vector<CountLevel> Counts;                     // levels 2.. (index level-2)
   std::vector<std::uint8_t> RangeLo, RangeHi;         // per level-1 cell, scalars only
+  // Per row of level-1 cells (scalars only): 1 if a cell of the row may have no value but NaN
+  // (such a cell is empty whatever the transfer function, so its block's range cannot vouch for
+  // it). Set by Build and UpdateVoxel, never cleared by an edit (conservative).
+  std::vector<std::uint8_t> RowNoValue;
   double ValueMin = 0.0;
   double ValueMax = 0.0;
+  double QuantInverse = 0.0; // 255 / (ValueMax - ValueMin), 0 when that is not finite and > 0
   bool Packed = false;
 };
 

@@ -162,6 +162,14 @@ bool TransferFunction::MayBeVisible(double lo, double hi) const
   {
     return false;
   }
+  std::size_t i0, i1;
+  return this->EntryWindow(lo, hi, i0, i1) &&
+    this->PositivePrefix[i1 + 1] > this->PositivePrefix[i0];
+}
+
+//------------------------------------------------------------------------------
+bool TransferFunction::EntryWindow(double lo, double hi, std::size_t& i0, std::size_t& i1) const
+{
   // Entries floor(x(lo)) .. ceil(x(hi)) bound the linear interpolant on [lo, hi]; one more entry
   // on each side keeps the test conservative for samples computed in single precision (the SIMD
   // path's table position is off by at most 1/64 of an entry, see FastPathApplies), so a sample
@@ -171,10 +179,44 @@ bool TransferFunction::MayBeVisible(double lo, double hi) const
   {
     return false;
   }
-  const double x0 = std::floor(this->Position(lo)), x1 = std::ceil(this->Position(hi));
-  const std::size_t i0 = x0 >= 1 ? std::size_t(x0) - 1 : 0;
-  const std::size_t i1 = std::min(std::size_t(x1) + 1, n - 1);
-  return this->PositivePrefix[i1 + 1] > this->PositivePrefix[i0];
+  // Positions are in [0, N-1]: floor and ceil by truncation (a libm call each without SSE4.1).
+  const double p0 = this->Position(lo), p1 = this->Position(hi);
+  const std::size_t f0 = std::size_t(p0), t1 = std::size_t(p1);
+  const std::size_t c1 = t1 + (double(t1) < p1 ? 1 : 0);
+  i0 = f0 >= 1 ? f0 - 1 : 0;
+  i1 = std::min(c1 + 1, n - 1);
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool TransferFunction::AlwaysVisible(double lo, double hi) const
+{
+  // NaN bounds or an empty interval: nothing to promise.
+  if (!(lo <= hi))
+  {
+    return false;
+  }
+  // A sub-interval's window lies inside [lo, hi]'s (Position is monotonic) and is never empty,
+  // so if every entry of the big window is positive, so is one of every smaller window.
+  std::size_t i0, i1;
+  return this->EntryWindow(lo, hi, i0, i1) &&
+    this->PositivePrefix[i1 + 1] - this->PositivePrefix[i0] == i1 + 1 - i0;
+}
+
+//------------------------------------------------------------------------------
+int TransferFunction::Visibility(double lo, double hi) const
+{
+  if (!(lo <= hi))
+  {
+    return this->MayBeVisible(lo, hi) ? 1 : 0; // NaN bounds, empty interval
+  }
+  std::size_t i0, i1;
+  if (!this->EntryWindow(lo, hi, i0, i1))
+  {
+    return 0;
+  }
+  const std::size_t positive = this->PositivePrefix[i1 + 1] - this->PositivePrefix[i0];
+  return positive == 0 ? 0 : (positive == i1 + 1 - i0 ? 2 : 1);
 }
 
 //------------------------------------------------------------------------------

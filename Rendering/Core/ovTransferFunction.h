@@ -114,6 +114,18 @@ public:
    */
   bool MayBeVisible(double lo, double hi) const;
 
+  /**
+   * The other side of MayBeVisible: true only if MayBeVisible(a, b) is true for every interval
+   * [a, b] inside [lo, hi] with a <= b (every table entry MayBeVisible could look at for such an
+   * interval has positive opacity). Lets the octree mark a block whose value range lies in the
+   * visible part of the function non-empty without reading its voxels. O(1).
+   */
+  bool AlwaysVisible(double lo, double hi) const;
+
+  /// Both tests in one lookup: 0 where MayBeVisible(lo, hi) is false, 2 where
+  /// AlwaysVisible(lo, hi) is true, 1 otherwise.
+  int Visibility(double lo, double hi) const;
+
   /// True if every entry has zero opacity.
   bool IsFullyTransparent() const { return this->PositivePrefix.back() == 0; }
 
@@ -131,6 +143,10 @@ public:
   std::string Validate() const;
 
 private:
+  // The table entries [i0, i1] that bound the interpolant on [lo, hi] (lo <= hi, not NaN), one
+  // entry of slack on each side; false for an empty table.
+  bool EntryWindow(double lo, double hi, std::size_t& i0, std::size_t& i1) const;
+
   double Min = 0.0;
   double Max = 1.0;
   double Scale = 0.0;

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <random>
 
 namespace
@@ -298,4 +300,113 @@ TEST(Octree, BuildReportsProgressAndEqualsSilentBuild)
   {
     EXPECT_GE(reports[i], reports[i - 1]);
   }
+}
+
+// Cells with no value but NaN are empty under every transfer function, also inside a block whose
+// value range lies where the function is visible throughout (Build decides such blocks with one
+// test, Reclassify without reading voxels).
+TEST(Octree, CellsWithoutValuesStayEmptyUnderFullyVisibleFunctions)
+{
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::array<std::int64_t, 3> d{ 23, 17, 9 };
+  const ov::TransferFunction everywhere =
+    ov::TransferFunction::FromNodes({ { 0, 1, 1, 1, 0.5 }, { 100, 1, 1, 1, 0.2 } }, 256);
+  const ov::TransferFunction ramp = ovtest::RampTF(0, 100, 0.3, 0.5);
+  const ov::TransferFunction band =
+    ov::TransferFunction::FromNodes({ { 0, 1, 1, 1, 0 }, { 40, 1, 1, 1, 0 }, { 45, 1, 1, 1, 1 },
+                                      { 50, 1, 1, 1, 0 }, { 100, 1, 1, 1, 0 } },
+      256);
+  for (auto centering : { ov::Centering::Point, ov::Centering::Cell })
+  {
+    std::mt19937 rng(3);
+    OwnedVolume vol = ovtest::MakeVolume(d, ov::VoxelType::Float32, centering,
+      [&](std::int64_t i, std::int64_t j, std::int64_t k)
+      {
+        // A NaN box that holds whole cells of point data, scattered NaN and infinities.
+        if (i >= 4 && i <= 7 && j >= 5 && j <= 8 && k >= 2 && k <= 5)
+        {
+          return nan;
+        }
+        const unsigned r = rng() % 100;
+        return r < 4 ? nan : (r == 4 ? inf : (r == 5 ? -inf : double(rng() % 101)));
+      });
+    for (const ov::TransferFunction* tf : { &everywhere, &ramp, &band })
+    {
+      ov::Octree tree;
+      ASSERT_TRUE(tree.Build(vol.view, tf, 2));
+      ExpectConsistent(tree, vol.view, tf);
+      EXPECT_FALSE(tree.IsCellNonEmpty(5, 6, 3)) << "a cell of NaN values only";
+      for (const ov::TransferFunction* next : { &everywhere, &band, &ramp })
+      {
+        ov::Octree again;
+        ASSERT_TRUE(again.Build(vol.view, tf));
+        again.Reclassify(vol.view, *next, 2);
+        ExpectConsistent(again, vol.view, next);
+      }
+    }
+    // An edit that leaves a cell without values in a row that had none.
+    ov::Octree tree;
+    ASSERT_TRUE(tree.Build(vol.view, &ramp));
+    for (std::int64_t k = 0; k < 2; ++k)
+      for (std::int64_t j = 12; j < 14; ++j)
+        for (std::int64_t i = 14; i < 16; ++i)
+        {
+          vol.Set(i, j, k, nan);
+          tree.UpdateVoxel(vol.view, &ramp, i, j, k);
+        }
+    tree.Reclassify(vol.view, everywhere);
+    ExpectConsistent(tree, vol.view, &everywhere);
+  }
+}
+
+// AlwaysVisible(lo, hi) promises MayBeVisible on every sub-interval, and is false wherever a
+// value of [lo, hi] alone is transparent.
+TEST(TransferFunction, AlwaysVisibleHoldsOnEverySubInterval)
+{
+  std::mt19937 rng(17);
+  for (int f = 0; f < 20; ++f)
+  {
+    // Runs of zero and positive opacity.
+    std::vector<ov::TransferFunction::Node> nodes;
+    for (int i = 0; i <= 12; ++i)
+    {
+      nodes.push_back({ 10.0 * i, 1, 1, 1, rng() % 3 == 0 ? 0.0 : 0.1 + 0.1 * (rng() % 5) });
+    }
+    const ov::TransferFunction tf = ov::TransferFunction::FromNodes(nodes, 64 + int(rng() % 200));
+    int always = 0;
+    for (int t = 0; t < 400; ++t)
+    {
+      double lo = -10 + 140.0 * (rng() % 10000) / 10000.0;
+      double hi = lo + 40.0 * (rng() % 10000) / 10000.0 * (rng() % 4 == 0 ? 0.01 : 1.0);
+      if (!tf.AlwaysVisible(lo, hi))
+      {
+        continue;
+      }
+      ++always;
+      ASSERT_TRUE(tf.MayBeVisible(lo, hi));
+      for (int u = 0; u < 50; ++u)
+      {
+        const double a = lo + (hi - lo) * (rng() % 1001) / 1000.0;
+        const double b = a + (hi - a) * (rng() % 1001) / 1000.0;
+        ASSERT_TRUE(tf.MayBeVisible(a, b))
+          << "[" << a << ", " << b << "] in [" << lo << ", " << hi << "]";
+        ASSERT_TRUE(tf.MayBeVisible(a, a));
+      }
+    }
+    EXPECT_GT(always, 0) << "function " << f << " never tested";
+    // A transparent point inside the interval rules the promise out.
+    for (int t = 0; t < 200; ++t)
+    {
+      const double v = 120.0 * (rng() % 10000) / 10000.0;
+      if (!tf.MayBeVisible(v, v))
+      {
+        EXPECT_FALSE(tf.AlwaysVisible(v - 1, v + 1));
+        EXPECT_FALSE(tf.AlwaysVisible(v, v));
+      }
+    }
+  }
+  const ov::TransferFunction tf = ovtest::RampTF(0, 1, 0.5, 1);
+  EXPECT_FALSE(tf.AlwaysVisible(0.9, 0.1)) << "empty interval";
+  EXPECT_FALSE(tf.AlwaysVisible(std::nan(""), 1));
 }
