@@ -419,6 +419,38 @@ void Octree::BuildCounts(int threads)
     const auto d = this->LevelDims[L];
     const auto c = this->LevelDims[L - 1];
     CountLevel& out = this->Counts[L - 2];
+    if (L == 2)
+    {
+      // Level 2 (the largest) straight from the mask rows: a popcount per child, one byte per
+      // count (at most 64).
+      ParallelFor(d[1] * d[2], threads,
+        [&](std::int64_t row)
+        {
+          const std::int64_t y = row % d[1];
+          const std::int64_t z = row / d[1];
+          const std::uint8_t* m[4] = {};
+          for (int q = 0; q < 4; ++q)
+          {
+            const std::int64_t cy = 2 * y + (q & 1), cz = 2 * z + (q >> 1);
+            m[q] = cy < c[1] && cz < c[2] ? this->Mask.data() + LinearIndex(c, 0, cy, cz) : nullptr;
+          }
+          std::uint8_t* o = out.Bytes.data() + LinearIndex(d, 0, y, z);
+          const std::int64_t pairs = c[0] / 2; // level-2 cells with both x children
+          for (std::int64_t x = 0; x < d[0]; ++x)
+          {
+            int sum = 0;
+            for (const std::uint8_t* r : m)
+            {
+              if (r)
+              {
+                sum += PopCount8(r[2 * x]) + (x < pairs ? PopCount8(r[2 * x + 1]) : 0);
+              }
+            }
+            o[x] = std::uint8_t(sum);
+          }
+        });
+      continue;
+    }
     ParallelFor(d[1] * d[2], threads,
       [&](std::int64_t row)
       {
@@ -436,7 +468,7 @@ void Octree::BuildCounts(int threads)
               continue;
             }
             const std::size_t ci = LinearIndex(c, cx, cy, cz);
-            sum += L == 2 ? std::uint64_t(PopCount8(this->Mask[ci])) : this->Counts[L - 3].Get(ci);
+            sum += this->Counts[L - 3].Get(ci);
           }
           out.Set(LinearIndex(d, x, y, z), sum);
         }
