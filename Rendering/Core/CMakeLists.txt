@@ -3,6 +3,7 @@
 set(_ov_core_sources
   ovCamera.cxx
   ovFastPath.cxx
+  ovLayers.cxx
   ovOctree.cxx
   ovPreIntegration.cxx
   ovRay.cxx
@@ -17,6 +18,7 @@ set(_ov_core_headers
   ovClassify.h
   ovCompositors.h
   ovFastPath.h
+  ovLayers.h
   ovOctree.h
   ovParallel.h
   ovPreIntegration.h

@@ -1,16 +1,20 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkOctreeVolumeMapper.h"
 
+#include "vtkBoundingBox.h"
 #include "vtkCamera.h"
 #include "vtkCellData.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkCommand.h"
 #include "vtkDataArray.h"
+#include "vtkDataObjectTree.h"
+#include "vtkDataObjectTreeIterator.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkInformationObjectBaseVectorKey.h"
 #include "vtkLight.h"
 #include "vtkLightCollection.h"
+#include "vtkMath.h"
 #include "vtkMatrix3x3.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
@@ -36,6 +40,7 @@
 #include "vtkWeakPointer.h"
 #include "vtk_glew.h"
 
+#include "ovLayers.h"
 #include "ovOctree.h"
 #include "ovRenderer.h"
 
@@ -45,6 +50,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <map>
 #include <new>
 #include <set>
 #include <sstream>
@@ -467,6 +473,10 @@ public:
     bool Packed = false;
   };
   DeferredFrame Deferred;
+  // Composite input: one mapper per image leaf (by flat index), and the leaves whose frames the
+  // last deferred Render() prepared.
+  std::map<unsigned int, vtkSmartPointer<vtkOctreeVolumeMapper>> Leaves;
+  std::vector<vtkOctreeVolumeMapper*> DeferredLeaves;
   bool DrawingOtherImage = false; // DrawImage(): Image holds an image given from outside
 
   // Frame bookkeeping: several calls within one renderer frame (depth peeling passes).
@@ -617,6 +627,16 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 
   vtkInternals& in = *this->Internals;
   std::fill(in.StageTime, in.StageTime + NumberOfStages, 0.0);
+  in.DeferredLeaves.clear();
+  this->LastNumberOfLeaves = 0;
+  if (vtkDataObjectTree* tree = this->GetNumberOfInputConnections(0)
+      ? vtkDataObjectTree::SafeDownCast(this->GetInputDataObject(0, 0))
+      : nullptr)
+  {
+    this->RenderLeaves(ren, vol, tree);
+    return;
+  }
+  in.Leaves.clear();
   if (!this->BeginFrame(ren, vol))
   {
     return;
@@ -686,7 +706,14 @@ bool vtkOctreeVolumeMapper::BeginFrame(vtkRenderer* ren, vtkVolume* vol)
     return false;
   }
 
+  return !this->RepeatedPeelingPass(ren, vol);
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeMapper::RepeatedPeelingPass(vtkRenderer* ren, vtkVolume* vol)
+{
   // Depth peeling calls the volume pass several times per frame: cast and draw once.
+  vtkInternals& in = *this->Internals;
   in.Observe(ren);
   if (IsDepthPeelingPass(vol))
   {
@@ -698,12 +725,9 @@ bool vtkOctreeVolumeMapper::BeginFrame(vtkRenderer* ren, vtkVolume* vol)
       in.WarnedAboutPeeling = true;
     }
     ren->SetUseDepthPeelingForVolumes(false);
-    if (in.DrawnFrame == in.FrameNumber)
-    {
-      return false;
-    }
+    return in.DrawnFrame == in.FrameNumber;
   }
-  return true;
+  return false;
 }
 
 //------------------------------------------------------------------------------
@@ -1451,6 +1475,7 @@ void vtkOctreeVolumeMapper::RecordDeferredFrame()
 void vtkOctreeVolumeMapper::ClearDeferredFrame()
 {
   this->Internals->Deferred.Prepared = false;
+  this->Internals->DeferredLeaves.clear();
 }
 
 //------------------------------------------------------------------------------
@@ -1476,6 +1501,11 @@ bool vtkOctreeVolumeMapper::CastDeferredFrame(const double worldToClip[16], int 
   if (!d.Prepared || tileWidth < 1 || tileHeight < 1 || viewportWidth < 1 || viewportHeight < 1)
   {
     return false;
+  }
+  if (!in.DeferredLeaves.empty())
+  {
+    return this->CastLeaves(
+      worldToClip, viewportWidth, viewportHeight, tileWidth, tileHeight, opaqueDepth, image);
   }
   // The frame's image sample distance applies to the tile: the frame's own cast size when the
   // tile is the whole viewport (IceT did not reduce it).
@@ -1568,10 +1598,366 @@ void vtkOctreeVolumeMapper::DrawImage(vtkRenderer* ren, int width, int height, c
 }
 
 //------------------------------------------------------------------------------
+int vtkOctreeVolumeMapper::FillInputPortInformation(int port, vtkInformation* info)
+{
+  if (!this->Superclass::FillInputPortInformation(port, info))
+  {
+    return 0;
+  }
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataObjectTree");
+  return 1;
+}
+
+namespace
+{
+// The leaves of a composite dataset the mapper renders: image data with points, by flat index.
+// Leaves of other types are named in `others` (once per type); empty ones are left out silently.
+std::vector<std::pair<unsigned int, vtkImageData*>> ImageLeaves(
+  vtkDataObjectTree* tree, std::set<std::string>* others)
+{
+  std::vector<std::pair<unsigned int, vtkImageData*>> leaves;
+  vtkSmartPointer<vtkDataObjectTreeIterator> it;
+  it.TakeReference(tree->NewTreeIterator());
+  it->VisitOnlyLeavesOn();
+  it->SkipEmptyNodesOn();
+  for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+  {
+    vtkDataObject* leaf = it->GetCurrentDataObject();
+    vtkImageData* image = vtkImageData::SafeDownCast(leaf);
+    if (image && !Input::HasNoExtentAtAll(image))
+    {
+      leaves.emplace_back(it->GetCurrentFlatIndex(), image);
+    }
+    else if (!image && leaf && others && leaf->GetNumberOfElements(vtkDataObject::POINT) > 0)
+    {
+      others->insert(leaf->GetClassName());
+    }
+  }
+  return leaves;
+}
+
+// An image's box in its data coordinates (origin + spacing x extent, before the direction matrix).
+std::array<double, 6> DataBox(vtkImageData* image)
+{
+  const int* e = image->GetExtent();
+  const double* o = image->GetOrigin();
+  const double* sp = image->GetSpacing();
+  std::array<double, 6> box;
+  for (int q = 0; q < 6; ++q)
+  {
+    box[q] = o[q / 2] + sp[q / 2] * e[q];
+  }
+  return box;
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+double* vtkOctreeVolumeMapper::GetBounds()
+{
+  vtkDataObjectTree* tree = this->GetNumberOfInputConnections(0)
+    ? vtkDataObjectTree::SafeDownCast(this->GetInputDataObject(0, 0))
+    : nullptr;
+  if (!tree)
+  {
+    return this->Superclass::GetBounds();
+  }
+  this->Update(); // as the superclass does for vtkDataSet input
+  tree = vtkDataObjectTree::SafeDownCast(this->GetInputDataObject(0, 0));
+  vtkBoundingBox box;
+  for (const auto& leaf :
+    tree ? ImageLeaves(tree, nullptr) : std::vector<std::pair<unsigned int, vtkImageData*>>())
+  {
+    box.AddBounds(leaf.second->GetBounds());
+  }
+  if (box.IsValid())
+  {
+    box.GetBounds(this->Bounds);
+  }
+  else
+  {
+    vtkMath::UninitializeBounds(this->Bounds);
+  }
+  return this->Bounds;
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeMapper::RenderLeaves(vtkRenderer* ren, vtkVolume* vol, vtkDataObjectTree* tree)
+{
+  vtkInternals& in = *this->Internals;
+  vtkInternals::FrameState& f = in.Frame;
+  this->LastRaysCast = 0;
+  this->LastSamples = 0;
+  this->LastFrameWasCached = false;
+  this->LastCastTime = 0.0;
+  this->TimeToDraw = 0.0;
+  f.Cached = false;
+  f.Renderer = ren;
+  f.Volume = vol;
+  f.Input = nullptr;
+  f.Property = vol ? vol->GetProperty() : nullptr;
+  f.Window = ren ? vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow()) : nullptr;
+
+  std::set<std::string> others;
+  const auto leaves = ImageLeaves(tree, &others);
+  for (const std::string& type : others)
+  {
+    this->ReportUnsupported(std::string("the composite input has leaves of type ") + type +
+      ": only its vtkImageData leaves are rendered");
+  }
+  if (leaves.empty())
+  {
+    in.Leaves.clear();
+    return; // an empty composite (ParaView's client, a rank without data): nothing to draw
+  }
+  if (!f.Property || !f.Window)
+  {
+    this->ReportError(!f.Property ? "volume has no property" : "needs an OpenGL render window");
+    return;
+  }
+  if (this->RepeatedPeelingPass(ren, vol))
+  {
+    return;
+  }
+
+  // One sample grid for all leaves: steps of the smallest spacing, laid from the ray's entry into
+  // their common box (the representation's whole-dataset box when it set one), so that a volume
+  // split into leaves samples where the unsplit one does. Leaves with differing direction
+  // matrices share no data coordinates: each then keeps its own grid.
+  double grid[6];
+  std::copy(this->SampleGridBounds, this->SampleGridBounds + 6, grid);
+  const bool gridGiven = grid[0] <= grid[1] && grid[2] <= grid[3] && grid[4] <= grid[5];
+  bool sameDirection = true;
+  double minSpacing = std::numeric_limits<double>::infinity();
+  vtkBoundingBox all;
+  for (const auto& leaf : leaves)
+  {
+    const std::array<double, 6> box = DataBox(leaf.second);
+    all.AddBounds(box.data());
+    const double* sp = leaf.second->GetSpacing();
+    minSpacing = std::min({ minSpacing, sp[0], sp[1], sp[2] });
+    const double* d0 = leaves.front().second->GetDirectionMatrix()->GetData();
+    const double* d = leaf.second->GetDirectionMatrix()->GetData();
+    sameDirection = sameDirection && std::equal(d, d + 9, d0);
+  }
+  if (!gridGiven)
+  {
+    all.GetBounds(grid);
+  }
+  const bool shareGrid = sameDirection && (gridGiven || leaves.size() > 1);
+  const double noGrid[6] = { 0, -1, 0, -1, 0, -1 };
+
+  // Each leaf's mapper prepares its frame (volume view, tables, octree, settings) without casting.
+  std::map<unsigned int, vtkSmartPointer<vtkOctreeVolumeMapper>> kept;
+  std::vector<vtkOctreeVolumeMapper*> prepared;
+  int builds = 0, reclassifications = 0, updates = 0;
+  for (const auto& leaf : leaves)
+  {
+    vtkSmartPointer<vtkOctreeVolumeMapper>& m = kept[leaf.first];
+    auto found = in.Leaves.find(leaf.first);
+    m = found != in.Leaves.end() ? found->second : vtkSmartPointer<vtkOctreeVolumeMapper>::New();
+    m->Internals->WarnedAboutPeeling = true; // said once, by this mapper
+    if (m->GetInput() != leaf.second)
+    {
+      m->SetInputData(leaf.second);
+    }
+    // This mapper's settings (Set macros modify only on change, which keeps the leaf's caches).
+    const double* sp = leaf.second->GetSpacing();
+    const double leafMin = std::min({ sp[0], sp[1], sp[2] });
+    m->SetSampleDistance(this->SampleDistance * minSpacing / leafMin); // one step for all
+    m->SetCompositingMode(this->CompositingMode);
+    m->SetEarlyTerminationOpacity(this->EarlyTerminationOpacity);
+    m->SetFirstHitOpacityThreshold(this->FirstHitOpacityThreshold);
+    m->SetNumberOfThreads(this->NumberOfThreads);
+    m->SetImageSampleDistance(this->ImageSampleDistance);
+    m->SetInteractiveImageSampleDistance(this->InteractiveImageSampleDistance);
+    m->SetAutoAdjustImageSampleDistance(this->AutoAdjustImageSampleDistance);
+    m->SetUseOctree(this->UseOctree);
+    m->SetPreIntegration(this->PreIntegration);
+    m->SetAdaptiveSteps(this->AdaptiveSteps);
+    m->SetTransferFunctionResolution(this->TransferFunctionResolution);
+    m->SetVectorMode(this->VectorMode);
+    m->SetVectorComponent(this->VectorComponent);
+    m->SetNumberOfImageParts(this->NumberOfImageParts);
+    m->SetImagePart(this->ImagePart);
+    m->SetBlendMode(this->BlendMode);
+    m->SetScalarMode(this->ScalarMode);
+    const std::string name = this->ArrayName ? this->ArrayName : "";
+    const std::string leafName = m->GetArrayName() ? m->GetArrayName() : "";
+    if (m->GetArrayAccessMode() != this->ArrayAccessMode || name != leafName ||
+      m->GetArrayId() != this->ArrayId)
+    {
+      if (this->ArrayAccessMode == VTK_GET_ARRAY_BY_NAME)
+      {
+        m->SelectScalarArray(this->ArrayName);
+      }
+      else
+      {
+        m->SelectScalarArray(this->ArrayId);
+      }
+    }
+    m->SetCropping(this->Cropping);
+    m->SetCroppingRegionPlanes(this->CroppingRegionPlanes);
+    m->SetCroppingRegionFlags(this->CroppingRegionFlags);
+    m->SetClippingPlanes(this->ClippingPlanes);
+    m->SetSampleGridBounds(shareGrid ? grid : noGrid);
+
+    const int b0 = m->NumberOfOctreeBuilds, r0 = m->NumberOfOctreeReclassifications,
+              u0 = m->NumberOfOctreeUpdates;
+    m->ClearDeferredFrame();
+    m->SetDeferCasting(true);
+    m->Render(ren, vol);
+    builds += m->NumberOfOctreeBuilds - b0;
+    reclassifications += m->NumberOfOctreeReclassifications - r0;
+    updates += m->NumberOfOctreeUpdates - u0;
+    if (m->Internals->Deferred.Prepared)
+    {
+      prepared.push_back(m);
+    }
+  }
+  in.Leaves.swap(kept);
+  this->NumberOfOctreeBuilds += builds;
+  this->NumberOfOctreeReclassifications += reclassifications;
+  this->NumberOfOctreeUpdates += updates;
+  this->LastNumberOfLeaves = int(prepared.size());
+  if (prepared.empty())
+  {
+    return; // every leaf reported its problem, or none is in view
+  }
+
+  // The frame, as the leaves saw it (they share renderer, camera and settings).
+  const vtkInternals::FrameState& lf = prepared.front()->Internals->Frame;
+  const vtkInternals::DeferredFrame& ld = prepared.front()->Internals->Deferred;
+  f.Width = lf.Width;
+  f.Height = lf.Height;
+  f.X0 = lf.X0;
+  f.Y0 = lf.Y0;
+  f.CastWidth = lf.CastWidth;
+  f.CastHeight = lf.CastHeight;
+  f.Settings = lf.Settings;
+  if (this->DeferCasting)
+  {
+    // CastDeferredFrame() casts and composites the leaves (exact parallel compositing).
+    vtkInternals::DeferredFrame& d = in.Deferred;
+    std::copy(ld.WorldToClip, ld.WorldToClip + 16, d.WorldToClip);
+    std::copy(ld.Viewport, ld.Viewport + 2, d.Viewport);
+    std::copy(ld.CastSize, ld.CastSize + 2, d.CastSize);
+    d.ImageSampleDistance = ld.ImageSampleDistance;
+    d.Settings = ld.Settings;
+    d.Prepared = true;
+    in.DeferredLeaves = prepared;
+    return;
+  }
+
+  double t0 = vtkTimerLog::GetUniversalTime();
+  this->ReadOpaqueDepth();
+  in.StageTime[DepthStage] = vtkTimerLog::GetUniversalTime() - t0;
+
+  // Drawn again from the cache when no leaf's image would change (each leaf's signature holds its
+  // camera, data, property, settings and lights) and the opaque depth is as it was.
+  std::vector<double> sig{ -1.0, double(leaves.size()) };
+  for (std::size_t i = 0; i < prepared.size(); ++i)
+  {
+    const std::vector<double>& ls = prepared[i]->Internals->Frame.Signature;
+    sig.push_back(double(ls.size()));
+    sig.insert(sig.end(), ls.begin(), ls.end());
+  }
+  for (const auto& leaf : leaves)
+  {
+    sig.push_back(double(leaf.first));
+  }
+  f.Cached = in.ImageValid && sig == in.Signature && in.Image.width == f.CastWidth &&
+    in.Image.height == f.CastHeight && in.DepthSmall == in.CastDepth;
+  this->LastFrameWasCached = f.Cached;
+  this->LastImageSize[0] = f.CastWidth;
+  this->LastImageSize[1] = f.CastHeight;
+  t0 = vtkTimerLog::GetUniversalTime();
+  if (!f.Cached)
+  {
+    in.DeferredLeaves = prepared;
+    CastImage image;
+    const bool cast = this->CastLeaves(
+      ld.WorldToClip, f.Width, f.Height, f.Width, f.Height, in.Depth.data(), image);
+    in.DeferredLeaves.clear();
+    in.TexturesHoldImage = false;
+    if (!cast)
+    {
+      in.ImageValid = false;
+      return;
+    }
+    in.Image.width = image.width;
+    in.Image.height = image.height;
+    in.Image.rgba.swap(image.rgba);
+    in.Image.depth.swap(image.depth);
+    in.Signature.swap(sig);
+    in.CastDepth = in.DepthSmall;
+    in.ImageValid = true;
+    in.LastError.clear();
+  }
+  in.StageTime[CastStage] = vtkTimerLog::GetUniversalTime() - t0;
+  t0 = vtkTimerLog::GetUniversalTime();
+  const bool drawn = this->Draw();
+  in.StageTime[DrawStage] = vtkTimerLog::GetUniversalTime() - t0;
+  if (drawn)
+  {
+    in.DrawnFrame = in.FrameNumber;
+  }
+  this->TimeToDraw = in.StageTime[CastStage] + in.StageTime[DrawStage];
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeMapper::CastLeaves(const double worldToClip[16], int viewportWidth,
+  int viewportHeight, int tileWidth, int tileHeight, const float* opaqueDepth, CastImage& image)
+{
+  vtkInternals& in = *this->Internals;
+  std::vector<CastImage> casts(in.DeferredLeaves.size());
+  std::vector<ov::ImageLayer> layers;
+  vtkIdType rays = 0, samples = 0;
+  double castTime = 0;
+  for (std::size_t i = 0; i < in.DeferredLeaves.size(); ++i)
+  {
+    vtkOctreeVolumeMapper* m = in.DeferredLeaves[i];
+    if (!m->CastDeferredFrame(
+          worldToClip, viewportWidth, viewportHeight, tileWidth, tileHeight, opaqueDepth, casts[i]))
+    {
+      continue; // the leaf reported why
+    }
+    rays += m->LastRaysCast;
+    samples += m->LastSamples;
+    castTime += m->LastCastTime;
+    ov::ImageLayer l;
+    l.width = casts[i].width;
+    l.height = casts[i].height;
+    l.rgba = casts[i].rgba.data();
+    l.depth = casts[i].depth.data();
+    l.order = int(i);
+    layers.push_back(l);
+  }
+  if (layers.empty())
+  {
+    return false;
+  }
+  const double t0 = vtkTimerLog::GetUniversalTime();
+  image.width = layers.front().width;
+  image.height = layers.front().height;
+  // Front to back stops where one ray through all the leaves would; back to front never stops.
+  const double termination =
+    this->CompositingMode == FrontToBack ? this->EarlyTerminationOpacity : 2.0;
+  ov::CompositeLayers(layers, image.width, image.height, termination,
+    this->CompositingMode == FirstHit, this->NumberOfThreads, image.rgba, &image.depth);
+  this->LastRaysCast = rays;
+  this->LastSamples = samples;
+  this->LastCastTime = castTime + (vtkTimerLog::GetUniversalTime() - t0);
+  this->LastImageSize[0] = image.width;
+  this->LastImageSize[1] = image.height;
+  return true;
+}
+
+//------------------------------------------------------------------------------
 void vtkOctreeVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "SampleDistance: " << this->SampleDistance << "\n";
+  os << indent << "LastNumberOfLeaves: " << this->LastNumberOfLeaves << "\n";
   os << indent << "CompositingMode: "
      << (this->CompositingMode == FrontToBack
             ? "FrontToBack"

@@ -50,6 +50,16 @@
  * mapper changes OpenGL state only through the window's vtkOpenGLState and restores what it
  * changed.
  *
+ * Composite input (vtkMultiBlockDataSet, vtkPartitionedDataSet, vtkPartitionedDataSetCollection,
+ * as ParaView's "Volume" takes them): every vtkImageData leaf is rendered as above by a mapper of
+ * its own (its own volume view and octree, built when that leaf changes; the same property, so the
+ * same transfer functions, for all), each into a float image, and the images are composited per
+ * pixel in the order of their first contribution's depth (ov::CompositeLayers). For leaves that do
+ * not overlap (blocks of one grid, also sharing a face) that is exact: along a ray their stretches
+ * are disjoint. All leaves sample point data on one grid of steps laid from the ray's entry into
+ * their common box. Leaves that are not image data are skipped with one warning; empty leaves
+ * are skipped silently. In FirstHit mode the nearest leaf's hit (and depth) wins.
+ *
  * Cropping and clipping planes of vtkVolumeMapper are honoured, in the volume's data coordinates
  * and world coordinates respectively. The vtkVolume's matrix and the image's direction matrix
  * may be any affine transforms; shading assumes they preserve angles (rigid plus uniform scale).
@@ -65,6 +75,7 @@
 #include <string> // for std::string
 #include <vector> // for std::vector
 
+class vtkDataObjectTree;
 class vtkImageData;
 class vtkRenderer;
 class vtkVolume;
@@ -364,6 +375,20 @@ public:
 
   ///@{
   /**
+   * The input's bounds; for composite input the union of its image leaves' bounds (the
+   * superclass knows only vtkDataSet input).
+   */
+  double* GetBounds() override;
+  using vtkAbstractVolumeMapper::GetBounds;
+  ///@}
+
+  /**
+   * Composite input: the image leaves the last Render() rendered (0 for a vtkImageData input).
+   */
+  vtkGetMacro(LastNumberOfLeaves, int);
+
+  ///@{
+  /**
    * What the last Render() did, for tests and benchmarks: rays cast and samples taken (both 0
    * when the cached image was drawn again), whether the cached image was used, the image size
    * cast, and the time spent casting.
@@ -475,6 +500,25 @@ protected:
   int NumberOfOctreeReclassifications = 0;
   int NumberOfOctreeUpdates = 0;
   vtkIdType NumberOfUpdatedVoxels = 0;
+  int LastNumberOfLeaves = 0;
+
+  /// vtkImageData as the superclass takes it, and composite data whose leaves are image data.
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+
+  /// Render() for composite input: one deferred frame per image leaf, each leaf's mapper kept
+  /// between frames, then CastLeaves() and Draw().
+  void RenderLeaves(vtkRenderer* ren, vtkVolume* vol, vtkDataObjectTree* tree);
+
+#ifndef __VTK_WRAP__
+  /// Casts the leaves' prepared frames (as CastDeferredFrame) and composites them per pixel in
+  /// visibility order into `image`.
+  bool CastLeaves(const double worldToClip[16], int viewportWidth, int viewportHeight,
+    int tileWidth, int tileHeight, const float* opaqueDepth, CastImage& image);
+#endif
+
+  /// Depth peeling calls the volume pass several times per frame: true when this call is one
+  /// more of them (turns peeling of volumes off, warning once).
+  bool RepeatedPeelingPass(vtkRenderer* ren, vtkVolume* vol);
 
   ///@{
   /**

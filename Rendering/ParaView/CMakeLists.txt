@@ -4,3 +4,8 @@ vtk_module_add_module(OctreeVolume::RenderingParaView
     vtkOctreeVolumeCompositor
     vtkOctreeVolumeReplicationLayout
     vtkOctreeVolumeRepresentation)
+# The kernel, for its per-pixel ordered compositing (ovLayers.h, vtkOctreeVolumeCompositor);
+# PRIVATE for the reason Rendering/Mapper/CMakeLists.txt gives.
+vtk_module_link(OctreeVolume::RenderingParaView
+  PRIVATE
+    OctreeVolumeCore)

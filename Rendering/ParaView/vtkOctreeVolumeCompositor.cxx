@@ -18,6 +18,8 @@
 #include "vtkUnsignedCharArray.h"
 #include "vtkVolume.h"
 
+#include "ovLayers.h" // the kernel's ordered per-pixel compositing
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -416,61 +418,24 @@ void vtkOctreeVolumeCompositor::Exchange()
 void vtkOctreeVolumeCompositor::CompositeLayers(const std::vector<Layer>& layers, int width,
   int height, double terminationOpacity, std::vector<float>& rgba)
 {
-  rgba.assign(std::size_t(width) * std::size_t(height) * 4, 0.f);
-  struct Hit
+  // The kernel's ordered compositing, which the mapper's multiblock path uses too.
+  std::vector<ov::ImageLayer> views;
+  views.reserve(layers.size());
+  for (const Layer& l : layers)
   {
-    float depth;
-    int rank;
-    const float* pixel;
-  };
-  std::vector<Hit> hits;
-  hits.reserve(layers.size());
-  for (int y = 0; y < height; ++y)
-  {
-    for (int x = 0; x < width; ++x)
-    {
-      hits.clear();
-      for (const Layer& l : layers)
-      {
-        const int lx = x - l.x0, ly = y - l.y0;
-        if (lx < 0 || ly < 0 || lx >= l.width || ly >= l.height)
-        {
-          continue;
-        }
-        const float* p = l.pixels + (std::size_t(ly) * l.width + lx) * LayerFloats;
-        if (p[3] > 0)
-        {
-          hits.push_back({ p[4], l.rank, p });
-        }
-      }
-      if (hits.empty())
-      {
-        continue;
-      }
-      std::sort(hits.begin(), hits.end(),
-        [](const Hit& a, const Hit& b)
-        { return a.depth < b.depth || (a.depth == b.depth && a.rank < b.rank); });
-      // Front to back in double: the pieces' own sums are float, this adds no error of note.
-      double acc[4] = { 0, 0, 0, 0 };
-      for (const Hit& h : hits)
-      {
-        if (acc[3] >= terminationOpacity)
-        {
-          break;
-        }
-        const double t = 1.0 - acc[3];
-        for (int k = 0; k < 4; ++k)
-        {
-          acc[k] += t * h.pixel[k];
-        }
-      }
-      float* out = &rgba[4 * (std::size_t(y) * width + x)];
-      for (int k = 0; k < 4; ++k)
-      {
-        out[k] = float(acc[k]);
-      }
-    }
+    ov::ImageLayer v;
+    v.x0 = l.x0;
+    v.y0 = l.y0;
+    v.width = l.width;
+    v.height = l.height;
+    v.rgba = l.pixels;
+    v.rgbaStride = LayerFloats;
+    v.depth = l.pixels + 4;
+    v.depthStride = LayerFloats;
+    v.order = l.rank;
+    views.push_back(v);
   }
+  ov::CompositeLayers(views, width, height, terminationOpacity, false, 0, rgba, nullptr);
 }
 
 //------------------------------------------------------------------------------

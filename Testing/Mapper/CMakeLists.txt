@@ -15,6 +15,18 @@ foreach (_case IN LISTS _mapper_cases)
   octreevolume_rendering_test(TestOctreeVolumeMapper.${_case})
 endforeach ()
 
+# Composite input whose leaves are image data (TestMultiblock.py): a volume split into blocks
+# renders like the unsplit one, gaps, empty and non-image leaves, per-leaf caching.
+foreach (_case IN ITEMS split gap_empty_nonimage caching)
+  add_test(NAME TestMultiblock.${_case}
+    COMMAND "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestMultiblock.py"
+            --case ${_case}
+            --python-dir "${OCTREEVOLUME_PYTHON_DIR}"
+            --out "${OCTREEVOLUME_TEST_OUTPUT}")
+  set_tests_properties(TestMultiblock.${_case} PROPERTIES LABELS "mapper" TIMEOUT 120)
+  octreevolume_rendering_test(TestMultiblock.${_case})
+endforeach ()
+
 # Bad input through the mapper (TestBadInput.py): one clear error each, the volume draws nothing,
 # the rest of the renderer keeps rendering, good input brings it back.
 set(_bad_input_cases non_image no_scalars string_array components5 zero_extent spacing_negative

@@ -1,0 +1,257 @@
+"""vtkOctreeVolumeMapper with composite input whose leaves are image data (run by pvpython under
+Xvfb): each leaf gets its own octree, the leaves' images are composited per pixel in visibility
+order, and a volume split into blocks renders like the unsplit one.
+
+Usage: pvpython TestMultiblock.py --case NAME --python-dir DIR --out DIR
+"""
+import argparse
+import os
+import sys
+
+parser = argparse.ArgumentParser()
+parser.add_argument("--case", required=True)
+parser.add_argument("--python-dir", required=True)
+parser.add_argument("--out", required=True)
+args = parser.parse_args()
+sys.path.insert(0, args.python_dir)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Python"))
+
+import numpy as np  # noqa: E402
+import ovtest  # noqa: E402
+from ovtest import (blobs, capture, check, finish, image_from, rmse, save_png,  # noqa: E402
+                    scalar_property, standard_view, visible, wavelet)
+from octreevolume.OctreeVolumeRendering import vtkOctreeVolumeMapper  # noqa: E402
+from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
+from vtkmodules.vtkCommonCore import vtkFloatArray  # noqa: E402
+from vtkmodules.vtkCommonDataModel import (  # noqa: E402
+    vtkImageData, vtkMultiBlockDataSet, vtkPartitionedDataSet, vtkPartitionedDataSetCollection)
+from vtkmodules.vtkFiltersSources import vtkSphereSource  # noqa: E402
+from vtkmodules.vtkImagingCore import vtkExtractVOI  # noqa: E402
+from vtkmodules.vtkRenderingCore import vtkVolume  # noqa: E402
+import vtkmodules.vtkRenderingOpenGL2  # noqa: E402,F401
+
+SIZE = 256
+
+
+def sub_image(data, extent):
+    """The part of `data` inside the point extent (its own copy, same origin and spacing)."""
+    voi = vtkExtractVOI()
+    voi.SetInputData(data)
+    voi.SetVOI(*extent)
+    voi.Update()
+    out = vtkImageData()
+    out.DeepCopy(voi.GetOutput())
+    return out
+
+
+def split_2x2x1(data):
+    """Four blocks of `data` cut at the middle of x and y, neighbours sharing a point layer (as a
+    .vtm of blocks cut from one grid has them)."""
+    e = data.GetExtent()
+    mx, my = (e[0] + e[1]) // 2, (e[2] + e[3]) // 2
+    return [sub_image(data, (x0, x1, y0, y1, e[4], e[5]))
+            for (y0, y1) in ((e[2], my), (my, e[3])) for (x0, x1) in ((e[0], mx), (mx, e[1]))]
+
+
+def multiblock(leaves):
+    mb = vtkMultiBlockDataSet()
+    for i, leaf in enumerate(leaves):
+        mb.SetBlock(i, leaf)
+    return mb
+
+
+def render(data, prop, camera=None, configure=None):
+    """(RGB array, window-to-image filter, mapper, renderer, window) of `data` drawn by a new
+    mapper in a new window; the standard view unless `camera` is given."""
+    ren, rw = ovtest.render_window(SIZE)
+    m = vtkOctreeVolumeMapper()
+    if configure:
+        configure(m)
+    m.SetInputDataObject(0, data)  # vtkVolumeMapper's SetInputData takes data sets only
+    vol = vtkVolume()
+    vol.SetMapper(m)
+    vol.SetProperty(prop)
+    ren.AddVolume(vol)
+    if camera is None:
+        standard_view(ren)
+    else:
+        ren.SetActiveCamera(camera)
+    arr, w2i = capture(rw)
+    return arr.copy(), w2i, m, ren, rw
+
+
+def depth_of(rw):
+    zb = vtkFloatArray()
+    rw.GetZbufferData(0, 0, SIZE - 1, SIZE - 1, zb)
+    return vtk_to_numpy(zb).copy()
+
+
+def save(name, w2i):
+    save_png(w2i, os.path.join(args.out, name + ".png"))
+
+
+def compare(label, arr, ref, max_rmse, max_diff, max_off4=1.0):
+    diff = np.abs(arr.astype(int) - ref.astype(int))
+    e = rmse(arr, ref)
+    d = int(diff.max())
+    off4 = float(np.mean(diff.max(axis=2) > 4))
+    print("%s: RMSE %.3f/255, max difference %d/255, pixels off by >4: %.3f%%"
+          % (label, e, d, 100 * off4))
+    check(e <= max_rmse and d <= max_diff and off4 <= max_off4,
+          "%s: differs from the unsplit volume (RMSE %.3f > %.2f, max %d > %d or %.4f of the "
+          "pixels off by >4 > %.4f)" % (label, e, max_rmse, d, max_diff, off4, max_off4))
+
+
+# Bounds for a point-data volume split into blocks sharing a face, against the unsplit one. The
+# only differences: the step across a shared face is taken as two partial steps (each with its
+# own sample and opacity correction), front-to-back termination per leaf, and rounding.
+SPLIT_RMSE, SPLIT_MAX = 0.25, 4
+SHADED_RMSE, SHADED_MAX, SHADED_OFF4 = 0.75, 32, 0.005
+
+
+def case_split():
+    data = wavelet()
+    leaves = split_2x2x1(data)
+    mb = multiblock(leaves)
+    for mode, name in ((0, "front_to_back"), (1, "back_to_front"), (2, "first_hit")):
+        for shade in (False, True):
+            prop = scalar_property(37, 277, opacity=0.3, shade=shade)
+            tag = name + ("_shaded" if shade else "")
+
+            def conf(m, mode=mode):
+                m.SetCompositingMode(mode)
+                m.SetFirstHitOpacityThreshold(0.1)
+            ref, w2i, m0, ren0, rw0 = render(data, prop, configure=conf)
+            arr, w2i_mb, m, ren, rw = render(mb, prop, ren0.GetActiveCamera(), conf)
+            save("multiblock_split_" + tag, w2i_mb)
+            if not shade:
+                save("multiblock_unsplit_" + tag, w2i)
+            check(visible(ref) > 0.2, tag + ": unsplit volume not visible")
+            check(m.GetLastNumberOfLeaves() == 4, "%s: %d leaves rendered, 4 expected"
+                  % (tag, m.GetLastNumberOfLeaves()))
+            check(m.GetNumberOfOctreeBuilds() == 4, "%s: %d octree builds, one per leaf expected"
+                  % (tag, m.GetNumberOfOctreeBuilds()))
+            check(np.allclose(m.GetBounds(), m0.GetBounds()), "%s: bounds %s, unsplit %s"
+                  % (tag, m.GetBounds(), m0.GetBounds()))
+            if shade:
+                # Shading: at a shared face each leaf's gradient is one-sided (leaves have no
+                # ghost points), which shows on the few pixels whose first hit lies on the face.
+                compare(tag, arr, ref, SHADED_RMSE, SHADED_MAX, SHADED_OFF4)
+            else:
+                compare(tag, arr, ref, SPLIT_RMSE, SPLIT_MAX)
+            if mode == 2:
+                dz = np.abs(depth_of(rw) - depth_of(rw0)).max()
+                print("%s: max depth difference %.2e" % (tag, dz))
+                check(dz < 1e-4, "%s: first-hit depth differs by %.2e" % (tag, dz))
+            # The same leaves as a partitioned dataset, and in a collection: the same picture.
+            if mode == 0 and not shade:
+                pds = vtkPartitionedDataSet()
+                for i, leaf in enumerate(leaves):
+                    pds.SetPartition(i, leaf)
+                pdc = vtkPartitionedDataSetCollection()
+                pdc.SetPartitionedDataSet(0, pds)
+                for kind, composite in (("partitioned", pds), ("collection", pdc)):
+                    other = render(composite, prop, ren0.GetActiveCamera(), conf)[0]
+                    check(np.array_equal(other, arr), "%s input draws another picture than the "
+                          "multiblock (RMSE %.3f)" % (kind, rmse(other, arr)))
+    # The multiblock path must be able to fail: one block left out is far from the whole.
+    prop = scalar_property(37, 277, opacity=0.3)
+    ref, _, _, ren0, _ = render(data, prop)
+    three = render(multiblock(leaves[:3]), prop, ren0.GetActiveCamera())[0]
+    check(rmse(three, ref) > 5 * SPLIT_RMSE, "a missing block goes unnoticed (RMSE %.3f)"
+          % rmse(three, ref))
+
+
+def case_gap_empty_nonimage():
+    # Cell data (integrated exactly per voxel): two blocks 3 cells apart render like the whole
+    # volume with those cells transparent. An empty image and a polydata leaf ride along.
+    n = 32
+    v = blobs(n)
+    full = (v * 4000).astype(np.uint16)
+    gapped = full.copy()
+    gapped[:, :, 14:17] = 0
+    prop = scalar_property(0, 4000, 0.5)
+    ref, _, _, ren0, _ = render(image_from(gapped, cells=True), prop)
+    whole = image_from(full, cells=True)
+    left = sub_image(whole, (0, 14, 0, n, 0, n))
+    right = sub_image(whole, (17, n, 0, n, 0, n))
+    nested = vtkMultiBlockDataSet()
+    nested.SetBlock(0, right)
+    nested.SetBlock(1, vtkImageData())  # empty: skipped silently
+    sphere = vtkSphereSource()
+    sphere.Update()
+    mb = vtkMultiBlockDataSet()
+    mb.SetBlock(0, left)
+    mb.SetBlock(1, nested)
+    mb.SetBlock(2, sphere.GetOutput())  # not image data: one warning, the rest drawn
+    mb.SetBlock(3, None)
+    messages = ovtest.Messages()
+    arr, w2i, m, ren, rw = render(mb, prop, ren0.GetActiveCamera())
+    save("multiblock_gap", w2i)
+    check(visible(ref) > 0.05, "gap: reference not visible")
+    check(m.GetLastNumberOfLeaves() == 2, "gap: %d leaves, 2 expected" % m.GetLastNumberOfLeaves())
+    compare("gap (cell data)", arr, ref, 0.05, 1)
+    rw.Render()
+    ren.GetActiveCamera().Azimuth(10)
+    rw.Render()
+    warned = [w for w in messages.warnings if "vtkPolyData" in w]
+    check(len(warned) == 1, "non-image leaf: %d warnings naming vtkPolyData, 1 expected: %s"
+          % (len(warned), messages.warnings))
+    check(not messages.errors, "gap: errors logged: %s" % messages.errors)
+    # Only empty leaves: nothing drawn, nothing said.
+    messages.clear()
+    empty = multiblock([vtkImageData(), vtkImageData()])
+    arr, _, m, _, _ = render(empty, prop, ren0.GetActiveCamera())
+    check(visible(arr) == 0 and not messages.errors, "empty leaves only: drew %.3f, errors %s"
+          % (visible(arr), messages.errors))
+
+
+def case_caching():
+    data = wavelet()
+    leaves = split_2x2x1(data)
+    prop = scalar_property(37, 277, opacity=0.3)
+    mb = multiblock(leaves)
+    arr, w2i, m, ren, rw = render(mb, prop)
+    check(m.GetNumberOfOctreeBuilds() == 4 and m.GetLastRaysCast() > 0, "first frame: builds %d"
+          % m.GetNumberOfOctreeBuilds())
+    rw.Render()  # the first frames settle the camera's clipping range (a single image's too)
+    rw.Render()
+    check(m.GetLastFrameWasCached() and m.GetLastRaysCast() == 0,
+          "unchanged frame is redrawn from the cache")
+    ren.GetActiveCamera().Azimuth(5)
+    rw.Render()
+    check(not m.GetLastFrameWasCached() and m.GetNumberOfOctreeBuilds() == 4,
+          "camera change casts again without rebuilding")
+    # One leaf's data changes: that leaf's octree alone is rebuilt.
+    scalars = leaves[1].GetPointData().GetScalars()
+    vtk_to_numpy(scalars)[:] *= 0.9
+    scalars.Modified()
+    edited, _ = capture(rw)
+    check(m.GetNumberOfOctreeBuilds() == 5, "one leaf changed: builds %d, 5 expected"
+          % m.GetNumberOfOctreeBuilds())
+    check(rmse(edited, arr) > 0.5, "the edited leaf does not show")
+    # Zero opacity moves: every leaf re-derives, none rebuilds.
+    prop.GetScalarOpacity().AddPoint(80, 0.2)
+    rw.Render()
+    check(m.GetNumberOfOctreeBuilds() == 5 and m.GetNumberOfOctreeReclassifications() == 4,
+          "transfer-function change: builds %d, re-derivations %d (5, 4 expected)"
+          % (m.GetNumberOfOctreeBuilds(), m.GetNumberOfOctreeReclassifications()))
+    # The leaves' mappers follow this mapper's settings: what a fresh mapper draws with them.
+    before, _ = capture(rw)
+    m.SetSampleDistance(0.25)
+    now, _ = capture(rw)
+    fine = render(mb, prop, ren.GetActiveCamera(), lambda mm: mm.SetSampleDistance(0.25))[0]
+    check(np.array_equal(now, fine), "sample distance 0.25: differs from a fresh mapper's (RMSE "
+          "%.3f)" % rmse(now, fine))
+    check(not np.array_equal(now, before), "sample distance 0.25: the picture did not change")
+
+
+CASES = {
+    "split": case_split,
+    "gap_empty_nonimage": case_gap_empty_nonimage,
+    "caching": case_caching,
+}
+
+os.makedirs(args.out, exist_ok=True)
+CASES[args.case]()
+finish()
