@@ -1652,6 +1652,19 @@ std::array<double, 6> DataBox(vtkImageData* image)
 } // namespace
 
 //------------------------------------------------------------------------------
+vtkDataSet* vtkOctreeVolumeMapper::GetInput()
+{
+  vtkDataObject* object =
+    this->GetNumberOfInputConnections(0) ? this->GetInputDataObject(0, 0) : nullptr;
+  if (vtkDataObjectTree* tree = vtkDataObjectTree::SafeDownCast(object))
+  {
+    const auto leaves = ImageLeaves(tree, nullptr);
+    return leaves.empty() ? nullptr : leaves.front().second;
+  }
+  return this->Superclass::GetInput();
+}
+
+//------------------------------------------------------------------------------
 double* vtkOctreeVolumeMapper::GetBounds()
 {
   vtkDataObjectTree* tree = this->GetNumberOfInputConnections(0)

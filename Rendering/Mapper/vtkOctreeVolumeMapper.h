@@ -383,6 +383,14 @@ public:
   ///@}
 
   /**
+   * The input data set; for composite input its first image leaf (nullptr when it has none).
+   * ParaView's vtkPVLODVolume draws a vtkVolumeMapper only when GetInput() has the selected
+   * scalars, and knows of no composite input but vtkMultiBlockVolumeMapper's.
+   */
+  vtkDataSet* GetInput() override;
+  using vtkVolumeMapper::GetInput;
+
+  /**
    * Composite input: the image leaves the last Render() rendered (0 for a vtkImageData input).
    */
   vtkGetMacro(LastNumberOfLeaves, int);

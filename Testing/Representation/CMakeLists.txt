@@ -25,6 +25,14 @@ foreach (_case IN ITEMS vector_magnitude vector_component rgba_points separate_o
   octreevolume_rendering_test(TestParity.${_case})
 endforeach ()
 
+# Multiblock input (a .vtm of image blocks) as "Octree Volume" against "Volume" and against the
+# uncut volume (TestMultiblock.py).
+add_test(NAME TestMultiblockRepresentation
+  COMMAND "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestMultiblock.py"
+          "${OCTREEVOLUME_PLUGIN}" "${OCTREEVOLUME_TEST_OUTPUT}/multiblock")
+set_tests_properties(TestMultiblockRepresentation PROPERTIES LABELS paraview TIMEOUT 300)
+octreevolume_rendering_test(TestMultiblockRepresentation)
+
 # A plain vtkRenderWindow with vtkOctreeVolumeMapper beside a ParaView view, .vti files shown and
 # deleted in turn as "Volume" and "Octree Volume": no OpenGL error, no blank frame.
 add_test(NAME TestMixedWindows
