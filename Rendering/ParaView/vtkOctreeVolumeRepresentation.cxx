@@ -3,7 +3,10 @@
 
 #include "vtkCellData.h"
 #include "vtkColorTransferFunction.h"
+#include "vtkCommunicator.h"
+#include "vtkCompositeDataSet.h"
 #include "vtkDataArray.h"
+#include "vtkDataObjectTree.h"
 #include "vtkGhostCellsGenerator.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
@@ -478,7 +481,48 @@ int vtkOctreeVolumeRepresentation::RequestData(
     return 0;
   }
   this->KeepGhostLayers(keep);
+  this->GatherLeafBounds(inputVector[0]->GetNumberOfInformationObjects() == 1
+      ? vtkDataObject::GetData(inputVector[0], 0)
+      : nullptr);
   return 1;
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::GatherLeafBounds(vtkDataObject* input)
+{
+  vtkDataObjectTree* tree = vtkDataObjectTree::SafeDownCast(input);
+  double lo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+  double hi[3] = { -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX };
+  for (vtkImageData* image :
+    tree ? vtkCompositeDataSet::GetDataSets<vtkImageData>(tree) : std::vector<vtkImageData*>())
+  {
+    const int* e = image->GetExtent();
+    if (e[0] > e[1] || e[2] > e[3] || e[4] > e[5])
+    {
+      continue;
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      lo[a] = std::min(lo[a], image->GetOrigin()[a] + image->GetSpacing()[a] * e[2 * a]);
+      hi[a] = std::max(hi[a], image->GetOrigin()[a] + image->GetSpacing()[a] * e[2 * a + 1]);
+    }
+  }
+  // Every rank has composite input or none has (the pipeline's data type): the reductions are
+  // collective.
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  if (tree && controller && controller->GetNumberOfProcesses() > 1)
+  {
+    double allLo[3], allHi[3];
+    controller->AllReduce(lo, allLo, 3, vtkCommunicator::MIN_OP);
+    controller->AllReduce(hi, allHi, 3, vtkCommunicator::MAX_OP);
+    std::copy(allLo, allLo + 3, lo);
+    std::copy(allHi, allHi + 3, hi);
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    this->LeafBounds[2 * a] = tree ? lo[a] : 0.0;
+    this->LeafBounds[2 * a + 1] = tree ? hi[a] : -1.0;
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -592,6 +636,12 @@ int vtkOctreeVolumeRepresentation::ProcessViewRequest(
 //------------------------------------------------------------------------------
 bool vtkOctreeVolumeRepresentation::GetWholeBounds(double bounds[6])
 {
+  const double* leaves = this->LeafBounds;
+  if (leaves[0] <= leaves[1] && leaves[2] <= leaves[3] && leaves[4] <= leaves[5])
+  {
+    std::copy(leaves, leaves + 6, bounds);
+    return true;
+  }
   vtkImageData* piece = vtkImageData::SafeDownCast(this->Cache);
   const int* e = this->WholeExtent;
   if (!piece || !(e[0] <= e[1] && e[2] <= e[3] && e[4] <= e[5]))

@@ -144,8 +144,13 @@ protected:
   int RequestData(vtkInformation* request, vtkInformationVector** inputVector,
     vtkInformationVector* outputVector) override;
 
-  /// The whole dataset's box (from the whole extent), false if unknown.
+  /// The whole dataset's box (from the whole extent; composite input: every rank's image
+  /// leaves), false if unknown.
   bool GetWholeBounds(double bounds[6]);
+  /// Composite input: the box (data coordinates) of every rank's image leaves together, into
+  /// LeafBounds, so that all ranks sample on one grid. Collective over the ranks.
+  void GatherLeafBounds(vtkDataObject* input);
+  double LeafBounds[6] = { 0, -1, 0, -1, 0, -1 };
   /// This rank's group from each group's number of (consecutive) ranks.
   void SetLayout(int rank, const std::vector<int>& members);
   /// Automatic mode, after the probe pass: gathers every rank's cost and extent, picks a layout.

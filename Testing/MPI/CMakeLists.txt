@@ -29,4 +29,12 @@ add_test(NAME TestReplicationGroups
           "${PROJECT_SOURCE_DIR}" "${OCTREEVOLUME_TEST_OUTPUT}/replication")
 set_tests_properties(TestReplicationGroups PROPERTIES LABELS "paraview;mpi" TIMEOUT 1500 RUN_SERIAL TRUE)
 
-octreevolume_rendering_test(TestParallelPvbatch TestClientServer TestReplicationGroups)
+# A .vtm with more image blocks than ranks (6 blocks on 1, 2 and 4 ranks): the same image on
+# every rank count, in each compositing mode.
+add_test(NAME TestMultiblockParallel
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/test-multiblock.sh" "${OCTREEVOLUME_PLUGIN}"
+          "${PROJECT_SOURCE_DIR}" "${OCTREEVOLUME_TEST_OUTPUT}/multiblock-parallel")
+set_tests_properties(TestMultiblockParallel PROPERTIES LABELS "paraview;mpi" TIMEOUT 600 RUN_SERIAL TRUE)
+
+octreevolume_rendering_test(TestParallelPvbatch TestClientServer TestReplicationGroups
+  TestMultiblockParallel)
