@@ -42,6 +42,7 @@
 
 #include "ovLayers.h"
 #include "ovOctree.h"
+#include "ovParallel.h"
 #include "ovRenderer.h"
 
 #include <algorithm>
@@ -1922,21 +1923,48 @@ bool vtkOctreeVolumeMapper::CastLeaves(const double worldToClip[16], int viewpor
   int viewportHeight, int tileWidth, int tileHeight, const float* opaqueDepth, CastImage& image)
 {
   vtkInternals& in = *this->Internals;
-  std::vector<CastImage> casts(in.DeferredLeaves.size());
+  const std::size_t n = in.DeferredLeaves.size();
+  std::vector<CastImage> casts(n);
+  std::vector<char> cast(n, 0);
+  // Many leaves: one thread per leaf, the leaves in parallel (a team per leaf and frame costs
+  // more than the leaf's rays when leaves are small); few: each leaf's tiles in parallel, which
+  // balances uneven leaves. Each leaf's image is the same for any thread count.
+  const int threads = ov::ResolveThreadCount(this->NumberOfThreads);
+  const bool acrossLeaves = n > 1 && n >= 2 * std::size_t(threads);
+  const auto castLeaf = [&](std::int64_t i)
+  {
+    vtkOctreeVolumeMapper* m = in.DeferredLeaves[std::size_t(i)];
+    int& leafThreads = m->Internals->Deferred.Settings.numberOfThreads;
+    const int own = leafThreads;
+    leafThreads = acrossLeaves ? 1 : own;
+    cast[std::size_t(i)] = m->CastDeferredFrame(worldToClip, viewportWidth, viewportHeight,
+      tileWidth, tileHeight, opaqueDepth, casts[std::size_t(i)]);
+    leafThreads = own;
+  };
+  const double start = vtkTimerLog::GetUniversalTime();
+  if (acrossLeaves)
+  {
+    ov::ParallelFor(std::int64_t(n), threads, castLeaf);
+  }
+  else
+  {
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      castLeaf(std::int64_t(i));
+    }
+  }
+  const double castTime = vtkTimerLog::GetUniversalTime() - start;
   std::vector<ov::ImageLayer> layers;
   vtkIdType rays = 0, samples = 0;
-  double castTime = 0;
-  for (std::size_t i = 0; i < in.DeferredLeaves.size(); ++i)
+  for (std::size_t i = 0; i < n; ++i)
   {
     vtkOctreeVolumeMapper* m = in.DeferredLeaves[i];
-    if (!m->CastDeferredFrame(
-          worldToClip, viewportWidth, viewportHeight, tileWidth, tileHeight, opaqueDepth, casts[i]))
+    if (!cast[i])
     {
       continue; // the leaf reported why
     }
     rays += m->LastRaysCast;
     samples += m->LastSamples;
-    castTime += m->LastCastTime;
     ov::ImageLayer l;
     l.width = casts[i].width;
     l.height = casts[i].height;

@@ -692,7 +692,13 @@ void vtkOctreeVolumeRepresentation::UpdateMapperParameters()
     this->OctreeMapper->SetVectorComponent(ctf->GetVectorComponent());
   }
 
+  // The image, or for composite input its first image leaf (the array and its range there).
   vtkImageData* image = vtkImageData::SafeDownCast(this->Cache);
+  if (vtkDataObjectTree* tree = image ? nullptr : vtkDataObjectTree::SafeDownCast(this->Cache))
+  {
+    const std::vector<vtkImageData*> leaves = vtkCompositeDataSet::GetDataSets<vtkImageData>(tree);
+    image = leaves.empty() ? nullptr : leaves.front();
+  }
   int association;
   const char* name = ChosenArray(this->GetInputArrayInformation(0), association);
   if (image)

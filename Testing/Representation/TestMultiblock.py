@@ -110,6 +110,18 @@ try:
           % (e, d, MAX_RMSE_VS_WHOLE, MAX_DIFF_VS_WHOLE))
     check(e <= MAX_RMSE_VS_WHOLE and d <= MAX_DIFF_VS_WHOLE,
           "blocks render unlike the uncut volume (RMSE %.3f, max %d)" % (e, d))
+    # Switched to "Octree Volume" without a colour array chosen: the first leaf's point scalars
+    # with the fallback ramp, at once (as for one image).
+    v2 = ovtest.new_view(200)
+    d2 = Show(blocks, v2)
+    d2.SetRepresentationType("Octree Volume")
+    ovtest.frame(v2)
+    Render(v2)
+    path = os.path.join(out, "blocks_fallback.png")
+    SaveScreenshot(path, v2)
+    share = ovtest.visible(ovtest.read_png(path))
+    print("blocks without a colour array: %.1f %% visible" % (100 * share))
+    check(share > 0.1, "blocks without a colour array: nothing visible")
     check(not messages.errors, "errors logged: %s" % messages.errors)
     ovtest.close_views()
 except Exception:
