@@ -120,8 +120,9 @@ set_tests_properties(BenchmarkQuick PROPERTIES LABELS benchmark TIMEOUT 300)
 octreevolume_rendering_test(BenchmarkQuick)
 
 # The mapper's latency examples, quick modes (timings unchecked): the stages of a first frame, an
-# ordinary frame and transfer-function edits; edit-to-frame latency with VoxelsModified().
-foreach (_example IN ITEMS mapper_latency edit_latency)
+# ordinary frame and transfer-function edits; edit-to-frame latency with VoxelsModified(); the
+# cost of multiblock input.
+foreach (_example IN ITEMS mapper_latency edit_latency multiblock_cost)
   add_test(NAME ${_example}_quick
     COMMAND "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks/${_example}.py"
             --quick --python-dir "${OCTREEVOLUME_PYTHON_DIR}")

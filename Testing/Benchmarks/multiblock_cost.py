@@ -4,7 +4,10 @@ plain VTK window; prints the first frame (octree builds) and the median still fr
 3 degrees before each) with the cast and composite time, and the difference to the unsplit image.
 
 Usage: pvpython multiblock_cost.py --python-dir DIR [--size 256] [--image 512] [--blocks 1 2 4]
-       [--frames 5]
+       [--frames 5] [--quick]
+
+`--quick` (CTest, label benchmark) runs 48^3 into 64^2 with 1 and 2 blocks per axis so that the
+example never rots; timings are never checked.
 """
 import argparse
 import os
@@ -18,7 +21,10 @@ parser.add_argument("--size", type=int, default=256)
 parser.add_argument("--image", type=int, default=512)
 parser.add_argument("--blocks", type=int, nargs="+", default=[1, 2, 4])
 parser.add_argument("--frames", type=int, default=5)
+parser.add_argument("--quick", action="store_true")
 args = parser.parse_args()
+if args.quick:
+    args.size, args.image, args.blocks, args.frames = 48, 64, [1, 2], 2
 sys.path.insert(0, args.python_dir)
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Python"))
 
@@ -33,6 +39,7 @@ n = args.size
 whole = ovtest.image_from(ovtest.ripple_field(n))
 prop = ovtest.scalar_property(0, 255, opacity=0.3, threshold=0.55)
 reference = None
+worst = 0.0
 print("%d^3 uint8 ripple field into %d^2, front to back" % (n, args.image))
 print("%-8s %8s %16s %17s %15s %8s" % ("blocks", "leaves", "first frame ms", "still frame ms",
                                         "cast+comp. ms", "RMSE"))
@@ -77,6 +84,12 @@ for k in args.blocks:
     img, _ = ovtest.capture(rw)
     if reference is None:
         reference = img.copy()
+    worst = max(worst, ovtest.rmse(img, reference))
     print("%-8s %8d %16.0f %17.0f %15.0f %8.3f" % ("%dx%dx%d" % (k, k, k),
           max(1, m.GetLastNumberOfLeaves()), first, statistics.median(still),
           statistics.median(cast), ovtest.rmse(img, reference)))
+# Timings are not checked; the pictures are: visible, and the blocks like the one image.
+if ovtest.visible(reference) < 0.02 or worst > 0.5:
+    print("FAIL: one image %.1f %% visible, blocks up to RMSE %.3f from it"
+          % (100 * ovtest.visible(reference), worst))
+    sys.exit(1)
