@@ -477,6 +477,14 @@ public:
   // Composite input: one mapper per image leaf (by flat index), and the leaves whose frames the
   // last deferred Render() prepared.
   std::map<unsigned int, vtkSmartPointer<vtkOctreeVolumeMapper>> Leaves;
+  // Shading: each leaf with a ghost layer from its neighbours, and the state it was made from.
+  struct Ghosted
+  {
+    vtkSmartPointer<vtkImageData> Image;
+    vtkImageData* Leaf = nullptr;
+    vtkMTimeType Time = 0;
+  };
+  std::map<unsigned int, Ghosted> GhostedLeaves;
   std::vector<vtkOctreeVolumeMapper*> DeferredLeaves;
   bool DrawingOtherImage = false; // DrawImage(): Image holds an image given from outside
 
@@ -1650,6 +1658,108 @@ std::array<double, 6> DataBox(vtkImageData* image)
   }
   return box;
 }
+
+// Shading needs central differences across a face two leaves share, which a leaf alone cannot
+// take. A copy of `leaf` grown by one point layer on each face beyond which another leaf (of the
+// same spacing, on the same point lattice) has points, filled from it (points of the layer no
+// leaf has repeat the leaf's own boundary), holding only the array `scalars` as its point
+// scalars; nullptr when no face is shared or the array is not point data of one type.
+vtkSmartPointer<vtkImageData> GhostedLeaf(vtkImageData* leaf, vtkDataArray* scalars,
+  const std::vector<std::pair<vtkImageData*, vtkDataArray*>>& all)
+{
+  const int* e = leaf->GetExtent();
+  const double* o = leaf->GetOrigin();
+  const double* sp = leaf->GetSpacing();
+  // The leaf and tuple holding lattice point (i, j, k) of `leaf`'s index space, or none.
+  const auto find = [&](int i, int j, int k, vtkDataArray*& array) -> vtkIdType
+  {
+    const int p[3] = { i, j, k };
+    for (const auto& other : all)
+    {
+      vtkImageData* n = other.first;
+      if (n == leaf || !other.second ||
+        other.second->GetNumberOfComponents() != scalars->GetNumberOfComponents() ||
+        other.second->GetDataType() != scalars->GetDataType() ||
+        !std::equal(sp, sp + 3, n->GetSpacing()))
+      {
+        continue;
+      }
+      const int* ne = n->GetExtent();
+      int q[3];
+      bool inside = true;
+      for (int a = 0; a < 3 && inside; ++a)
+      {
+        const double x = (o[a] + sp[a] * p[a] - n->GetOrigin()[a]) / sp[a];
+        q[a] = int(std::lround(x));
+        inside = std::fabs(x - q[a]) < 1e-6 && q[a] >= ne[2 * a] && q[a] <= ne[2 * a + 1];
+      }
+      if (inside)
+      {
+        array = other.second;
+        return (vtkIdType(q[2] - ne[4]) * (ne[3] - ne[2] + 1) + (q[1] - ne[2])) *
+          (ne[1] - ne[0] + 1) +
+          (q[0] - ne[0]);
+      }
+    }
+    return -1;
+  };
+  // Grown where the point beyond the middle of a face belongs to another leaf.
+  int g[6];
+  std::copy(e, e + 6, g);
+  bool grown = false;
+  for (int q = 0; q < 6; ++q)
+  {
+    int p[3] = { (e[0] + e[1]) / 2, (e[2] + e[3]) / 2, (e[4] + e[5]) / 2 };
+    p[q / 2] = q % 2 ? e[q] + 1 : e[q] - 1;
+    vtkDataArray* unused = nullptr;
+    if (e[q / 2 * 2] < e[q / 2 * 2 + 1] && find(p[0], p[1], p[2], unused) >= 0)
+    {
+      g[q] += q % 2 ? 1 : -1;
+      grown = true;
+    }
+  }
+  if (!grown)
+  {
+    return nullptr;
+  }
+  vtkNew<vtkImageData> out;
+  out->SetExtent(g);
+  out->SetOrigin(leaf->GetOrigin());
+  out->SetSpacing(leaf->GetSpacing());
+  out->SetDirectionMatrix(leaf->GetDirectionMatrix());
+  vtkSmartPointer<vtkDataArray> values = vtk::TakeSmartPointer(scalars->NewInstance());
+  values->SetName(scalars->GetName());
+  values->SetNumberOfComponents(scalars->GetNumberOfComponents());
+  values->SetNumberOfTuples(out->GetNumberOfPoints());
+  vtkIdType id = 0;
+  for (int k = g[4]; k <= g[5]; ++k)
+  {
+    for (int j = g[2]; j <= g[3]; ++j)
+    {
+      for (int i = g[0]; i <= g[1]; ++i, ++id)
+      {
+        const bool own = i >= e[0] && i <= e[1] && j >= e[2] && j <= e[3] && k >= e[4] && k <= e[5];
+        vtkDataArray* from = scalars;
+        vtkIdType t = -1;
+        if (!own)
+        {
+          t = find(i, j, k, from);
+        }
+        if (t < 0)
+        {
+          from = scalars;
+          const int c[3] = { std::min(std::max(i, e[0]), e[1]), std::min(std::max(j, e[2]), e[3]),
+            std::min(std::max(k, e[4]), e[5]) };
+          t = (vtkIdType(c[2] - e[4]) * (e[3] - e[2] + 1) + (c[1] - e[2])) * (e[1] - e[0] + 1) +
+            (c[0] - e[0]);
+        }
+        values->SetTuple(id, t, from);
+      }
+    }
+  }
+  out->GetPointData()->SetScalars(values);
+  return out;
+}
 } // namespace
 
 //------------------------------------------------------------------------------
@@ -1760,6 +1870,42 @@ void vtkOctreeVolumeMapper::RenderLeaves(vtkRenderer* ren, vtkVolume* vol, vtkDa
   const bool shareGrid = sameDirection && (gridGiven || leaves.size() > 1);
   const double noGrid[6] = { 0, -1, 0, -1, 0, -1 };
 
+  // Shading: the leaves get ghost layers from their neighbours (a copy of the selected point
+  // array, made again when any leaf changes) and render their own box only, so that gradients
+  // at shared faces are central differences as in the uncut volume.
+  std::map<unsigned int, vtkInternals::Ghosted> ghosted;
+  if (shareGrid && leaves.size() > 1 && f.Property->GetShade(0))
+  {
+    std::vector<std::pair<vtkImageData*, vtkDataArray*>> arrays;
+    vtkMTimeType time = 0;
+    for (const auto& leaf : leaves)
+    {
+      int cells = 0;
+      vtkDataArray* a = vtkAbstractMapper::GetScalars(leaf.second, this->ScalarMode,
+        this->ArrayAccessMode, this->ArrayId, this->ArrayName, cells);
+      arrays.emplace_back(leaf.second, cells ? nullptr : a);
+      time = std::max({ time, leaf.second->GetMTime(), a ? a->GetMTime() : 0 });
+    }
+    for (std::size_t i = 0; i < leaves.size(); ++i)
+    {
+      auto found = in.GhostedLeaves.find(leaves[i].first);
+      if (found != in.GhostedLeaves.end() && found->second.Leaf == leaves[i].second &&
+        found->second.Time == time)
+      {
+        ghosted[leaves[i].first] = found->second;
+        continue;
+      }
+      vtkInternals::Ghosted& gl = ghosted[leaves[i].first];
+      gl.Leaf = leaves[i].second;
+      gl.Time = time;
+      if (arrays[i].second)
+      {
+        gl.Image = GhostedLeaf(leaves[i].second, arrays[i].second, arrays);
+      }
+    }
+  }
+  in.GhostedLeaves.swap(ghosted);
+
   // Each leaf's mapper prepares its frame (volume view, tables, octree, settings) without casting.
   std::map<unsigned int, vtkSmartPointer<vtkOctreeVolumeMapper>> kept;
   std::vector<vtkOctreeVolumeMapper*> prepared;
@@ -1770,10 +1916,17 @@ void vtkOctreeVolumeMapper::RenderLeaves(vtkRenderer* ren, vtkVolume* vol, vtkDa
     auto found = in.Leaves.find(leaf.first);
     m = found != in.Leaves.end() ? found->second : vtkSmartPointer<vtkOctreeVolumeMapper>::New();
     m->Internals->WarnedAboutPeeling = true; // said once, by this mapper
-    if (m->GetInput() != leaf.second)
+    auto ghost = in.GhostedLeaves.find(leaf.first);
+    vtkImageData* input = ghost != in.GhostedLeaves.end() && ghost->second.Image
+      ? ghost->second.Image.GetPointer()
+      : leaf.second;
+    if (m->GetInput() != input)
     {
-      m->SetInputData(leaf.second);
+      m->SetInputData(input);
     }
+    const std::array<double, 6> own = DataBox(leaf.second);
+    const double noPiece[6] = { 0, -1, 0, -1, 0, -1 };
+    m->SetPieceBounds(input != leaf.second ? own.data() : noPiece);
     // This mapper's settings (Set macros modify only on change, which keeps the leaf's caches).
     const double* sp = leaf.second->GetSpacing();
     const double leafMin = std::min({ sp[0], sp[1], sp[2] });

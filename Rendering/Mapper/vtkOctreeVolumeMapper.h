@@ -57,8 +57,11 @@
  * pixel in the order of their first contribution's depth (ov::CompositeLayers). For leaves that do
  * not overlap (blocks of one grid, also sharing a face) that is exact: along a ray their stretches
  * are disjoint. All leaves sample point data on one grid of steps laid from the ray's entry into
- * their common box. Leaves that are not image data are skipped with one warning; empty leaves
- * are skipped silently. In FirstHit mode the nearest leaf's hit (and depth) wins.
+ * their common box. With Shade on, a leaf sharing a face with another gets a copy of its selected
+ * point array grown by one ghost layer from its neighbours (made again when a leaf changes) and
+ * renders only its own box, so gradients across shared faces are central differences as in the
+ * uncut volume. Leaves that are not image data are skipped with one warning; empty leaves are
+ * skipped silently. In FirstHit mode the nearest leaf's hit (and depth) wins.
  *
  * Cropping and clipping planes of vtkVolumeMapper are honoured, in the volume's data coordinates
  * and world coordinates respectively. The vtkVolume's matrix and the image's direction matrix

@@ -104,9 +104,9 @@ def compare(label, arr, ref, max_rmse, max_diff, max_off4=1.0):
 
 # Bounds for a point-data volume split into blocks sharing a face, against the unsplit one. The
 # only differences: the step across a shared face is taken as two partial steps (each with its
-# own sample and opacity correction), front-to-back termination per leaf, and rounding.
+# own sample and opacity correction; shaded, with ghost layers, whole by one leaf), front-to-back
+# termination per leaf, and rounding.
 SPLIT_RMSE, SPLIT_MAX = 0.25, 4
-SHADED_RMSE, SHADED_MAX, SHADED_OFF4 = 0.75, 32, 0.005
 
 
 def case_split():
@@ -133,12 +133,10 @@ def case_split():
                   % (tag, m.GetNumberOfOctreeBuilds()))
             check(np.allclose(m.GetBounds(), m0.GetBounds()), "%s: bounds %s, unsplit %s"
                   % (tag, m.GetBounds(), m0.GetBounds()))
-            if shade:
-                # Shading: at a shared face each leaf's gradient is one-sided (leaves have no
-                # ghost points), which shows on the few pixels whose first hit lies on the face.
-                compare(tag, arr, ref, SHADED_RMSE, SHADED_MAX, SHADED_OFF4)
-            else:
-                compare(tag, arr, ref, SPLIT_RMSE, SPLIT_MAX)
+            # Shaded: the leaves get ghost layers from their neighbours, so the gradients at the
+            # shared faces are the uncut volume's (without them: First Hit 0.60/255 RMSE, up to
+            # 23/255 on the faces).
+            compare(tag, arr, ref, SPLIT_RMSE, SPLIT_MAX, 0.0)
             if mode == 2:
                 dz = np.abs(depth_of(rw) - depth_of(rw0)).max()
                 print("%s: max depth difference %.2e" % (tag, dz))
@@ -244,6 +242,17 @@ def case_caching():
     check(np.array_equal(now, fine), "sample distance 0.25: differs from a fresh mapper's (RMSE "
           "%.3f)" % rmse(now, fine))
     check(not np.array_equal(now, before), "sample distance 0.25: the picture did not change")
+    # Shading: the leaves' ghosted copies are made once and kept while nothing changes.
+    prop.ShadeOn()
+    rw.Render()
+    builds = m.GetNumberOfOctreeBuilds()
+    rw.Render()
+    ren.GetActiveCamera().Azimuth(5)
+    rw.Render()
+    rw.Render()
+    check(m.GetLastFrameWasCached() and m.GetNumberOfOctreeBuilds() == builds,
+          "shaded: unchanged frame cached (%s), octrees kept (builds %d, then %d)"
+          % (m.GetLastFrameWasCached(), builds, m.GetNumberOfOctreeBuilds()))
 
 
 CASES = {
