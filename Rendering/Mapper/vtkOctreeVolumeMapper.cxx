@@ -1,16 +1,20 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "vtkOctreeVolumeMapper.h"
 
+#include "vtkBoundingBox.h"
 #include "vtkCamera.h"
 #include "vtkCellData.h"
 #include "vtkColorTransferFunction.h"
 #include "vtkCommand.h"
 #include "vtkDataArray.h"
+#include "vtkDataObjectTree.h"
+#include "vtkDataObjectTreeIterator.h"
 #include "vtkImageData.h"
 #include "vtkInformation.h"
 #include "vtkInformationObjectBaseVectorKey.h"
 #include "vtkLight.h"
 #include "vtkLightCollection.h"
+#include "vtkMath.h"
 #include "vtkMatrix3x3.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
@@ -36,7 +40,9 @@
 #include "vtkWeakPointer.h"
 #include "vtk_glew.h"
 
+#include "ovLayers.h"
 #include "ovOctree.h"
+#include "ovParallel.h"
 #include "ovRenderer.h"
 
 #include <algorithm>
@@ -45,6 +51,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <map>
 #include <new>
 #include <set>
 #include <sstream>
@@ -467,6 +474,18 @@ public:
     bool Packed = false;
   };
   DeferredFrame Deferred;
+  // Composite input: one mapper per image leaf (by flat index), and the leaves whose frames the
+  // last deferred Render() prepared.
+  std::map<unsigned int, vtkSmartPointer<vtkOctreeVolumeMapper>> Leaves;
+  // Shading: each leaf with a ghost layer from its neighbours, and the state it was made from.
+  struct Ghosted
+  {
+    vtkSmartPointer<vtkImageData> Image;
+    vtkImageData* Leaf = nullptr;
+    vtkMTimeType Time = 0;
+  };
+  std::map<unsigned int, Ghosted> GhostedLeaves;
+  std::vector<vtkOctreeVolumeMapper*> DeferredLeaves;
   bool DrawingOtherImage = false; // DrawImage(): Image holds an image given from outside
 
   // Frame bookkeeping: several calls within one renderer frame (depth peeling passes).
@@ -617,6 +636,16 @@ void vtkOctreeVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 
   vtkInternals& in = *this->Internals;
   std::fill(in.StageTime, in.StageTime + NumberOfStages, 0.0);
+  in.DeferredLeaves.clear();
+  this->LastNumberOfLeaves = 0;
+  if (vtkDataObjectTree* tree = this->GetNumberOfInputConnections(0)
+      ? vtkDataObjectTree::SafeDownCast(this->GetInputDataObject(0, 0))
+      : nullptr)
+  {
+    this->RenderLeaves(ren, vol, tree);
+    return;
+  }
+  in.Leaves.clear();
   if (!this->BeginFrame(ren, vol))
   {
     return;
@@ -686,7 +715,14 @@ bool vtkOctreeVolumeMapper::BeginFrame(vtkRenderer* ren, vtkVolume* vol)
     return false;
   }
 
+  return !this->RepeatedPeelingPass(ren, vol);
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeMapper::RepeatedPeelingPass(vtkRenderer* ren, vtkVolume* vol)
+{
   // Depth peeling calls the volume pass several times per frame: cast and draw once.
+  vtkInternals& in = *this->Internals;
   in.Observe(ren);
   if (IsDepthPeelingPass(vol))
   {
@@ -698,12 +734,9 @@ bool vtkOctreeVolumeMapper::BeginFrame(vtkRenderer* ren, vtkVolume* vol)
       in.WarnedAboutPeeling = true;
     }
     ren->SetUseDepthPeelingForVolumes(false);
-    if (in.DrawnFrame == in.FrameNumber)
-    {
-      return false;
-    }
+    return in.DrawnFrame == in.FrameNumber;
   }
-  return true;
+  return false;
 }
 
 //------------------------------------------------------------------------------
@@ -1451,6 +1484,7 @@ void vtkOctreeVolumeMapper::RecordDeferredFrame()
 void vtkOctreeVolumeMapper::ClearDeferredFrame()
 {
   this->Internals->Deferred.Prepared = false;
+  this->Internals->DeferredLeaves.clear();
 }
 
 //------------------------------------------------------------------------------
@@ -1476,6 +1510,11 @@ bool vtkOctreeVolumeMapper::CastDeferredFrame(const double worldToClip[16], int 
   if (!d.Prepared || tileWidth < 1 || tileHeight < 1 || viewportWidth < 1 || viewportHeight < 1)
   {
     return false;
+  }
+  if (!in.DeferredLeaves.empty())
+  {
+    return this->CastLeaves(
+      worldToClip, viewportWidth, viewportHeight, tileWidth, tileHeight, opaqueDepth, image);
   }
   // The frame's image sample distance applies to the tile: the frame's own cast size when the
   // tile is the whole viewport (IceT did not reduce it).
@@ -1568,10 +1607,551 @@ void vtkOctreeVolumeMapper::DrawImage(vtkRenderer* ren, int width, int height, c
 }
 
 //------------------------------------------------------------------------------
+int vtkOctreeVolumeMapper::FillInputPortInformation(int port, vtkInformation* info)
+{
+  if (!this->Superclass::FillInputPortInformation(port, info))
+  {
+    return 0;
+  }
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataObjectTree");
+  return 1;
+}
+
+namespace
+{
+// The leaves of a composite dataset the mapper renders: image data with points, by flat index.
+// Leaves of other types are named in `others` (once per type); empty ones are left out silently.
+std::vector<std::pair<unsigned int, vtkImageData*>> ImageLeaves(
+  vtkDataObjectTree* tree, std::set<std::string>* others)
+{
+  std::vector<std::pair<unsigned int, vtkImageData*>> leaves;
+  vtkSmartPointer<vtkDataObjectTreeIterator> it;
+  it.TakeReference(tree->NewTreeIterator());
+  it->VisitOnlyLeavesOn();
+  it->SkipEmptyNodesOn();
+  for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+  {
+    vtkDataObject* leaf = it->GetCurrentDataObject();
+    vtkImageData* image = vtkImageData::SafeDownCast(leaf);
+    if (image && !Input::HasNoExtentAtAll(image))
+    {
+      leaves.emplace_back(it->GetCurrentFlatIndex(), image);
+    }
+    else if (!image && leaf && others && leaf->GetNumberOfElements(vtkDataObject::POINT) > 0)
+    {
+      others->insert(leaf->GetClassName());
+    }
+  }
+  return leaves;
+}
+
+// An image's box in its data coordinates (origin + spacing x extent, before the direction matrix).
+std::array<double, 6> DataBox(vtkImageData* image)
+{
+  const int* e = image->GetExtent();
+  const double* o = image->GetOrigin();
+  const double* sp = image->GetSpacing();
+  std::array<double, 6> box;
+  for (int q = 0; q < 6; ++q)
+  {
+    box[q] = o[q / 2] + sp[q / 2] * e[q];
+  }
+  return box;
+}
+
+// Shading needs central differences across a face two leaves share, which a leaf alone cannot
+// take. A copy of `leaf` grown by one point layer on each face beyond which another leaf (of the
+// same spacing, on the same point lattice) has points, filled from it (points of the layer no
+// leaf has repeat the leaf's own boundary), holding only the array `scalars` as its point
+// scalars; nullptr when no face is shared or the array is not point data of one type.
+vtkSmartPointer<vtkImageData> GhostedLeaf(vtkImageData* leaf, vtkDataArray* scalars,
+  const std::vector<std::pair<vtkImageData*, vtkDataArray*>>& all)
+{
+  const int* e = leaf->GetExtent();
+  const double* o = leaf->GetOrigin();
+  const double* sp = leaf->GetSpacing();
+  // The leaf and tuple holding lattice point (i, j, k) of `leaf`'s index space, or none.
+  const auto find = [&](int i, int j, int k, vtkDataArray*& array) -> vtkIdType
+  {
+    const int p[3] = { i, j, k };
+    for (const auto& other : all)
+    {
+      vtkImageData* n = other.first;
+      if (n == leaf || !other.second ||
+        other.second->GetNumberOfComponents() != scalars->GetNumberOfComponents() ||
+        other.second->GetDataType() != scalars->GetDataType() ||
+        !std::equal(sp, sp + 3, n->GetSpacing()))
+      {
+        continue;
+      }
+      const int* ne = n->GetExtent();
+      int q[3];
+      bool inside = true;
+      for (int a = 0; a < 3 && inside; ++a)
+      {
+        const double x = (o[a] + sp[a] * p[a] - n->GetOrigin()[a]) / sp[a];
+        q[a] = int(std::lround(x));
+        inside = std::fabs(x - q[a]) < 1e-6 && q[a] >= ne[2 * a] && q[a] <= ne[2 * a + 1];
+      }
+      if (inside)
+      {
+        array = other.second;
+        return (vtkIdType(q[2] - ne[4]) * (ne[3] - ne[2] + 1) + (q[1] - ne[2])) *
+          (ne[1] - ne[0] + 1) +
+          (q[0] - ne[0]);
+      }
+    }
+    return -1;
+  };
+  // Grown where the point beyond the middle of a face belongs to another leaf.
+  int g[6];
+  std::copy(e, e + 6, g);
+  bool grown = false;
+  for (int q = 0; q < 6; ++q)
+  {
+    int p[3] = { (e[0] + e[1]) / 2, (e[2] + e[3]) / 2, (e[4] + e[5]) / 2 };
+    p[q / 2] = q % 2 ? e[q] + 1 : e[q] - 1;
+    vtkDataArray* unused = nullptr;
+    if (e[q / 2 * 2] < e[q / 2 * 2 + 1] && find(p[0], p[1], p[2], unused) >= 0)
+    {
+      g[q] += q % 2 ? 1 : -1;
+      grown = true;
+    }
+  }
+  if (!grown)
+  {
+    return nullptr;
+  }
+  vtkNew<vtkImageData> out;
+  out->SetExtent(g);
+  out->SetOrigin(leaf->GetOrigin());
+  out->SetSpacing(leaf->GetSpacing());
+  out->SetDirectionMatrix(leaf->GetDirectionMatrix());
+  vtkSmartPointer<vtkDataArray> values = vtk::TakeSmartPointer(scalars->NewInstance());
+  values->SetName(scalars->GetName());
+  values->SetNumberOfComponents(scalars->GetNumberOfComponents());
+  values->SetNumberOfTuples(out->GetNumberOfPoints());
+  vtkIdType id = 0;
+  for (int k = g[4]; k <= g[5]; ++k)
+  {
+    for (int j = g[2]; j <= g[3]; ++j)
+    {
+      for (int i = g[0]; i <= g[1]; ++i, ++id)
+      {
+        const bool own = i >= e[0] && i <= e[1] && j >= e[2] && j <= e[3] && k >= e[4] && k <= e[5];
+        vtkDataArray* from = scalars;
+        vtkIdType t = -1;
+        if (!own)
+        {
+          t = find(i, j, k, from);
+        }
+        if (t < 0)
+        {
+          from = scalars;
+          const int c[3] = { std::min(std::max(i, e[0]), e[1]), std::min(std::max(j, e[2]), e[3]),
+            std::min(std::max(k, e[4]), e[5]) };
+          t = (vtkIdType(c[2] - e[4]) * (e[3] - e[2] + 1) + (c[1] - e[2])) * (e[1] - e[0] + 1) +
+            (c[0] - e[0]);
+        }
+        values->SetTuple(id, t, from);
+      }
+    }
+  }
+  out->GetPointData()->SetScalars(values);
+  return out;
+}
+} // namespace
+
+//------------------------------------------------------------------------------
+vtkDataSet* vtkOctreeVolumeMapper::GetInput()
+{
+  vtkDataObject* object =
+    this->GetNumberOfInputConnections(0) ? this->GetInputDataObject(0, 0) : nullptr;
+  if (vtkDataObjectTree* tree = vtkDataObjectTree::SafeDownCast(object))
+  {
+    const auto leaves = ImageLeaves(tree, nullptr);
+    return leaves.empty() ? nullptr : leaves.front().second;
+  }
+  return this->Superclass::GetInput();
+}
+
+//------------------------------------------------------------------------------
+double* vtkOctreeVolumeMapper::GetBounds()
+{
+  vtkDataObjectTree* tree = this->GetNumberOfInputConnections(0)
+    ? vtkDataObjectTree::SafeDownCast(this->GetInputDataObject(0, 0))
+    : nullptr;
+  if (!tree)
+  {
+    return this->Superclass::GetBounds();
+  }
+  this->Update(); // as the superclass does for vtkDataSet input
+  tree = vtkDataObjectTree::SafeDownCast(this->GetInputDataObject(0, 0));
+  vtkBoundingBox box;
+  for (const auto& leaf :
+    tree ? ImageLeaves(tree, nullptr) : std::vector<std::pair<unsigned int, vtkImageData*>>())
+  {
+    box.AddBounds(leaf.second->GetBounds());
+  }
+  if (box.IsValid())
+  {
+    box.GetBounds(this->Bounds);
+  }
+  else
+  {
+    vtkMath::UninitializeBounds(this->Bounds);
+  }
+  return this->Bounds;
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeMapper::RenderLeaves(vtkRenderer* ren, vtkVolume* vol, vtkDataObjectTree* tree)
+{
+  vtkInternals& in = *this->Internals;
+  vtkInternals::FrameState& f = in.Frame;
+  this->LastRaysCast = 0;
+  this->LastSamples = 0;
+  this->LastFrameWasCached = false;
+  this->LastCastTime = 0.0;
+  this->TimeToDraw = 0.0;
+  f.Cached = false;
+  f.Renderer = ren;
+  f.Volume = vol;
+  f.Input = nullptr;
+  f.Property = vol ? vol->GetProperty() : nullptr;
+  f.Window = ren ? vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow()) : nullptr;
+
+  std::set<std::string> others;
+  const auto leaves = ImageLeaves(tree, &others);
+  for (const std::string& type : others)
+  {
+    this->ReportUnsupported(std::string("the composite input has leaves of type ") + type +
+      ": only its vtkImageData leaves are rendered");
+  }
+  if (leaves.empty())
+  {
+    in.Leaves.clear();
+    return; // an empty composite (ParaView's client, a rank without data): nothing to draw
+  }
+  if (!f.Property || !f.Window)
+  {
+    this->ReportError(!f.Property ? "volume has no property" : "needs an OpenGL render window");
+    return;
+  }
+  if (this->RepeatedPeelingPass(ren, vol))
+  {
+    return;
+  }
+
+  // One sample grid for all leaves: steps of the smallest spacing, laid from the ray's entry into
+  // their common box (the representation's whole-dataset box when it set one), so that a volume
+  // split into leaves samples where the unsplit one does. Leaves with differing direction
+  // matrices share no data coordinates: each then keeps its own grid.
+  double grid[6];
+  std::copy(this->SampleGridBounds, this->SampleGridBounds + 6, grid);
+  const bool gridGiven = grid[0] <= grid[1] && grid[2] <= grid[3] && grid[4] <= grid[5];
+  bool sameDirection = true;
+  double minSpacing = std::numeric_limits<double>::infinity();
+  vtkBoundingBox all;
+  for (const auto& leaf : leaves)
+  {
+    const std::array<double, 6> box = DataBox(leaf.second);
+    all.AddBounds(box.data());
+    const double* sp = leaf.second->GetSpacing();
+    minSpacing = std::min({ minSpacing, sp[0], sp[1], sp[2] });
+    const double* d0 = leaves.front().second->GetDirectionMatrix()->GetData();
+    const double* d = leaf.second->GetDirectionMatrix()->GetData();
+    sameDirection = sameDirection && std::equal(d, d + 9, d0);
+  }
+  if (!gridGiven)
+  {
+    all.GetBounds(grid);
+  }
+  const bool shareGrid = sameDirection && (gridGiven || leaves.size() > 1);
+  const double noGrid[6] = { 0, -1, 0, -1, 0, -1 };
+
+  // Shading: the leaves get ghost layers from their neighbours (a copy of the selected point
+  // array, made again when any leaf changes) and render their own box only, so that gradients
+  // at shared faces are central differences as in the uncut volume.
+  std::map<unsigned int, vtkInternals::Ghosted> ghosted;
+  if (shareGrid && leaves.size() > 1 && f.Property->GetShade(0))
+  {
+    std::vector<std::pair<vtkImageData*, vtkDataArray*>> arrays;
+    vtkMTimeType time = 0;
+    for (const auto& leaf : leaves)
+    {
+      int cells = 0;
+      vtkDataArray* a = vtkAbstractMapper::GetScalars(leaf.second, this->ScalarMode,
+        this->ArrayAccessMode, this->ArrayId, this->ArrayName, cells);
+      arrays.emplace_back(leaf.second, cells ? nullptr : a);
+      time = std::max({ time, leaf.second->GetMTime(), a ? a->GetMTime() : 0 });
+    }
+    for (std::size_t i = 0; i < leaves.size(); ++i)
+    {
+      auto found = in.GhostedLeaves.find(leaves[i].first);
+      if (found != in.GhostedLeaves.end() && found->second.Leaf == leaves[i].second &&
+        found->second.Time == time)
+      {
+        ghosted[leaves[i].first] = found->second;
+        continue;
+      }
+      vtkInternals::Ghosted& gl = ghosted[leaves[i].first];
+      gl.Leaf = leaves[i].second;
+      gl.Time = time;
+      if (arrays[i].second)
+      {
+        gl.Image = GhostedLeaf(leaves[i].second, arrays[i].second, arrays);
+      }
+    }
+  }
+  in.GhostedLeaves.swap(ghosted);
+
+  // Each leaf's mapper prepares its frame (volume view, tables, octree, settings) without casting.
+  std::map<unsigned int, vtkSmartPointer<vtkOctreeVolumeMapper>> kept;
+  std::vector<vtkOctreeVolumeMapper*> prepared;
+  int builds = 0, reclassifications = 0, updates = 0;
+  for (const auto& leaf : leaves)
+  {
+    vtkSmartPointer<vtkOctreeVolumeMapper>& m = kept[leaf.first];
+    auto found = in.Leaves.find(leaf.first);
+    m = found != in.Leaves.end() ? found->second : vtkSmartPointer<vtkOctreeVolumeMapper>::New();
+    m->Internals->WarnedAboutPeeling = true; // said once, by this mapper
+    auto ghost = in.GhostedLeaves.find(leaf.first);
+    vtkImageData* input = ghost != in.GhostedLeaves.end() && ghost->second.Image
+      ? ghost->second.Image.GetPointer()
+      : leaf.second;
+    if (m->GetInput() != input)
+    {
+      m->SetInputData(input);
+    }
+    const std::array<double, 6> own = DataBox(leaf.second);
+    const double noPiece[6] = { 0, -1, 0, -1, 0, -1 };
+    m->SetPieceBounds(input != leaf.second ? own.data() : noPiece);
+    // This mapper's settings (Set macros modify only on change, which keeps the leaf's caches).
+    const double* sp = leaf.second->GetSpacing();
+    const double leafMin = std::min({ sp[0], sp[1], sp[2] });
+    m->SetSampleDistance(this->SampleDistance * minSpacing / leafMin); // one step for all
+    m->SetCompositingMode(this->CompositingMode);
+    m->SetEarlyTerminationOpacity(this->EarlyTerminationOpacity);
+    m->SetFirstHitOpacityThreshold(this->FirstHitOpacityThreshold);
+    m->SetNumberOfThreads(this->NumberOfThreads);
+    m->SetImageSampleDistance(this->ImageSampleDistance);
+    m->SetInteractiveImageSampleDistance(this->InteractiveImageSampleDistance);
+    m->SetAutoAdjustImageSampleDistance(this->AutoAdjustImageSampleDistance);
+    m->SetUseOctree(this->UseOctree);
+    m->SetPreIntegration(this->PreIntegration);
+    m->SetAdaptiveSteps(this->AdaptiveSteps);
+    m->SetTransferFunctionResolution(this->TransferFunctionResolution);
+    m->SetVectorMode(this->VectorMode);
+    m->SetVectorComponent(this->VectorComponent);
+    m->SetNumberOfImageParts(this->NumberOfImageParts);
+    m->SetImagePart(this->ImagePart);
+    m->SetBlendMode(this->BlendMode);
+    m->SetScalarMode(this->ScalarMode);
+    const std::string name = this->ArrayName ? this->ArrayName : "";
+    const std::string leafName = m->GetArrayName() ? m->GetArrayName() : "";
+    if (m->GetArrayAccessMode() != this->ArrayAccessMode || name != leafName ||
+      m->GetArrayId() != this->ArrayId)
+    {
+      if (this->ArrayAccessMode == VTK_GET_ARRAY_BY_NAME)
+      {
+        m->SelectScalarArray(this->ArrayName);
+      }
+      else
+      {
+        m->SelectScalarArray(this->ArrayId);
+      }
+    }
+    m->SetCropping(this->Cropping);
+    m->SetCroppingRegionPlanes(this->CroppingRegionPlanes);
+    m->SetCroppingRegionFlags(this->CroppingRegionFlags);
+    m->SetClippingPlanes(this->ClippingPlanes);
+    m->SetSampleGridBounds(shareGrid ? grid : noGrid);
+
+    const int b0 = m->NumberOfOctreeBuilds, r0 = m->NumberOfOctreeReclassifications,
+              u0 = m->NumberOfOctreeUpdates;
+    m->ClearDeferredFrame();
+    m->SetDeferCasting(true);
+    m->Render(ren, vol);
+    builds += m->NumberOfOctreeBuilds - b0;
+    reclassifications += m->NumberOfOctreeReclassifications - r0;
+    updates += m->NumberOfOctreeUpdates - u0;
+    if (m->Internals->Deferred.Prepared)
+    {
+      prepared.push_back(m);
+    }
+  }
+  in.Leaves.swap(kept);
+  this->NumberOfOctreeBuilds += builds;
+  this->NumberOfOctreeReclassifications += reclassifications;
+  this->NumberOfOctreeUpdates += updates;
+  this->LastNumberOfLeaves = int(prepared.size());
+  if (prepared.empty())
+  {
+    return; // every leaf reported its problem, or none is in view
+  }
+
+  // The frame, as the leaves saw it (they share renderer, camera and settings).
+  const vtkInternals::FrameState& lf = prepared.front()->Internals->Frame;
+  const vtkInternals::DeferredFrame& ld = prepared.front()->Internals->Deferred;
+  f.Width = lf.Width;
+  f.Height = lf.Height;
+  f.X0 = lf.X0;
+  f.Y0 = lf.Y0;
+  f.CastWidth = lf.CastWidth;
+  f.CastHeight = lf.CastHeight;
+  f.Settings = lf.Settings;
+  if (this->DeferCasting)
+  {
+    // CastDeferredFrame() casts and composites the leaves (exact parallel compositing).
+    vtkInternals::DeferredFrame& d = in.Deferred;
+    std::copy(ld.WorldToClip, ld.WorldToClip + 16, d.WorldToClip);
+    std::copy(ld.Viewport, ld.Viewport + 2, d.Viewport);
+    std::copy(ld.CastSize, ld.CastSize + 2, d.CastSize);
+    d.ImageSampleDistance = ld.ImageSampleDistance;
+    d.Settings = ld.Settings;
+    d.Prepared = true;
+    in.DeferredLeaves = prepared;
+    return;
+  }
+
+  double t0 = vtkTimerLog::GetUniversalTime();
+  this->ReadOpaqueDepth();
+  in.StageTime[DepthStage] = vtkTimerLog::GetUniversalTime() - t0;
+
+  // Drawn again from the cache when no leaf's image would change (each leaf's signature holds its
+  // camera, data, property, settings and lights) and the opaque depth is as it was.
+  std::vector<double> sig{ -1.0, double(leaves.size()) };
+  for (std::size_t i = 0; i < prepared.size(); ++i)
+  {
+    const std::vector<double>& ls = prepared[i]->Internals->Frame.Signature;
+    sig.push_back(double(ls.size()));
+    sig.insert(sig.end(), ls.begin(), ls.end());
+  }
+  for (const auto& leaf : leaves)
+  {
+    sig.push_back(double(leaf.first));
+  }
+  f.Cached = in.ImageValid && sig == in.Signature && in.Image.width == f.CastWidth &&
+    in.Image.height == f.CastHeight && in.DepthSmall == in.CastDepth;
+  this->LastFrameWasCached = f.Cached;
+  this->LastImageSize[0] = f.CastWidth;
+  this->LastImageSize[1] = f.CastHeight;
+  t0 = vtkTimerLog::GetUniversalTime();
+  if (!f.Cached)
+  {
+    in.DeferredLeaves = prepared;
+    CastImage image;
+    const bool cast = this->CastLeaves(
+      ld.WorldToClip, f.Width, f.Height, f.Width, f.Height, in.Depth.data(), image);
+    in.DeferredLeaves.clear();
+    in.TexturesHoldImage = false;
+    if (!cast)
+    {
+      in.ImageValid = false;
+      return;
+    }
+    in.Image.width = image.width;
+    in.Image.height = image.height;
+    in.Image.rgba.swap(image.rgba);
+    in.Image.depth.swap(image.depth);
+    in.Signature.swap(sig);
+    in.CastDepth = in.DepthSmall;
+    in.ImageValid = true;
+    in.LastError.clear();
+  }
+  in.StageTime[CastStage] = vtkTimerLog::GetUniversalTime() - t0;
+  t0 = vtkTimerLog::GetUniversalTime();
+  const bool drawn = this->Draw();
+  in.StageTime[DrawStage] = vtkTimerLog::GetUniversalTime() - t0;
+  if (drawn)
+  {
+    in.DrawnFrame = in.FrameNumber;
+  }
+  this->TimeToDraw = in.StageTime[CastStage] + in.StageTime[DrawStage];
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeMapper::CastLeaves(const double worldToClip[16], int viewportWidth,
+  int viewportHeight, int tileWidth, int tileHeight, const float* opaqueDepth, CastImage& image)
+{
+  vtkInternals& in = *this->Internals;
+  const std::size_t n = in.DeferredLeaves.size();
+  std::vector<CastImage> casts(n);
+  std::vector<char> cast(n, 0);
+  // Many leaves: one thread per leaf, the leaves in parallel (a team per leaf and frame costs
+  // more than the leaf's rays when leaves are small); few: each leaf's tiles in parallel, which
+  // balances uneven leaves. Each leaf's image is the same for any thread count.
+  const int threads = ov::ResolveThreadCount(this->NumberOfThreads);
+  const bool acrossLeaves = n > 1 && n >= 2 * std::size_t(threads);
+  const auto castLeaf = [&](std::int64_t i)
+  {
+    vtkOctreeVolumeMapper* m = in.DeferredLeaves[std::size_t(i)];
+    int& leafThreads = m->Internals->Deferred.Settings.numberOfThreads;
+    const int own = leafThreads;
+    leafThreads = acrossLeaves ? 1 : own;
+    cast[std::size_t(i)] = m->CastDeferredFrame(worldToClip, viewportWidth, viewportHeight,
+      tileWidth, tileHeight, opaqueDepth, casts[std::size_t(i)]);
+    leafThreads = own;
+  };
+  const double start = vtkTimerLog::GetUniversalTime();
+  if (acrossLeaves)
+  {
+    ov::ParallelFor(std::int64_t(n), threads, castLeaf);
+  }
+  else
+  {
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      castLeaf(std::int64_t(i));
+    }
+  }
+  const double castTime = vtkTimerLog::GetUniversalTime() - start;
+  std::vector<ov::ImageLayer> layers;
+  vtkIdType rays = 0, samples = 0;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    vtkOctreeVolumeMapper* m = in.DeferredLeaves[i];
+    if (!cast[i])
+    {
+      continue; // the leaf reported why
+    }
+    rays += m->LastRaysCast;
+    samples += m->LastSamples;
+    ov::ImageLayer l;
+    l.width = casts[i].width;
+    l.height = casts[i].height;
+    l.rgba = casts[i].rgba.data();
+    l.depth = casts[i].depth.data();
+    l.order = int(i);
+    layers.push_back(l);
+  }
+  if (layers.empty())
+  {
+    return false;
+  }
+  const double t0 = vtkTimerLog::GetUniversalTime();
+  image.width = layers.front().width;
+  image.height = layers.front().height;
+  // Front to back stops where one ray through all the leaves would; back to front never stops.
+  const double termination =
+    this->CompositingMode == FrontToBack ? this->EarlyTerminationOpacity : 2.0;
+  ov::CompositeLayers(layers, image.width, image.height, termination,
+    this->CompositingMode == FirstHit, this->NumberOfThreads, image.rgba, &image.depth);
+  this->LastRaysCast = rays;
+  this->LastSamples = samples;
+  this->LastCastTime = castTime + (vtkTimerLog::GetUniversalTime() - t0);
+  this->LastImageSize[0] = image.width;
+  this->LastImageSize[1] = image.height;
+  return true;
+}
+
+//------------------------------------------------------------------------------
 void vtkOctreeVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "SampleDistance: " << this->SampleDistance << "\n";
+  os << indent << "LastNumberOfLeaves: " << this->LastNumberOfLeaves << "\n";
   os << indent << "CompositingMode: "
      << (this->CompositingMode == FrontToBack
             ? "FrontToBack"
