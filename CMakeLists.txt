@@ -51,9 +51,18 @@ if (_octreevolume_plugin_pass OR NOT CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOU
       CLASS_NAME pqOctreeVolumeAutoColor
       INTERFACES _octreevolume_ui_interfaces
       SOURCES _octreevolume_ui_sources)
+    # Properties panel: shows for "Octree Volume" the volume properties it draws, hides the rest.
+    paraview_plugin_add_auto_start(
+      CLASS_NAME pqOctreeVolumePanelHints
+      INTERFACES _octreevolume_ui_panel_interfaces
+      SOURCES _octreevolume_ui_panel_sources)
+    list(APPEND _octreevolume_ui_interfaces ${_octreevolume_ui_panel_interfaces})
     list(APPEND _octreevolume_ui_sources
+      ${_octreevolume_ui_panel_sources}
       Plugin/pqOctreeVolumeAutoColor.h
-      Plugin/pqOctreeVolumeAutoColor.cxx)
+      Plugin/pqOctreeVolumeAutoColor.cxx
+      Plugin/pqOctreeVolumePanelHints.h
+      Plugin/pqOctreeVolumePanelHints.cxx)
   endif ()
 
   paraview_add_plugin(OctreeVolume

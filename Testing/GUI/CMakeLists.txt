@@ -19,4 +19,14 @@ add_test(NAME TestPluginManagerAutoLoad
           "${PROJECT_SOURCE_DIR}" "${OCTREEVOLUME_TEST_OUTPUT}/autoload")
 set_tests_properties(TestPluginManagerAutoLoad PROPERTIES LABELS "paraview;gui" TIMEOUT 300)
 
-octreevolume_rendering_test(TestGUI TestGUIPluginsOption TestPluginManagerAutoLoad)
+# The Properties panel (Plugin/pqOctreeVolumePanelHints): the set-up script shows a Wavelet, the
+# recorded-events file switches the Representation combo box between "Octree Volume" and "Volume"
+# and checks which property widgets are visible; paraview exits 1 on the first wrong one.
+# DASHBOARD_TEST_FROM_CTEST: no "Are you sure?" box when switching to "Volume" (as ParaView's tests).
+add_test(NAME TestGUIPanel
+  COMMAND "${OCTREEVOLUME_PARAVIEW}" --dr "--script=${CMAKE_CURRENT_SOURCE_DIR}/TestGUIPanel.py"
+          "--test-script=${CMAKE_CURRENT_SOURCE_DIR}/TestGUIPanel.xml" --exit)
+set_tests_properties(TestGUIPanel PROPERTIES LABELS "paraview;gui" TIMEOUT 120
+  ENVIRONMENT "OCTREEVOLUME_PLUGIN=${OCTREEVOLUME_PLUGIN};DASHBOARD_TEST_FROM_CTEST=1")
+
+octreevolume_rendering_test(TestGUI TestGUIPluginsOption TestPluginManagerAutoLoad TestGUIPanel)
