@@ -1,9 +1,13 @@
 <?xml version="1.0" ?>
-<!-- Played by TestGUIPanel (see CMakeLists.txt) after TestGUIPanel.py has shown a Wavelet
-     as Outline. Each pqcheck fails the test when the widget's visibility differs:
+<!-- Played by TestGUIPanel (see CMakeLists.txt) after TestGUIPanel.py has loaded the plugin:
+     creates a Wavelet from the Sources menu (shown as Outline), then switches it in the
+     Representation combo box. Each pqcheck fails the test when the widget's visibility differs:
      "Octree Volume" shows the volume properties it draws and hides those it ignores;
      "Volume" shows its own again. -->
 <pqevents>
+  <pqevent object="pqClientMainWindow/menubar" command="activate" arguments="menuSources" />
+  <pqevent object="pqClientMainWindow/menubar/menuSources/Alphabetical" command="activate" arguments="RTAnalyticSource" />
+  <pqevent object="pqClientMainWindow/propertiesDock/propertiesPanel/Accept" command="activate" arguments="" />
   <!-- advanced properties on, so that only decorators hide widgets -->
   <pqevent object="pqClientMainWindow/propertiesDock/propertiesPanel/SearchBox/AdvancedButton" command="set_boolean" arguments="true" />
   <!-- as the Representation combo box -->
