@@ -30,6 +30,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 namespace ov
 {
@@ -198,6 +199,9 @@ public:
     return PointRaw(this->F, this->Fld, this->Lit, t, rgb, opacity);
   }
 
+  /// The interpolated scalar at distance t (the intensity projections).
+  OV_HOT double Value(double t) { return double(this->Fld.Value(this->Fld.Position(t))); }
+
 private:
   const Frame& F;
   Field& Fld;
@@ -308,6 +312,19 @@ public:
     , Vox(voxels)
     , Ray(ray)
   {
+  }
+
+  /// The cell's scalar (the intensity projections); NaN for packed RGBA voxels.
+  double CellValue(const std::array<std::int64_t, 3>& cell) const
+  {
+    if constexpr (IsPackedStorage<T>)
+    {
+      return std::numeric_limits<double>::quiet_NaN();
+    }
+    else
+    {
+      return double(this->Vox.Raw(cell[0], cell[1], cell[2]));
+    }
   }
 
   OV_HOT bool Cell(

@@ -14,6 +14,8 @@
  * - bool Add(rgb, alpha, tFront): blend a contribution of colour rgb (not premultiplied) and
  *   opacity alpha whose front is at ray distance tFront; true when the ray is done;
  * - bool Done(): the ray needs nothing more;
+ * - Intensity (optional, default false): instead of Add, the walker calls AddValue(v, t) with
+ *   the scalar of every cell or sample (IntensityProjection).
  * - bool NeedsDepth(): the next Add uses tFront (else a caller may pass anything).
  * The accumulated premultiplied colour, opacity and depth point are in `acc`.
  */
@@ -21,7 +23,9 @@
 
 #include "ovRenderFrame.h"
 
+#include <algorithm>
 #include <limits>
+#include <type_traits>
 
 namespace ov
 {
@@ -145,6 +149,71 @@ private:
     this->acc.done = true;
     return true;
   }
+};
+
+/**
+ * Maximum (Max true) or minimum intensity projection: the extreme scalar over every cell or
+ * sample of the ray, then its colour c and opacity a from the frame's tables (the opacity
+ * function's value itself, as VTK's mappers take it in these modes), written as (a c, a).
+ * Depth: where the extreme was met.
+ */
+template <bool Max>
+struct IntensityProjection
+{
+  static constexpr bool Reverse = false;
+  static constexpr bool RawOpacity = true; // point samples on step midpoints, no segments
+  static constexpr bool MidpointGrid = true;
+  static constexpr bool Intensity = true;
+
+  explicit IntensityProjection(const Frame& f)
+    : Steps(f.Steps)
+  {
+  }
+  bool Done() const { return false; }
+  bool NeedsDepth() const { return true; }
+  // Never called (Intensity); present so the walker's other branches compile.
+  bool Add(const float[3], double, double) { return false; }
+
+  OV_HOT bool AddValue(double v, double t)
+  {
+    if (v == v && (this->Extreme != this->Extreme || (Max ? v > this->Extreme : v < this->Extreme)))
+    {
+      this->Extreme = v;
+      // The function's opacity per unit distance (StepTable::Opacity), uncorrected.
+      std::size_t i;
+      float w;
+      if (this->Steps.Lookup(v, i, w))
+      {
+        const float* o = &this->Steps.Opacity[i];
+        const float* c = &this->Steps.RGBA[4 * i];
+        const double a = std::min(std::max(double(o[0] + w * (o[1] - o[0])), 0.0), 1.0);
+        for (int q = 0; q < 3; ++q)
+        {
+          this->acc.c[q] = a * double(c[q] + w * (c[q + 4] - c[q]));
+        }
+        this->acc.alpha = a;
+        this->acc.t = t;
+      }
+    }
+    return false;
+  }
+
+  Accum acc;
+  double Extreme = std::numeric_limits<double>::quiet_NaN();
+  const StepTable& Steps;
+};
+
+using MaximumIntensity = IntensityProjection<true>;
+using MinimumIntensity = IntensityProjection<false>;
+
+/// Compositor::Intensity, false where a compositor does not declare it.
+template <class C, class = void>
+struct IsIntensity : std::false_type
+{
+};
+template <class C>
+struct IsIntensity<C, std::void_t<decltype(C::Intensity)>> : std::bool_constant<C::Intensity>
+{
 };
 
 } // namespace ov

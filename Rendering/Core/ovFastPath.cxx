@@ -520,9 +520,12 @@ void FastTiles(const Frame& f, const TileGrid& g, Image& image, std::vector<Fram
     [&](auto tag)
     {
       using C = typename decltype(tag)::Type;
-      ParallelFor(g.count, f.Settings.numberOfThreads,
-        [&](std::int64_t tile)
-        { FastTile<C>(f, voxels, g, image, tileStats[std::size_t(tile)], tile); });
+      if constexpr (!IsIntensity<C>::value) // FastPathApplies() declines the projections
+      {
+        ParallelFor(g.count, f.Settings.numberOfThreads,
+          [&](std::int64_t tile)
+          { FastTile<C>(f, voxels, g, image, tileStats[std::size_t(tile)], tile); });
+      }
     });
 }
 
@@ -613,7 +616,7 @@ bool FastPathApplies(Frame& f, const Octree& tree)
   // Ray packets need one stretch per ray: no clip planes, no cropping, no piece faces (MPI
   // pieces take whole steps at shared faces, which the per-ray walker does).
   if (f.Settings.precision != Precision::Auto || vol.centering != Centering::Point ||
-    vol.components != 1 || vol.color != DependentColor::None ||
+    IsIntensityMode(f.Settings.mode) || vol.components != 1 || vol.color != DependentColor::None ||
     (f.Settings.preIntegration && f.Settings.mode != CompositingMode::FirstHit) ||
     f.Settings.interpolation != Interpolation::Linear || f.NeedGradient || !f.TF ||
     !f.GridPlanes.empty() || f.Settings.cropping.enabled || f.Piece)

@@ -568,6 +568,11 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
   {
     stats.error = tf ? tf->Validate() : std::string("scalar volume without transfer function");
   }
+  if (stats.error.empty() && IsIntensityMode(settings.mode) &&
+    (IsPackedRGBA(volume.type) || volume.color != DependentColor::None))
+  {
+    stats.error = "intensity projections take one-component scalars";
+  }
   if (stats.error.empty() && settings.useOctree &&
     (!octree.IsBuilt() || octree.Dimensions(0) != volume.CellDims()))
   {
@@ -585,7 +590,8 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
   }
 
   f.Vol = &volume;
-  f.Tree = settings.useOctree ? &octree : nullptr;
+  // The intensity projections visit every cell: a block without opacity may hold the extreme.
+  f.Tree = settings.useOctree && !IsIntensityMode(settings.mode) ? &octree : nullptr;
   f.TF = tf;
   f.Settings = Sanitized(settings, volume);
   f.Width = camera.width;
@@ -668,7 +674,7 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
   }
   const double minSpacing = std::min({ volume.spacing[0], volume.spacing[1], volume.spacing[2] });
   // Dependent colours (two components, or RGBA point data) are point-sampled.
-  const bool preIntegrate = f.Settings.preIntegration && tf &&
+  const bool preIntegrate = f.Settings.preIntegration && tf && !IsIntensityMode(f.Settings.mode) &&
     volume.centering == Centering::Point && !IsPackedRGBA(volume.type) &&
     volume.color == DependentColor::None;
   if (preIntegrate)

@@ -17,7 +17,8 @@
  * Modes: FrontToBack (early termination at earlyTerminationOpacity), BackToFront (walks from the
  * far intersection towards the eye, no early termination; equal to FrontToBack up to rounding),
  * FirstHit (colour of the first cell or sample whose uncorrected opacity is > 0 and >=
- * firstHitOpacityThreshold, written opaque, with its depth).
+ * firstHitOpacityThreshold, written opaque, with its depth), MaximumIntensity and
+ * MinimumIntensity (the extreme scalar along the ray, classified once; see CompositingMode).
  *
  * Output: premultiplied RGBA floats and a window-space depth in [0,1] (the GL default depth
  * range, computed through the given view-projection) per pixel, row 0 at the bottom. Depth is
@@ -48,8 +49,20 @@ enum class CompositingMode : int
 {
   FrontToBack,
   BackToFront,
-  FirstHit
+  FirstHit,
+  /// VTK's MAXIMUM_INTENSITY_BLEND / MINIMUM_INTENSITY_BLEND (one-component scalars): the
+  /// largest / smallest value along the ray, mapped by the colour and opacity tables (opacity
+  /// as the function gives it, no unit distance). Every cell or sample is visited: the octree's
+  /// "empty" (zero opacity) says nothing about which value is extreme.
+  MaximumIntensity,
+  MinimumIntensity
 };
+
+/// Whether `mode` is one of the intensity projections (MaximumIntensity, MinimumIntensity).
+inline bool IsIntensityMode(CompositingMode mode)
+{
+  return mode == CompositingMode::MaximumIntensity || mode == CompositingMode::MinimumIntensity;
+}
 
 enum class Interpolation : int
 {

@@ -198,6 +198,12 @@ void DispatchMode(CompositingMode mode, Fn&& fn)
     case CompositingMode::FirstHit:
       fn(CompositorTag<FirstHit>{});
       break;
+    case CompositingMode::MaximumIntensity:
+      fn(CompositorTag<MaximumIntensity>{});
+      break;
+    case CompositingMode::MinimumIntensity:
+      fn(CompositorTag<MinimumIntensity>{});
+      break;
     case CompositingMode::FrontToBack:
     default:
       fn(CompositorTag<FrontToBack>{});

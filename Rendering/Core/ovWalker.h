@@ -25,6 +25,8 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <type_traits>
+#include <utility>
 
 namespace ov
 {
@@ -32,12 +34,34 @@ namespace ov
 /// Stretches [t0, t1] of a ray (rebased distances), at most 7 from clipping and cropping.
 using RayStretches = std::array<std::array<double, 2>, 8>;
 
+/// Classifier::Value(t), where the classifier has it (PostClassifier).
+template <class C, class = void>
+struct HasValue : std::false_type
+{
+};
+template <class C>
+struct HasValue<C, std::void_t<decltype(std::declval<C&>().Value(0.0))>> : std::true_type
+{
+};
+
 /// One sample offered to the classifier and, if it adds something, to the compositor.
 template <class Compositor, class Classifier>
 OV_HOT bool OfferSample(
   const SampleGrid& g, std::int64_t k, double t, Classifier& cls, Compositor& comp)
 {
-  if constexpr (Compositor::RawOpacity)
+  if constexpr (IsIntensity<Compositor>::value)
+  {
+    // Only one-component scalars (PostClassifier) are projected; the renderer sends nothing else.
+    if constexpr (HasValue<Classifier>::value)
+    {
+      return comp.AddValue(cls.Value(t), t);
+    }
+    else
+    {
+      return true;
+    }
+  }
+  else if constexpr (Compositor::RawOpacity)
   {
     float rgb[3], op;
     return cls.Raw(t, rgb, op) && comp.Add(rgb, op, t);
@@ -173,6 +197,15 @@ void WalkCells(const Frame& f, const GridRay& r, double t0, double t1, Classifie
       break;
     }
     ++n.segments;
+    if constexpr (IsIntensity<Compositor>::value)
+    {
+      ++n.samples;
+      if (comp.AddValue(cls.CellValue(seg->cell), seg->t0))
+      {
+        break;
+      }
+      continue;
+    }
     float rgb[3];
     double a, logT;
     if (!cls.Cell(seg->cell, rgb, a, logT))

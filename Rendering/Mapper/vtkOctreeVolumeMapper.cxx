@@ -475,6 +475,7 @@ public:
   unsigned long FrameNumber = 0;
   unsigned long DrawnFrame = ~0ul;
   bool WarnedAboutPeeling = false;
+  bool ProjectingIntensity = false; // this frame is a maximum / minimum intensity projection
   std::string LastError;
   vtkMTimeType LastErrorInputTime = 0; // the input as it was when LastError was reported
   std::set<std::string> Unsupported;   // warnings given (each once)
@@ -979,12 +980,24 @@ bool vtkOctreeVolumeMapper::UpdateSettings()
   }
 
   // ---- What this mapper does not do, said once each (none is silently ignored).
-  if (this->BlendMode != vtkVolumeMapper::COMPOSITE_BLEND)
+  // Blend modes: composite (after CompositingMode), or the maximum / minimum intensity
+  // projection of one-component scalars (also a vector's magnitude or component).
+  const bool projection = this->BlendMode == vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND ||
+    this->BlendMode == vtkVolumeMapper::MINIMUM_INTENSITY_BLEND;
+  const bool projectable =
+    in.Volume.color == ov::DependentColor::None && !ov::IsPackedRGBA(in.Volume.type);
+  if (projection && !projectable)
+  {
+    this->ReportUnsupported("maximum and minimum intensity projections take one-component "
+                            "scalars (or a vector's magnitude or component); this input is "
+                            "composited (COMPOSITE_BLEND)");
+  }
+  else if (!projection && this->BlendMode != vtkVolumeMapper::COMPOSITE_BLEND)
   {
     this->ReportUnsupported("BlendMode " + std::to_string(this->BlendMode) +
-      " (isosurface, slice, maximum/minimum/average/additive intensity) is not supported: the "
-      "volume is composited (COMPOSITE_BLEND); CompositingMode chooses front to back, back to "
-      "front or first hit");
+      " (isosurface, slice, average intensity, additive) is not supported: the volume is "
+      "composited (COMPOSITE_BLEND); CompositingMode chooses front to back, back to front or "
+      "first hit");
   }
   if (f.Property->GetTransferFunctionMode() == vtkVolumeProperty::TF_2D)
   {
@@ -1006,6 +1019,13 @@ bool vtkOctreeVolumeMapper::UpdateSettings()
   // vtkSetClampMacro lets NaN through; the kernel replaces non-finite values by its defaults.
   rs.sampleDistance = this->SampleDistance * minSpacing;
   rs.mode = static_cast<ov::CompositingMode>(this->CompositingMode);
+  if (projection && projectable)
+  {
+    rs.mode = this->BlendMode == vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND
+      ? ov::CompositingMode::MaximumIntensity
+      : ov::CompositingMode::MinimumIntensity;
+  }
+  in.ProjectingIntensity = ov::IsIntensityMode(rs.mode);
   rs.earlyTerminationOpacity = this->EarlyTerminationOpacity;
   rs.firstHitOpacityThreshold = this->FirstHitOpacityThreshold;
   rs.numberOfThreads = this->NumberOfThreads;
@@ -1300,7 +1320,8 @@ bool vtkOctreeVolumeMapper::Draw()
   program->SetUniformi("colorTexture", in.ColorTexture->GetTextureUnit());
   program->SetUniformi("depthTexture", in.DepthTexture->GetTextureUnit());
   program->SetUniformi("partTexture", in.PartTexture->GetTextureUnit());
-  const bool firstHit = this->CompositingMode == FirstHit && !in.DrawingOtherImage;
+  const bool firstHit =
+    this->CompositingMode == FirstHit && !in.ProjectingIntensity && !in.DrawingOtherImage;
   program->SetUniformi("writeDepth", firstHit ? 1 : 0);
   const float tileCount[2] = { float(cw) / CastTileSize, float(ch) / CastTileSize };
   program->SetUniform2f("tileCount", tileCount);

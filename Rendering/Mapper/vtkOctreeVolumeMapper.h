@@ -28,6 +28,12 @@
  * property's InterpolationType says (linear: trilinear, nearest). Packed colours given per point
  * render as voxels centred on the points.
  *
+ * Blend modes (vtkVolumeMapper::SetBlendMode): COMPOSITE_BLEND (after CompositingMode), and for
+ * one-component scalars MAXIMUM_INTENSITY_BLEND and MINIMUM_INTENSITY_BLEND: the extreme value
+ * along the ray (every sample or cell; the octree is not used), mapped once by the colour and
+ * scalar opacity functions (no unit distance, shading or gradient opacity), as VTK's mappers do.
+ * The other blend modes are warned about once and composited.
+ *
  * The opaque geometry already drawn stops the rays (its depth buffer is read back). In FirstHit
  * mode the quad writes the per-pixel depth of the first hit (gl_FragDepth), so later geometry and
  * depth compositing see the voxels where they are; the translucent modes write no depth.

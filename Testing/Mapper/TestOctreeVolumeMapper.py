@@ -689,6 +689,73 @@ def case_multicomponent():
     compare_baseline("rgba8_point", ours, w2i)
 
 
+def case_blend_modes():
+    """Maximum and minimum intensity projections against VTK's fixed-point and GPU mappers, point
+    and cell data. In the "window" scenes the opacity function is zero above 210 (and below 61);
+    the cell scenes hold a cube of 260 (for the maximum) or 40 (for the minimum) inside values of
+    100-150: the octree calls the cube empty, and a projection that skipped it would draw the
+    surrounding values where VTK's mappers draw a hole."""
+    from vtkmodules.vtkRenderingVolume import vtkVolumeMapper
+    point = wavelet(48)
+    ramp = scalar_property(37, 277, opacity=0.9, threshold=0.1)
+    window = scalar_property(37, 277, opacity=0.9, threshold=0.1)
+    window.GetScalarOpacity().AddPoint(200, 0.9)
+    window.GetScalarOpacity().AddPoint(210, 0.0)
+    window.GetScalarOpacity().AddPoint(277, 0.0)
+    cell_window = scalar_property(37, 277, opacity=0.9, threshold=0.1)
+    cell_window.DeepCopy(window)
+    cell_window.SetInterpolationTypeToNearest()  # the GPU mapper then samples cells as cells
+    background = vtk_to_numpy(wavelet(32).GetPointData().GetScalars()).reshape(32, 32, 32)
+    background = 100 + (background - 37) * (50 / 240.0)
+
+    def cube_cells(value):
+        v = background.copy()
+        v[10:22, 10:22, 10:22] = value
+        return image_from(v, cells=True)
+
+    MAX, MIN = vtkVolumeMapper.MAXIMUM_INTENSITY_BLEND, vtkVolumeMapper.MINIMUM_INTENSITY_BLEND
+    scenes = (("max_ramp", MAX, point, ramp), ("min_ramp", MIN, point, ramp),
+              ("max_window", MAX, point, window), ("min_window", MIN, point, window),
+              ("max_cells", MAX, cube_cells(260), cell_window),
+              ("min_cells", MIN, cube_cells(40), cell_window))
+    worst = {}
+    for scene, blend, data, prop in scenes:
+        name = "blend_" + scene
+        ours, w2i, m, *_ = render_case(data, prop, lambda m, b=blend: (
+            m.SetBlendMode(b), m.SetSampleDistance(0.5)))
+        save_png(w2i, os.path.join(args.out, name + ".png"))
+        check(visible(ours) > 0.05, name + ": not visible")
+        for peer, cls in (("fixedpoint", vtkFixedPointVolumeRayCastMapper),
+                          ("gpu", vtkOpenGLGPUVolumeRayCastMapper)):
+            if peer == "fixedpoint" and "cells" in scene:
+                continue  # the fixed-point mapper renders cell data as points
+            ren, rw = make_window(None)
+            pm = cls()
+            pm.SetBlendMode(blend)
+            pm.SetSampleDistance(0.5)
+            pm.AutoAdjustSampleDistancesOff()
+            if peer == "fixedpoint":
+                pm.SetImageSampleDistance(1.0)
+            vol, _ = volume_for(data, prop, pm)
+            ren.AddVolume(vol)
+            standard_view(ren)
+            arr, w2i = capture(rw)
+            save_png(w2i, os.path.join(args.out, "%s_%s.png" % (name, peer)))
+            e = rmse(ours, arr)
+            worst[peer] = max(worst.get(peer, 0.0), e)
+            print("%s: RMSE ours vs %s %.2f (8-bit units)" % (name, peer, e))
+            # Measured 0.77-1.80 on points, 1.56-2.61 on cells (the GPU mapper steps through the
+            # cells, so the rim of the hole differs; skipping the cube gives 8.9 and 16.2),
+            # Debian 12, ParaView 5.11, GPU: Mesa llvmpipe.
+            bound = 3.5 if "cells" in scene else 2.5
+            check(e < bound, "%s: too far from the %s mapper (%.2f)" % (name, peer, e))
+    # Composite after a round trip through another blend mode: the same image.
+    a, *_ = render_case(point, ramp)
+    b, *_ = render_case(point, ramp, lambda m: (m.SetBlendModeToMaximumIntensity(),
+                                                 m.SetBlendModeToComposite()))
+    check(np.array_equal(a, b), "composite after a blend-mode round trip differs")
+    print("worst RMSE: %s" % worst)
+
 CASES = {
     "modes": case_modes,
     "input_kinds": case_input_kinds,
@@ -707,6 +774,7 @@ CASES = {
     "nonempty_cells": case_nonempty_cells,
     "voxel_edits": case_voxel_edits,
     "multicomponent": case_multicomponent,
+    "blend_modes": case_blend_modes,
 }
 
 os.makedirs(args.out, exist_ok=True)

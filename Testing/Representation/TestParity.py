@@ -139,6 +139,26 @@ try:
                 d.ScalarOpacityFunction = CreatePiecewiseFunction(
                     Points=[37, 0, 0.5, 0, 120, 0, 0.5, 0, 277, 0.4, 0.5, 0])
             parity(arrays, ("POINTS", "pair", "X"), configure, 1.2)  # measured 0.45
+    elif case == "max_intensity":
+        def configure(d):
+            GetOpacityTransferFunction("RTData").Points = [
+                37, 0, 0.5, 0, 100, 0, 0.5, 0, 277, 0.9, 0.5, 0]
+            # VTK_MAXIMUM_INTENSITY_BLEND (1). ParaView 5.11's BlendMode enumeration lists only
+            # Composite, Isosurface and Slice, so the value goes in past the domain; "Volume"'s
+            # smart mapper draws it, as does "Octree Volume".
+            d.GetProperty("BlendMode").SetElement(0, 1)
+            d.UpdateVTKObjects()
+        d = parity(wavelet, ("POINTS", "RTData"), configure, 2.0)  # measured 0.82
+        # And it is a projection, not the composite picture.
+        mip = ovtest.read_png(os.path.join(out, "max_intensity_Octree_Volume.png"))
+        d.SetRepresentationType("Octree Volume")
+        d.GetProperty("BlendMode").SetElement(0, 0)
+        d.UpdateVTKObjects()
+        path = os.path.join(out, "max_intensity_composite.png")
+        SaveScreenshot(path, GetActiveView())
+        e = ovtest.rmse(mip, ovtest.read_png(path))
+        print("max_intensity: projection vs composite RMSE %.2f" % e)
+        check(e > 5, "the maximum intensity projection looks like the composite image")
     else:
         raise RuntimeError("unknown case " + case)
 
