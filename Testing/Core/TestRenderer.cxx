@@ -560,3 +560,51 @@ TEST(Renderer, FastPathMatchesReference)
   rs.interpolation = ov::Interpolation::Nearest;
   EXPECT_FALSE(ov::Render(small.view, tree, &tf, cam, rs, img).fastPath) << "nearest";
 }
+
+// Maximum and minimum intensity projection of cell data seen straight down the columns: each
+// pixel holds the column's extreme, classified once (opacity as the function gives it). With
+// opacity zero above 0.5 the octree calls the high cells empty; the projections must still see
+// them (a column whose maximum is above 0.5 is transparent, not the colour of a lower cell).
+TEST(Renderer, IntensityProjectionsTakeTheColumnExtreme)
+{
+  const std::array<std::int64_t, 3> d{ 5, 5, 5 };
+  auto value = [](std::int64_t i, std::int64_t j, std::int64_t k)
+  { return 0.03 + 0.9 * double((i * 37 + j * 11 + k * 53 + i * j * k * 7) % 19) / 18.0; };
+  const OwnedVolume vol = ovtest::MakeVolume(d, ov::VoxelType::Float32, ov::Centering::Cell, value);
+  const ov::TransferFunction ramp =
+    ov::TransferFunction::FromNodes({ { 0, 1, 1, 1, 0 }, { 1, 1, 1, 1, 1 } }, 4096, 1.0);
+  const ov::TransferFunction window = ov::TransferFunction::FromNodes(
+    { { 0, 1, 1, 1, 0 }, { 0.5, 1, 1, 1, 0.5 }, { 0.5001, 1, 1, 1, 0 }, { 1, 1, 1, 1, 0 } }, 4096,
+    1.0);
+  const ov::Camera cam = TopDown(vol.view, 10, 10, 2.5); // pixels 2i, 2i+1 see column i
+  for (const ov::TransferFunction* tf : { &ramp, &window })
+  {
+    ov::Octree tree;
+    ASSERT_TRUE(tree.Build(vol.view, tf));
+    for (auto mode :
+      { ov::CompositingMode::MaximumIntensity, ov::CompositingMode::MinimumIntensity })
+    {
+      ov::RenderSettings rs;
+      rs.mode = mode;
+      ov::Image img;
+      ASSERT_EQ(ov::Render(vol.view, tree, tf, cam, rs, img).error, "");
+      for (int y = 0; y < 10; ++y)
+      {
+        for (int x = 0; x < 10; ++x)
+        {
+          double extreme = value(x / 2, y / 2, 0);
+          for (std::int64_t k = 1; k < d[2]; ++k)
+          {
+            const double v = value(x / 2, y / 2, k);
+            extreme = mode == ov::CompositingMode::MaximumIntensity ? std::max(extreme, v)
+                                                                    : std::min(extreme, v);
+          }
+          const double a = tf == &ramp ? extreme : (extreme <= 0.5 ? extreme : 0.0);
+          const float* p = &img.rgba[4 * std::size_t(y * 10 + x)];
+          EXPECT_NEAR(p[3], a, 2e-3) << x << "," << y;
+          EXPECT_NEAR(p[0], a, 2e-3) << x << "," << y; // white, premultiplied
+        }
+      }
+    }
+  }
+}
