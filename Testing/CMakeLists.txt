@@ -29,7 +29,7 @@ gtest_discover_tests(ovCoreTests
 
 # The kernel against an independent float64 reference of the emission-absorption integral.
 add_executable(ovAccuracyTests Reference/TestAccuracy.cxx Reference/TestPreIntegration.cxx
-  Reference/TestPreIntegratedRendering.cxx)
+  Reference/TestPreIntegratedRendering.cxx Reference/TestShortenedSteps.cxx)
 target_include_directories(ovAccuracyTests PRIVATE Core Reference)
 target_link_libraries(ovAccuracyTests PRIVATE OctreeVolumeCore GTest::gtest GTest::gtest_main)
 gtest_discover_tests(ovAccuracyTests

@@ -265,6 +265,119 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
   const bool thinX = n[0] == 1;
   const FastTables& tb = f.Fast;
   const float* opacityTable = firstHit ? tb.O.data() : tb.A.data();
+  // Shortened steps (Frame::FineSteps): per block of 2^StepLevel cells, the number of samples a
+  // nominal step takes; their opacities from the tables of h / 2 and h / 4 (FastTables::A).
+  const std::int32_t* fine = f.FineSteps.empty() ? nullptr : f.FineSteps.data();
+  const int fineLevel = f.StepLevel;
+  const std::int32_t fbx = std::int32_t(f.BlockDims[0]), fby = std::int32_t(f.BlockDims[1]);
+  const std::int32_t pairs = tb.PairsPerStep;
+
+  // Value, colour and opacity at distance t of every lane (opacities from the table at offset
+  // aOff); the lanes' blocks of the step field when `block` is given.
+  auto classify = [&](VF t, VI aOff, VF rgb[3], VF& a, VI* block)
+  {
+    VI ci[3];
+    VF w[3];
+    for (int q = 0; q < 3; ++q)
+    {
+      const VF p = hn::MulAdd(t, vD[q], vO[q]);
+      ci[q] = hn::Min(hn::Max(hn::ConvertTo(di, hn::Floor(p)), hn::Zero(di)),
+        hn::Set(di, std::int32_t(cells[q] - 1)));
+      w[q] = hn::Min(hn::Max(hn::Sub(p, hn::ConvertTo(df, ci[q])), hn::Zero(df)), hn::Set(df, 1.f));
+    }
+    if (block)
+    {
+      *block = hn::Add(hn::ShiftRightSame(ci[0], fineLevel),
+        hn::Mul(hn::Add(hn::ShiftRightSame(ci[1], fineLevel),
+                  hn::Mul(hn::ShiftRightSame(ci[2], fineLevel), hn::Set(di, fby))),
+          hn::Set(di, fbx)));
+    }
+    const VI off =
+      hn::Add(hn::Add(ci[0], hn::Mul(ci[1], hn::Set(di, sy))), hn::Mul(ci[2], hn::Set(di, sz)));
+    VF v[8];
+    GatherPair(vox, off, thinX, v[0], v[1]);
+    GatherPair(vox, hn::Add(off, dy), thinX, v[2], v[3]);
+    GatherPair(vox, hn::Add(off, dz), thinX, v[4], v[5]);
+    GatherPair(vox, hn::Add(hn::Add(off, dy), dz), thinX, v[6], v[7]);
+    const VF x00 = Lerp(v[0], v[1], w[0]), x10 = Lerp(v[2], v[3], w[0]);
+    const VF x01 = Lerp(v[4], v[5], w[0]), x11 = Lerp(v[6], v[7], w[0]);
+    const VF s = Lerp(Lerp(x00, x10, w[1]), Lerp(x01, x11, w[1]), w[2]);
+    // Table position as StepTable::Lookup; NaN is transparent.
+    VF x = hn::Mul(hn::Sub(s, hn::Set(df, tb.Min)), hn::Set(df, tb.Scale));
+    x = hn::Min(hn::Max(x, hn::Zero(df)), hn::Set(df, tb.Last));
+    const VI i = hn::Min(hn::ConvertTo(di, x), hn::Set(di, tb.LastPair));
+    const VI i2 = hn::ShiftLeft<1>(i);
+    const VF u = hn::Sub(x, hn::ConvertTo(df, i));
+    auto entry = [&](const float* table, VI at)
+    {
+      VF e0, e1;
+      GatherPairs64(table, at, e0, e1);
+      return Lerp(e0, e1, u);
+    };
+    rgb[0] = entry(tb.R.data(), i2);
+    rgb[1] = entry(tb.G.data(), i2);
+    rgb[2] = entry(tb.B.data(), i2);
+    a = hn::IfThenElseZero(hn::Eq(s, s), entry(opacityTable, hn::Add(i2, aOff)));
+  };
+
+  // Blends a sample of the lanes in `mask` (their sample index vk), with early termination.
+  auto blend = [&](VF rgb[3], VF a, decltype(hn::Eq(vLast, vLast)) mask, VI vk)
+  {
+    const auto fActive = hn::RebindMask(df, mask);
+    auto contributes = hn::And(fActive, hn::Gt(a, hn::Zero(df)));
+    if (firstHit)
+    {
+      contributes = hn::And(contributes, hn::Ge(a, threshold));
+    }
+    if (hn::AllFalse(df, contributes))
+    {
+      return;
+    }
+    const VF aUsed = hn::IfThenElseZero(contributes, a);
+    const VD ah[2] = { hn::PromoteTo(dd, hn::LowerHalf(dh, aUsed)),
+      hn::PromoteTo(dd, hn::UpperHalf(dh, aUsed)) };
+    auto depthMask = hn::RebindMask(di, contributes);
+    if (!rev)
+    {
+      depthMask = hn::And(depthMask, hn::Lt(depthK, hn::Zero(di))); // the first one
+    }
+    depthK = hn::IfThenElse(depthMask, vk, depthK);
+    for (int half = 0; half < 2; ++half)
+    {
+      VD rgbh[3];
+      for (int q = 0; q < 3; ++q)
+      {
+        rgbh[q] = hn::PromoteTo(dd, half ? hn::UpperHalf(dh, rgb[q]) : hn::LowerHalf(dh, rgb[q]));
+      }
+      if constexpr (firstHit)
+      {
+        const auto m = hn::Gt(ah[half], zero);
+        for (int q = 0; q < 3; ++q)
+        {
+          c[half][q] = hn::IfThenElse(m, rgbh[q], c[half][q]);
+        }
+        alpha[half] = hn::IfThenElse(m, one, alpha[half]);
+      }
+      else if constexpr (rev)
+      {
+        BlendBackToFront(c[half], alpha[half], rgbh, ah[half], one);
+      }
+      else
+      {
+        BlendFrontToBack(c[half], alpha[half], rgbh, ah[half], one);
+      }
+    }
+    if (!rev)
+    {
+      // Early termination (first hit: the hit itself) per lane.
+      const auto stopLo = firstHit ? hn::Ge(alpha[0], one) : hn::Ge(alpha[0], stopAt);
+      const auto stopHi = firstHit ? hn::Ge(alpha[1], one) : hn::Ge(alpha[1], stopAt);
+      const VF flags = hn::Combine(df, hn::DemoteTo(dh, hn::IfThenElseZero(stopHi, one)),
+        hn::DemoteTo(dh, hn::IfThenElseZero(stopLo, one)));
+      liveMask = hn::AndNot(hn::RebindMask(di, hn::Gt(flags, hn::Zero(df))), liveMask);
+      hn::Store(hn::IfThenElseZero(liveMask, hn::Set(di, 1)), di, live);
+    }
+  };
 
   // The shared sample index: the lowest (highest, reversed) next sample of any live lane.
   auto start = [&]()
@@ -286,43 +399,11 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
     auto active = hn::And(liveMask, hn::AndNot(hn::Gt(vLo, vk), hn::Lt(vk, vHi)));
     if (!hn::AllFalse(di, active))
     {
-      st.samples += hn::CountTrue(di, active);
       // Positions A + (J0 + k -+ 1/2) H, cells, weights, corners, trilinear value.
       const VF t = hn::MulAdd(hn::Add(vBase, hn::ConvertTo(df, vk)), vH, vAnchor);
-      VI ci[3];
-      VF w[3];
-      for (int a = 0; a < 3; ++a)
-      {
-        const VF p = hn::MulAdd(t, vD[a], vO[a]);
-        ci[a] = hn::Min(hn::Max(hn::ConvertTo(di, hn::Floor(p)), hn::Zero(di)),
-          hn::Set(di, std::int32_t(cells[a] - 1)));
-        w[a] =
-          hn::Min(hn::Max(hn::Sub(p, hn::ConvertTo(df, ci[a])), hn::Zero(df)), hn::Set(df, 1.f));
-      }
-      const VI off =
-        hn::Add(hn::Add(ci[0], hn::Mul(ci[1], hn::Set(di, sy))), hn::Mul(ci[2], hn::Set(di, sz)));
-      VF v[8];
-      GatherPair(vox, off, thinX, v[0], v[1]);
-      GatherPair(vox, hn::Add(off, dy), thinX, v[2], v[3]);
-      GatherPair(vox, hn::Add(off, dz), thinX, v[4], v[5]);
-      GatherPair(vox, hn::Add(hn::Add(off, dy), dz), thinX, v[6], v[7]);
-      const VF x00 = Lerp(v[0], v[1], w[0]), x10 = Lerp(v[2], v[3], w[0]);
-      const VF x01 = Lerp(v[4], v[5], w[0]), x11 = Lerp(v[6], v[7], w[0]);
-      const VF s = Lerp(Lerp(x00, x10, w[1]), Lerp(x01, x11, w[1]), w[2]);
-      // Table position as StepTable::Lookup; NaN is transparent.
-      VF x = hn::Mul(hn::Sub(s, hn::Set(df, tb.Min)), hn::Set(df, tb.Scale));
-      x = hn::Min(hn::Max(x, hn::Zero(df)), hn::Set(df, tb.Last));
-      const VI i = hn::Min(hn::ConvertTo(di, x), hn::Set(di, tb.LastPair));
-      const VI i2 = hn::ShiftLeft<1>(i);
-      const VF u = hn::Sub(x, hn::ConvertTo(df, i));
-      auto entry = [&](const float* pairs)
-      {
-        VF e0, e1;
-        GatherPairs64(pairs, i2, e0, e1);
-        return Lerp(e0, e1, u);
-      };
-      VF rgb[3] = { entry(tb.R.data()), entry(tb.G.data()), entry(tb.B.data()) };
-      VF a = hn::IfThenElseZero(hn::Eq(s, s), entry(opacityTable));
+      VF rgb[3], a;
+      VI block = hn::Zero(di);
+      classify(t, hn::Zero(di), rgb, a, fine ? &block : nullptr);
       if (!firstHit)
       {
         // Partial steps from the reference classifier.
@@ -353,58 +434,37 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
           }
         }
       }
-      const auto fActive = hn::RebindMask(df, active);
-      auto contributes = hn::And(fActive, hn::Gt(a, hn::Zero(df)));
-      if (firstHit)
+      // Lanes whose sample lies in a block of shortened steps take n samples of h / n centred
+      // in their nominal step instead (whole steps only: partial steps stay single).
+      auto sub = hn::And(active, hn::Lt(vk, hn::Zero(di))); // none
+      VI nSub = hn::Set(di, 1);
+      if (fine)
       {
-        contributes = hn::And(contributes, hn::Ge(a, threshold));
+        nSub = hn::IfThenElse(active, hn::GatherIndex(di, fine, block), nSub);
+        sub = hn::AndNot(hn::Or(hn::Eq(vk, hn::Zero(di)), hn::Eq(vk, vLast)),
+          hn::And(active, hn::Gt(nSub, hn::Set(di, 1))));
       }
-      if (!hn::AllFalse(df, contributes))
+      const auto single = hn::AndNot(sub, active);
+      st.samples += hn::CountTrue(di, single);
+      blend(rgb, a, single, vk);
+      if (!hn::AllFalse(di, sub))
       {
-        const VF aUsed = hn::IfThenElseZero(contributes, a);
-        const VD ah[2] = { hn::PromoteTo(dd, hn::LowerHalf(dh, aUsed)),
-          hn::PromoteTo(dd, hn::UpperHalf(dh, aUsed)) };
-        auto depthMask = hn::RebindMask(di, contributes);
-        if (!rev)
+        const VF invN = hn::Div(hn::Set(df, 1.f), hn::ConvertTo(df, nSub));
+        const VI aOff =
+          hn::IfThenElse(hn::Eq(nSub, hn::Set(di, 2)), hn::Set(di, pairs), hn::Set(di, 2 * pairs));
+        for (int jj = 0; jj < 4; ++jj)
         {
-          depthMask = hn::And(depthMask, hn::Lt(depthK, hn::Zero(di))); // the first one
-        }
-        depthK = hn::IfThenElse(depthMask, vk, depthK);
-        for (int half = 0; half < 2; ++half)
-        {
-          VD rgbh[3];
-          for (int q = 0; q < 3; ++q)
+          const int j = rev ? 3 - jj : jj;
+          const auto m = hn::And(hn::And(sub, liveMask), hn::Gt(nSub, hn::Set(di, j)));
+          if (hn::AllFalse(di, m))
           {
-            rgbh[q] =
-              hn::PromoteTo(dd, half ? hn::UpperHalf(dh, rgb[q]) : hn::LowerHalf(dh, rgb[q]));
+            continue;
           }
-          if constexpr (firstHit)
-          {
-            const auto m = hn::Gt(ah[half], zero);
-            for (int q = 0; q < 3; ++q)
-            {
-              c[half][q] = hn::IfThenElse(m, rgbh[q], c[half][q]);
-            }
-            alpha[half] = hn::IfThenElse(m, one, alpha[half]);
-          }
-          else if constexpr (rev)
-          {
-            BlendBackToFront(c[half], alpha[half], rgbh, ah[half], one);
-          }
-          else
-          {
-            BlendFrontToBack(c[half], alpha[half], rgbh, ah[half], one);
-          }
-        }
-        if (!rev)
-        {
-          // Early termination (first hit: the hit itself) per lane.
-          const auto stopLo = firstHit ? hn::Ge(alpha[0], one) : hn::Ge(alpha[0], stopAt);
-          const auto stopHi = firstHit ? hn::Ge(alpha[1], one) : hn::Ge(alpha[1], stopAt);
-          const VF flags = hn::Combine(df, hn::DemoteTo(dh, hn::IfThenElseZero(stopHi, one)),
-            hn::DemoteTo(dh, hn::IfThenElseZero(stopLo, one)));
-          liveMask = hn::AndNot(hn::RebindMask(di, hn::Gt(flags, hn::Zero(df))), liveMask);
-          hn::Store(hn::IfThenElseZero(liveMask, hn::Set(di, 1)), di, live);
+          st.samples += hn::CountTrue(di, m);
+          // The centre of part j of the nominal step [t - h/2, t + h/2].
+          const VF frac = hn::MulSub(hn::Set(df, float(j) + 0.5f), invN, hn::Set(df, 0.5f));
+          classify(hn::MulAdd(frac, vH, t), aOff, rgb, a, nullptr);
+          blend(rgb, a, m, vk);
         }
       }
     }
@@ -674,6 +734,21 @@ bool FastPathApplies(Frame& f, const Octree& tree)
       t.B[2 * i + h] = st.RGBA[4 * e + 2];
       t.A[2 * i + h] = st.RGBA[4 * e + 3];
       t.O[2 * i + h] = st.Opacity[e];
+    }
+  }
+  t.PairsPerStep = std::int32_t(2 * m);
+  if (!f.FineSteps.empty())
+  {
+    // Opacities of steps of h / 2 and h / 4 (the colours are the same), after those of h.
+    for (const int div : { 2, 4 })
+    {
+      const StepTable sub = f.TF->Steps(f.Settings.sampleDistance / div);
+      for (std::size_t i = 0; i < m; ++i)
+      {
+        const std::size_t j = std::min(i + 1, m - 1);
+        t.A.push_back(sub.RGBA[4 * i + 3]);
+        t.A.push_back(sub.RGBA[4 * j + 3]);
+      }
     }
   }
   t.Min = float(st.Min);

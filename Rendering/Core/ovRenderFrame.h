@@ -34,6 +34,8 @@ namespace ov
 struct FastTables
 {
   std::vector<float> R, G, B, A, O;
+  // A holds the pairs for steps of h, then (with Frame::FineSteps) of h / 2 and h / 4.
+  std::int32_t PairsPerStep = 0;
   float Min = 0, Scale = 0, Last = 0;
   int LastPair = 0;
 };
@@ -96,6 +98,10 @@ struct Frame
   // is empty; empty vector: fixed steps.
   static constexpr signed char EmptyBlock = -128;
   std::vector<signed char> BlockShift;
+  // Shortened steps of point sampling on the SIMD path (ovFastPath.cxx): per block of
+  // 2^StepLevel cells the number of samples (1, 2 or 4) a nominal step takes there, each a
+  // step of sampleDistance / that number; 1 in empty blocks. Empty: every step nominal.
+  std::vector<std::int32_t> FineSteps;
   std::array<std::int64_t, 3> BlockDims{ 0, 0, 0 };
   int StepLevel = 0;
 };

@@ -238,6 +238,57 @@ void PrepareAdaptiveSteps(Frame& f, const Octree& octree, double minSpacing)
     });
 }
 
+// Shortened steps of point sampling (ovFastPath.cxx): per block of the step field the number
+// of samples a nominal step takes there, from the data and the transfer function alone; 1 where
+// the block is empty (by the octree whenever it is built, UseOctree on or off alike), so that
+// samples the octree skips stay single samples in a transparent block either way.
+void PrepareFineSteps(Frame& f, const Octree& octree, double minSpacing)
+{
+  const StepField* field = f.Settings.adaptiveSteps;
+  const int level = StepField::Level;
+  const bool built = octree.IsBuilt() && octree.Dimensions(0) == f.CellDims;
+  const bool treeOk = built && octree.NumberOfLevels() > level;
+  if (!field || !field->Matches(*f.Vol) || f.Settings.sampleAnchor.enabled || (built && !treeOk) ||
+    f.Settings.mode == CompositingMode::FirstHit)
+  {
+    return;
+  }
+  const auto& dims = field->BlockDims();
+  std::vector<std::int32_t> fine(std::size_t(dims[0] * dims[1] * dims[2]), 1);
+  const PreIntegration& pi = f.TF->PreIntegrated();
+  const double h = f.Settings.sampleDistance;
+  bool any = false;
+  std::vector<unsigned char> anyRow(std::size_t(dims[2]), 0);
+  ParallelFor(dims[2], f.Settings.numberOfThreads,
+    [&](std::int64_t k)
+    {
+      for (std::int64_t j = 0; j < dims[1]; ++j)
+      {
+        for (std::int64_t i = 0; i < dims[0]; ++i)
+        {
+          const std::size_t b = field->Index(i, j, k);
+          const bool empty = treeOk ? octree.Count(level, i, j, k) == 0
+                                    : !f.TF->MayBeVisible(field->Min(b), field->Max(b));
+          if (!empty)
+          {
+            fine[b] = 1 << -field->FineShiftFor(b, pi, h, minSpacing);
+            anyRow[std::size_t(k)] |= fine[b] > 1 ? 1 : 0;
+          }
+        }
+      }
+    });
+  for (unsigned char r : anyRow)
+  {
+    any = any || r != 0;
+  }
+  if (any)
+  {
+    f.StepLevel = level;
+    f.BlockDims = dims;
+    f.FineSteps = std::move(fine);
+  }
+}
+
 RenderSettings Sanitized(RenderSettings s, const Volume& vol)
 {
   const double minSpacing = std::min({ vol.spacing[0], vol.spacing[1], vol.spacing[2] });
@@ -675,17 +726,32 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
   {
     PrepareAdaptiveSteps(f, octree, minSpacing);
   }
+  else if (tf && volume.centering == Centering::Point && !IsPackedRGBA(volume.type) &&
+    volume.color == DependentColor::None)
+  {
+    PrepareFineSteps(f, octree, minSpacing);
+  }
   const double valueSpan =
     IsPackedRGBA(volume.type) || !tf ? 1.0 : std::max(tf->RangeMax() - tf->RangeMin(), 1e-300);
   f.FlatGradient = 1e-12 * valueSpan / minSpacing;
 
   f.UseFast = FastPathApplies(f, octree);
+  if (!f.UseFast)
+  {
+    f.FineSteps.clear(); // the reference path samples at the nominal step
+  }
   if (f.UseFast && settings.leafLevel < 0)
   {
     // The SIMD path samples so much cheaper than it walks that coarser segments win: 16^3-cell
     // blocks measured 25-40 % faster than 4^3 on the sparse and shell 256^3 scenes (1 thread),
     // the same on dense.
     f.LeafLevel = 4;
+  }
+  if (f.UseFast && !f.FineSteps.empty())
+  {
+    // A sample the octree skips must lie in an empty block of the step field, where it stays a
+    // single (transparent) sample as without the octree: leaves no finer than those blocks.
+    f.LeafLevel = std::max(f.LeafLevel, StepField::Level);
   }
 
   int x0, y0, x1, y1;

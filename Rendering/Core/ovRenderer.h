@@ -181,9 +181,11 @@ struct RenderSettings
   /// between them, instead of sampled at step midpoints. First hit is unaffected.
   bool preIntegration = false;
   /// With preIntegration: the step per block of 8^3 cells from these figures (built for this
-  /// volume; ovStepField.h), between sampleDistance / 4 and 4 sampleDistance. nullptr, or a
-  /// field not built for the volume: fixed steps. Ignored with sampleAnchor (pieces of a
-  /// dataset would choose their steps from different blocks).
+  /// volume; ovStepField.h), between sampleDistance / 4 and 4 sampleDistance. Point sampling
+  /// on the SIMD path (Frame::UseFast, front to back and back to front): steps shortened per
+  /// block to sampleDistance / 2 or / 4 (StepField::FineShiftFor). nullptr, or a field not
+  /// built for the volume: fixed steps. Ignored with sampleAnchor (pieces of a dataset would
+  /// choose their steps from different blocks).
   const StepField* adaptiveSteps = nullptr;
   /// Octree level whose cells bound the sampled stretches of point data (0 = single cells;
   /// samples in empty cells of a non-empty block cost time but add nothing); -1 = automatic.

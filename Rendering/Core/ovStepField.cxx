@@ -35,6 +35,7 @@ void StepField::Clear()
   this->Lo.clear();
   this->Hi.clear();
   this->Curv.clear();
+  this->Slp.clear();
   this->Blocks = { 0, 0, 0 };
   this->Cells = { 0, 0, 0 };
 }
@@ -65,6 +66,7 @@ bool StepField::Build(const Volume& volume, int threads)
   this->Lo.assign(count, std::numeric_limits<float>::infinity());
   this->Hi.assign(count, -std::numeric_limits<float>::infinity());
   this->Curv.assign(count, 0.f);
+  this->Slp.assign(count, 0.f);
   this->Compute(
     volume, { 0, this->Blocks[0] - 1, 0, this->Blocks[1] - 1, 0, this->Blocks[2] - 1 }, threads);
   return true;
@@ -109,6 +111,7 @@ void StepField::Compute(
           std::vector<double> lo(std::size_t(wi * wj), std::numeric_limits<double>::infinity());
           std::vector<double> hi(lo.size(), -std::numeric_limits<double>::infinity());
           std::vector<double> curv(lo.size(), 0.0);
+          std::vector<double> slope(lo.size(), 0.0);
           using T = typename std::decay_t<decltype(vox)>::Stored;
           for (std::int64_t k = k0; k <= k1; ++k)
           {
@@ -157,6 +160,20 @@ void StepField::Compute(
                 {
                   c = std::max(c, std::fabs(d(zp[i + 1]) - d(r0[i + 1]) - d(zp[i]) + v));
                 }
+                // First differences to the forward neighbours (the cells' edges).
+                double g = 0;
+                if (xf)
+                {
+                  g = std::max(g, std::fabs(d(r0[i + 1]) - v));
+                }
+                if (hasYp)
+                {
+                  g = std::max(g, std::fabs(d(yp[i]) - v));
+                }
+                if (hasZp)
+                {
+                  g = std::max(g, std::fabs(d(zp[i]) - v));
+                }
                 const std::int64_t biA = std::min(i / B, this->Blocks[0] - 1);
                 const std::int64_t biB = (i % B == 0 && i > 0) ? i / B - 1 : biA;
                 for (std::int64_t bj : { bjA, bjB })
@@ -181,6 +198,10 @@ void StepField::Compute(
                     {
                       curv[b] = c;
                     }
+                    if (g > slope[b])
+                    {
+                      slope[b] = g;
+                    }
                   }
                 }
               }
@@ -195,6 +216,7 @@ void StepField::Compute(
               this->Lo[dst] = Down(lo[src]);
               this->Hi[dst] = Up(hi[src]);
               this->Curv[dst] = Up(curv[src]);
+              this->Slp[dst] = Up(slope[src]);
             }
           }
         });
@@ -223,6 +245,22 @@ int StepField::ShiftFor(
     ++m;
   }
   while (m <= 0 && m > MinShift && e * std::ldexp(1.0, 2 * m) > FineTolerance())
+  {
+    --m;
+  }
+  return m;
+}
+
+//------------------------------------------------------------------------------
+int StepField::FineShiftFor(
+  std::size_t b, const PreIntegration& pi, double nominal, double minSpacing) const
+{
+  // Optical depth per world unit per scalar unit, times scalar units per voxel: how fast the
+  // extinction changes along a voxel of path; times h^2 / spacing (h in world units).
+  const double p = pi.Sensitivity(this->Lo[b], this->Hi[b]) * double(this->Slp[b]) * nominal *
+    nominal / minSpacing;
+  int m = 0;
+  while (m > MinShift && p * std::ldexp(1.0, 2 * m) > PointTolerance())
   {
     --m;
   }

@@ -12,6 +12,8 @@
  * - its curvature: the largest absolute second difference of the points in the block, along each
  *   axis (the jumps of the trilinear field's slope at cell faces) and across each pair of axes
  *   (the twist of the trilinear field inside a cell), in scalar units per voxel^2.
+ * - its slope: the largest absolute first difference of neighbouring points in the block along
+ *   each axis (scalar units per voxel), how fast a ray can cross the block's values.
  * StepFor() combines them with the transfer function's sensitivity into a step for the block:
  * the nominal step times 2^m, m in [-2, 2], from the block's error figure
  *   e = Sensitivity(range) * 3 curvature / 8 * spacing_min
@@ -20,6 +22,14 @@
  * or the data is nearly linear, short ones where both curve. Everything depends on the data and
  * the transfer function only, never on the ray, the octree or the thread, so the images stay
  * deterministic.
+ *
+ * Point sampling (no pre-integration) errs where the classification changes fast along the ray
+ * (Bergner et al. 2006: the rate a sample needs is the transfer function's frequency times the
+ * data's): FineShiftFor() shortens the step of a block, to the nominal step times 2^m with m in
+ * [MinShift, 0], while the block's point-sampling figure
+ *   p = Sensitivity(range) * slope * h^2 / spacing_min      (h the step in world units)
+ * (the change of optical depth per step across one step) is over PointTolerance. The SIMD path
+ * (ovFastPath.cxx) takes 2^-m samples of a nominal step's length / 2^-m in such blocks.
  */
 #pragma once
 
@@ -51,6 +61,13 @@ public:
   static constexpr int MinShift = -2;
   static constexpr int MaxShift = 2;
 
+  /// Point sampling: steps are shortened while the block's figure p (see the file comment) is
+  /// over PointTolerance. Measured (benchmark.py, 256^3 into 512^2, sample distance 1, RMSE in
+  /// 8-bit units, samples against fixed half-voxel steps): tolerance 0.2: shell 0.22, MRI 0.16;
+  /// 0.3: shell 0.26 (0.78x the samples), MRI 0.19 (1.06x); 0.5: shell 0.27 (0.75x), MRI 0.20
+  /// (0.81x); 1: shell 0.66, MRI 0.33 (the fixed one-voxel steps' 0.68 and 0.58).
+  static constexpr double PointTolerance() { return 0.4; }
+
   /// Computes the figures of a point-data volume (parallel, `threads` 0 = all); false (and not
   /// built) for cell data or packed voxels, which need no steps.
   bool Build(const Volume& volume, int threads = 0);
@@ -70,6 +87,7 @@ public:
   float Min(std::size_t b) const { return this->Lo[b]; }
   float Max(std::size_t b) const { return this->Hi[b]; }
   float Curvature(std::size_t b) const { return this->Curv[b]; }
+  float Slope(std::size_t b) const { return this->Slp[b]; }
 
   /// log2 of the step of block b relative to the nominal step `nominal` (world units), in
   /// [MinShift, MaxShift] (see CoarseTolerance); the figure is the block's error estimate in
@@ -77,13 +95,19 @@ public:
   /// smallest spacing, the unit of SampleDistance).
   int ShiftFor(std::size_t b, const PreIntegration& pi, double nominal, double minSpacing) const;
 
+  /// log2 of the step of block b for point sampling, relative to the nominal step `nominal`
+  /// (world units), in [MinShift, 0]: shortened while the block's point-sampling figure is over
+  /// PointTolerance (see the file comment). 0 for a block whose classification is constant.
+  int FineShiftFor(
+    std::size_t b, const PreIntegration& pi, double nominal, double minSpacing) const;
+
 private:
   void Compute(const Volume& volume, const std::array<std::int64_t, 6>& blocks, int threads);
 
   std::array<std::int64_t, 3> Blocks{ 0, 0, 0 };
   std::array<std::int64_t, 3> Cells{ 0, 0, 0 };
   // Stored in float, widened outwards so that the range still holds every value.
-  std::vector<float> Lo, Hi, Curv;
+  std::vector<float> Lo, Hi, Curv, Slp;
 };
 
 } // namespace ov

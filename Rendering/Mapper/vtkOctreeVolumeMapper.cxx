@@ -840,7 +840,7 @@ bool vtkOctreeVolumeMapper::UpdateOctree()
   {
     return this->UpdateOctree(); // too many edits: rebuilt instead
   }
-  if (!packed && this->PreIntegration && this->AdaptiveSteps && !in.Steps.Matches(in.Volume))
+  if (!packed && this->AdaptiveSteps && !in.Steps.Matches(in.Volume))
   {
     in.Steps.Build(in.Volume, this->NumberOfThreads); // point data only (false for cells)
   }
@@ -1014,9 +1014,7 @@ bool vtkOctreeVolumeMapper::UpdateSettings()
   rs.imagePart = std::min(this->ImagePart, this->NumberOfImageParts - 1);
   rs.useOctree = this->UseOctree;
   rs.preIntegration = this->PreIntegration;
-  rs.adaptiveSteps = this->PreIntegration && this->AdaptiveSteps && in.Steps.Matches(in.Volume)
-    ? &in.Steps
-    : nullptr;
+  rs.adaptiveSteps = this->AdaptiveSteps && in.Steps.Matches(in.Volume) ? &in.Steps : nullptr;
   rs.interpolation = prop->GetInterpolationType() == VTK_NEAREST_INTERPOLATION
     ? ov::Interpolation::Nearest
     : ov::Interpolation::Linear;

@@ -188,9 +188,12 @@ public:
   /**
    * With PreIntegration: the step per block of 8^3 voxels between a quarter and four times
    * SampleDistance, from how much the data curves there and how fast the transfer function
-   * changes over the block's values (shorter on thin features, longer on smooth fields);
-   * SampleDistance keeps scaling every step. Default on. Off, or with a sample grid shared
-   * between pieces of a dataset (SetSampleGridBounds), every step is SampleDistance.
+   * changes over the block's values (shorter on thin features, longer on smooth fields).
+   * Without it (point sampling on the SIMD path, the default): the step of a block shortened
+   * to a half or a quarter of SampleDistance where the transfer function is steep over the
+   * block's values and the data crosses them fast, SampleDistance elsewhere. SampleDistance
+   * keeps scaling every step. Default on. Off, or with a sample grid shared between pieces of
+   * a dataset (SetSampleGridBounds), every step is SampleDistance.
    */
   vtkSetMacro(AdaptiveSteps, bool);
   vtkGetMacro(AdaptiveSteps, bool);

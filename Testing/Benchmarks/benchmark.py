@@ -33,12 +33,17 @@ p.add_argument("--quick", action="store_true", help="small sizes, for CI (about 
 p.add_argument("--only", default="", help="comma-separated scene names (default: all)")
 p.add_argument("--skip-large", action="store_true", help="no 512^3 volumes")
 p.add_argument("--skip-small", action="store_true", help="no 64^3 volumes (full mode)")
+p.add_argument("--small-only", action="store_true", help="only the 64^3 volumes (full mode)")
 p.add_argument("--labels", default="", help="only rows whose label contains one of these "
                "comma-separated strings, and no extras (to add rows to an earlier run)")
 p.add_argument("--exclude", default="", help="leave out rows whose label contains one of these "
                "comma-separated strings")
 p.add_argument("--report", default="", help="write results.md and plots from this results.json "
                "without measuring")
+p.add_argument("--views", type=int, default=0, help="compare in only the first N views "
+               "(default: all three)")
+p.add_argument("--no-convergence", action="store_true", help="skip the reference at half the "
+               "step (its convergence check)")
 p.add_argument("--ref-cache", default="", help="folder keeping reference images between runs "
                "(keyed by a hash of the scene's data and the reference's whole spec)")
 a = p.parse_args()
@@ -522,6 +527,7 @@ def render_row(scene, spec, size, refs, frames, still_frames, data_cache):
     rw.Render()
     rw.WaitForCompletion()
     first = 1000 * (time.perf_counter() - t0)
+    samples = m.GetLastSamples() if hasattr(m, "GetLastSamples") else None  # ours: samples taken
     images = [capture(rw)]
     orbit = []
     for f in range(frames):
@@ -547,6 +553,8 @@ def render_row(scene, spec, size, refs, frames, still_frames, data_cache):
                still_ms=statistics.median(still) if still else None)
     if spec["mapper"] == "smart":
         row["smart_mode"] = m.GetLastUsedRenderMode()
+    if samples is not None:
+        row["samples"] = int(samples)  # first view's frame: a cost that the machine's load leaves alone
     blank = max(float(img.max()) for img in images) < 8
     row["blank"] = blank
     if refs and spec["mode"] != "firsthit":
@@ -628,6 +636,8 @@ else:
                     sds=[2.0, 1.0, 0.5, 0.25], extra_modes=True)]
 if a.skip_small and not a.quick:
     configs = configs[-1:]
+if a.small_only and not a.quick:
+    configs = configs[:1]
 only = set(filter(None, a.only.split(",")))
 rows, convergence = [], []
 t_start = time.perf_counter()
@@ -665,15 +675,18 @@ if not a.report:
             vol.SetMapper(dummy)
             refs = []
             step = cfg["step"] * min(scene.spacing) * scene.ref_step
-            for view in views(scene)[:cfg["views"]]:
+            for view in views(scene)[:a.views or cfg["views"]]:
                 set_view(ren, scene, view)
                 t0 = time.perf_counter()
                 refs.append(reference(scene, camera_matrix(ren), size, step))
                 log("reference %s: %.1f s" % (view[0], time.perf_counter() - t0))
             # Convergence: the first view again at half the step.
             t0 = time.perf_counter()
-            set_view(ren, scene, views(scene)[0])
-            half = reference(scene, camera_matrix(ren), size, step / 2)
+            if a.no_convergence:
+                half = refs[0]
+            else:
+                set_view(ren, scene, views(scene)[0])
+                half = reference(scene, camera_matrix(ren), size, step / 2)
             d = 255.0 * (half - refs[0])
             conv = dict(scene=scene.name, size=list(scene.dims), image=size, step=step,
                         rmse=math.sqrt(float(np.mean(d * d))), max=float(np.max(np.abs(d))),
@@ -692,6 +705,10 @@ if not a.report:
             specs += [ours(1.0, et=0.99, props=OLD_DEFAULTS, name="octree ftb old defaults")]
             specs += [ours(sd, et=0.99, props=OLD_DEFAULTS, name="octree ftb old defaults")
                       for sd in cfg["sds"] if sd != 1.0]
+            # Point sampling at fixed steps (AdaptiveSteps off: no shortened steps in blocks
+            # where the transfer function is steep), the defaults before the shortened steps.
+            specs += [ours(sd, props={"AdaptiveSteps": 0}, name="octree ftb fixed steps")
+                      for sd in cfg["sds"]]
             # Pre-integration (off by default since it measured slower at equal error on
             # these scenes): what the PreIntegration default is weighed against.
             specs += [ours(sd, props={"PreIntegration": 1}, name="octree ftb pre-integrated")
@@ -718,9 +735,10 @@ if not a.report:
                 rows.append(row)
                 with open(os.path.join(a.out, "rows-partial.json"), "w") as f:
                     json.dump(rows, f, default=str)  # kept if the run dies later
-                log("%-24s sd %-5s first %8.1f ms  median %8.1f ms  RMSE %s" % (
+                log("%-24s sd %-5s first %8.1f ms  median %8.1f ms  RMSE %s%s" % (
                     row["label"], row["sd"], row["first_ms"], row["median_ms"],
-                    "%.3f" % row["rmse"] if "rmse" in row else "n/a"))
+                    "%.3f" % row["rmse"] if "rmse" in row else "n/a",
+                    "  samples %d" % row["samples"] if "samples" in row else ""))
 speedups(rows)
 log("matrix done in %.0f s" % (time.perf_counter() - t_start))
 

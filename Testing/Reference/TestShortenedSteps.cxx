@@ -1,0 +1,227 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Shortened steps of point sampling on the SIMD path (StepField::FineShiftFor, ovFastPath.cxx)
+// against the float64 reference (ovReference.h): where the transfer function is steep over a
+// block's values and the data crosses them fast, the block's steps are a half or a quarter of
+// the nominal one. The defaults then meet a bound on a thin shell with a sharp transfer
+// function, shortened steps never raise the error, and the images stay deterministic (octree
+// on and off, any thread count).
+#include "ovReference.h"
+
+#include "ovOctree.h"
+#include "ovRenderer.h"
+#include "ovStepField.h"
+#include "ovTestScenes.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <string>
+
+namespace
+{
+
+struct Case
+{
+  std::string name;
+  ovref::Scene ref;
+  ovtest::OwnedVolume vol;
+  ov::TransferFunction tf;
+  ov::StepField field;
+};
+
+Case MakeCase(const std::string& name, std::array<std::int64_t, 3> d, const ovtest::ValueFn& fn,
+  const std::vector<ovref::Node>& nodes)
+{
+  Case c;
+  c.name = name;
+  const std::array<double, 3> spacing{ 1.0, 0.8, 1.2 }, origin{ -3, 5, 11 };
+  c.vol = ovtest::MakeVolume(d, ov::VoxelType::Float32, ov::Centering::Point, fn, spacing, origin);
+  c.ref.dims = { d[0], d[1], d[2] };
+  c.ref.spacing = spacing;
+  c.ref.origin = origin;
+  c.ref.cells = false;
+  c.ref.tf = nodes;
+  for (std::int64_t k = 0; k < d[2]; ++k)
+    for (std::int64_t j = 0; j < d[1]; ++j)
+      for (std::int64_t i = 0; i < d[0]; ++i)
+        c.ref.values.push_back(double(float(fn(i, j, k))));
+  std::vector<ov::TransferFunction::Node> tn(nodes.begin(), nodes.end());
+  c.tf = ov::TransferFunction::FromNodes(tn, 4096, 1.0);
+  EXPECT_TRUE(c.field.Build(c.vol.view));
+  return c;
+}
+
+// A shell about 2.4 voxels thick (radius 12) through a transfer function whose opacity rises
+// from 0 to 0.6 over a fifth of the values: the shape of benchmark.py's shell, small.
+ovtest::ValueFn Shell()
+{
+  return [](std::int64_t i, std::int64_t j, std::int64_t k)
+  {
+    const double r =
+      std::sqrt((i - 19.5) * (i - 19.5) + (j - 17.5) * (j - 17.5) + (k - 15.5) * (k - 15.5));
+    return std::exp(-(r - 12) * (r - 12) / 2.0);
+  };
+}
+
+std::vector<ovref::Node> SharpShellTF()
+{
+  return { { 0, 0.1, 0.2, 0.9, 0 }, { 0.3, 0.2, 0.5, 1.0, 0 }, { 0.4, 1.0, 0.8, 0.2, 0.3 },
+    { 0.5, 1.0, 0.2, 0.1, 0.6 }, { 1, 1.0, 0.2, 0.1, 0.6 } };
+}
+
+std::vector<ovref::Node> Ramp(double threshold, double opacity)
+{
+  return { { 0, 0.1, 0.2, 0.9, 0 }, { threshold, 0.2, 0.5, 1.0, 0 },
+    { 0.5 * (threshold + 1), 1.0, 0.8, 0.2, 0.5 * opacity }, { 1, 1.0, 0.2, 0.1, opacity } };
+}
+
+std::vector<Case> Cases()
+{
+  const std::array<std::int64_t, 3> d{ 40, 36, 32 };
+  std::vector<Case> cs;
+  cs.push_back(MakeCase("sharp shell", d, Shell(), SharpShellTF()));
+  cs.push_back(MakeCase("shell", d, Shell(), Ramp(0.3, 0.3)));
+  cs.push_back(MakeCase("dense", d, ovtest::SmoothField(d), Ramp(0.0, 0.06)));
+  cs.push_back(MakeCase("blobs", d, ovtest::Blobs(d, 6, 3.5, 5), Ramp(0.4, 0.5)));
+  return cs;
+}
+
+// The mapper's defaults: one-voxel steps, early termination at 1 - 0.5/255, point sampling,
+// adaptive steps (here: shortened ones) from the block figures.
+ov::RenderSettings Defaults(const Case& c, bool shortened)
+{
+  ov::RenderSettings rs;
+  rs.sampleDistance = 1.0;
+  rs.earlyTerminationOpacity = 1.0 - 0.5 / 255;
+  rs.adaptiveSteps = shortened ? &c.field : nullptr;
+  return rs;
+}
+
+struct Result
+{
+  ov::Image img;
+  ov::FrameStats st;
+};
+
+Result Render(const Case& c, const ov::Camera& cam, const ov::RenderSettings& rs)
+{
+  ov::Octree tree;
+  EXPECT_TRUE(tree.Build(c.vol.view, &c.tf));
+  Result r;
+  r.st = ov::Render(c.vol.view, tree, &c.tf, cam, rs, r.img);
+  EXPECT_EQ(r.st.error, "");
+  EXPECT_TRUE(r.st.fastPath) << c.name << ": the defaults take the SIMD path";
+  return r;
+}
+
+double Rmse(const std::vector<double>& ref, const ov::Image& img)
+{
+  double maxAlpha = 0, sum = 0;
+  for (std::size_t i = 0; i < ref.size(); ++i)
+  {
+    maxAlpha = i % 4 == 3 ? std::max(maxAlpha, ref[i]) : maxAlpha;
+    const double e = 255.0 * (ref[i] - double(img.rgba[i]));
+    sum += e * e;
+  }
+  EXPECT_GT(maxAlpha, 0.2) << "the scene must be visible for its error to mean anything";
+  return std::sqrt(sum / double(ref.size()));
+}
+
+} // namespace
+
+// The defaults on the sharp-TF shell meet 0.5/255 RMSE (measured 0.23 with shortened steps,
+// 0.88 at fixed one-voxel steps); shortened steps never raise the error over fixed nominal
+// steps (by more than 0.01/255 of rounding), at nominal steps of 1 and 2 voxels, and take extra
+// samples only where the transfer function is steep (the dense field's smooth ramp: none).
+TEST(ShortenedSteps, DefaultsMeetBoundOnSharpShellAndNeverRaiseTheError)
+{
+  for (const Case& c : Cases())
+  {
+    for (int view = 0; view < 2; ++view)
+    {
+      const ov::Camera cam =
+        ovtest::OrbitCamera(c.vol.view, 35.0 + 80 * view, 25.0 - 17 * view, 48, 48, view == 0);
+      const auto ref = ovref::Render(c.ref, cam.viewProjection, cam.width, cam.height, 1.0 / 32);
+      for (double step : { 1.0, 2.0 })
+      {
+        ov::RenderSettings rs = Defaults(c, false);
+        rs.sampleDistance = step;
+        const Result fixed = Render(c, cam, rs);
+        rs.adaptiveSteps = &c.field;
+        const Result shortened = Render(c, cam, rs);
+        const double ef = Rmse(ref, fixed.img), es = Rmse(ref, shortened.img);
+        std::printf("%s view %d step %g: fixed RMSE %.3f (%llu samples), shortened %.3f (%llu)\n",
+          c.name.c_str(), view, step, ef, static_cast<unsigned long long>(fixed.st.samples), es,
+          static_cast<unsigned long long>(shortened.st.samples));
+        EXPECT_LE(es, ef + 0.01) << c.name << " view " << view << " step " << step;
+        if (c.name == "dense" && step == 1.0)
+        {
+          EXPECT_EQ(shortened.st.samples, fixed.st.samples) << "smooth: nothing to shorten";
+        }
+        if (c.name == "sharp shell" && step == 1.0)
+        {
+          EXPECT_GT(ef, 0.6) << "the case must be sensitive to the step";
+          EXPECT_LT(es, 0.5) << "default settings RMSE, view " << view;
+          EXPECT_GT(shortened.st.samples, fixed.st.samples);
+        }
+      }
+    }
+  }
+}
+
+// Shortened steps are chosen per block from the data and the transfer function alone: the
+// octree on and off, every leaf level and any thread count give bit-identical images, in both
+// orders; back to front equals front to back up to rounding.
+TEST(ShortenedSteps, DeterministicAndBothOrdersAgree)
+{
+  auto cases = Cases();
+  for (const Case* cp : { &cases[0], &cases[3] })
+  {
+    const Case& c = *cp;
+    for (int view = 0; view < 3; ++view)
+    {
+      const ov::Camera cam =
+        ovtest::OrbitCamera(c.vol.view, 35.0 + 80 * view, 25.0 - 17 * view, 40, 36, view % 2 == 0);
+      for (auto mode : { ov::CompositingMode::FrontToBack, ov::CompositingMode::BackToFront })
+      {
+        ov::RenderSettings rs = Defaults(c, true);
+        rs.sampleDistance = 0.9;
+        rs.earlyTerminationOpacity = 1.0; // so that both orders take the same samples
+        rs.mode = mode;
+        rs.useOctree = false;
+        const Result off = Render(c, cam, rs);
+        rs.useOctree = true;
+        for (int leaf : { -1, 0, 2 })
+        {
+          rs.leafLevel = leaf;
+          const Result on = Render(c, cam, rs);
+          EXPECT_EQ(on.img.rgba, off.img.rgba)
+            << c.name << " view " << view << " mode " << int(mode) << " leaf " << leaf;
+          EXPECT_EQ(on.img.depth, off.img.depth) << c.name << " view " << view;
+        }
+        rs.leafLevel = -1;
+        rs.numberOfThreads = 1;
+        const Result one = Render(c, cam, rs);
+        for (int threads : { 2, 3 })
+        {
+          rs.numberOfThreads = threads;
+          EXPECT_EQ(Render(c, cam, rs).img.rgba, one.img.rgba) << c.name << " threads " << threads;
+        }
+        if (mode == ov::CompositingMode::BackToFront)
+        {
+          rs.mode = ov::CompositingMode::FrontToBack;
+          const Result ftb = Render(c, cam, rs);
+          float worst = 0;
+          for (std::size_t i = 0; i < ftb.img.rgba.size(); ++i)
+          {
+            worst = std::max(worst, std::fabs(ftb.img.rgba[i] - one.img.rgba[i]));
+          }
+          EXPECT_LT(worst, 1e-5f) << c.name << " view " << view;
+        }
+      }
+    }
+  }
+}
