@@ -58,9 +58,12 @@
                          panel_visibility="advanced">
         <BooleanDomain name="bool" />
         <Documentation>
-          With Pre Integration: choose the step per block of 8x8x8 voxels between a quarter and
-          four times Sample Distance, shorter where the data curves and the transfer function
-          changes fast over it, longer on smooth fields.
+          Choose the step per block of 8x8x8 voxels. Point sampling (the default): a half or a
+          quarter of Sample Distance where the transfer function is steep over the block's values
+          and the data crosses them fast (thin shells, tissue edges), Sample Distance elsewhere.
+          With Pre Integration: between a quarter and four times Sample Distance, shorter where
+          the data curves and the transfer function changes fast over it, longer on smooth
+          fields.
         </Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="EarlyTerminationOpacity"

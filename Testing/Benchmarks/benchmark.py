@@ -554,7 +554,7 @@ def render_row(scene, spec, size, refs, frames, still_frames, data_cache):
     if spec["mapper"] == "smart":
         row["smart_mode"] = m.GetLastUsedRenderMode()
     if samples is not None:
-        row["samples"] = int(samples)  # first view's frame: a cost that the machine's load leaves alone
+        row["samples"] = int(samples)  # first view: a cost the machine's load leaves alone
     blank = max(float(img.max()) for img in images) < 8
     row["blank"] = blank
     if refs and spec["mode"] != "firsthit":
