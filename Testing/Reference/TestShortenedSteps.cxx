@@ -225,3 +225,30 @@ TEST(ShortenedSteps, DeterministicAndBothOrdersAgree)
     }
   }
 }
+
+// The slope figure (with the others) follows voxel edits: StepField::Update over the edited box
+// gives what a fresh Build gives.
+TEST(ShortenedSteps, SlopeFigureFollowsVoxelEdits)
+{
+  Case c = MakeCase("shell", { 40, 36, 32 }, Shell(), SharpShellTF());
+  float* v = reinterpret_cast<float*>(c.vol.bytes.data());
+  const std::int64_t nx = 40, ny = 36;
+  for (std::int64_t k = 10; k <= 13; ++k)
+    for (std::int64_t j = 5; j <= 9; ++j)
+      for (std::int64_t i = 17; i <= 24; ++i)
+        v[(k * ny + j) * nx + i] = float((i + 2 * j + 3 * k) % 5) * 0.25f;
+  c.field.Update(c.vol.view, { 17, 24, 5, 9, 10, 13 });
+  ov::StepField fresh;
+  ASSERT_TRUE(fresh.Build(c.vol.view));
+  const auto& b = fresh.BlockDims();
+  bool changed = false;
+  for (std::size_t q = 0; q < std::size_t(b[0] * b[1] * b[2]); ++q)
+  {
+    EXPECT_EQ(c.field.Slope(q), fresh.Slope(q)) << "block " << q;
+    EXPECT_EQ(c.field.Min(q), fresh.Min(q)) << "block " << q;
+    EXPECT_EQ(c.field.Max(q), fresh.Max(q)) << "block " << q;
+    EXPECT_EQ(c.field.Curvature(q), fresh.Curvature(q)) << "block " << q;
+    changed = changed || fresh.Slope(q) >= 0.9f; // the shell alone: under 0.61
+  }
+  EXPECT_TRUE(changed) << "the edit must raise some block's slope";
+}
