@@ -65,7 +65,8 @@ public:
   /// over PointTolerance. Measured (benchmark.py, 256^3 into 512^2, sample distance 1, RMSE in
   /// 8-bit units, samples against fixed half-voxel steps): tolerance 0.2: shell 0.22, MRI 0.16;
   /// 0.3: shell 0.26 (0.78x the samples), MRI 0.19 (1.06x); 0.5: shell 0.27 (0.75x), MRI 0.20
-  /// (0.81x); 1: shell 0.66, MRI 0.33 (the fixed one-voxel steps' 0.68 and 0.58).
+  /// (0.81x); 1: shell 0.66, MRI 0.33 (the fixed one-voxel steps' 0.68 and 0.58). Chosen 0.4:
+  /// shell 0.27 (0.76x), MRI 0.20 (0.86x), with a margin to the 0.3 target on both.
   static constexpr double PointTolerance() { return 0.4; }
 
   /// Computes the figures of a point-data volume (parallel, `threads` 0 = all); false (and not
