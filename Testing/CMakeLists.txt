@@ -16,6 +16,7 @@ include(GoogleTest)
 
 add_executable(ovCoreTests
   Core/TestCellIterator.cxx
+  Core/TestIndependentComponents.cxx
   Core/TestMultiComponent.cxx
   Core/TestOctree.cxx
   Core/TestRenderer.cxx

@@ -296,6 +296,167 @@ private:
   Field& Fld;
 };
 
+/**
+ * Independent components combined as VTK's GPU ray cast mapper combines them per sample
+ * (vtkVolumeShaderComposer.h, composite blend): with a_c the opacity and c_c the colour of
+ * component c through its own functions (a_c step-corrected with the component's own unit
+ * distance), w_c its weight and A = sum of w_c a_c over the components, the sample contributes
+ * the premultiplied colour sum(w_c a_c c_c) and the opacity sum(a_c^2) / A, both over the
+ * components with w_c > 0; nothing where A = 0. With weights 0 or 1 this is also
+ * vtkFixedPointVolumeRayCastMapper's rule (which weighs the opacities inside the squares:
+ * sum((w_c a_c)^2) / A). The opacity is clamped to 1 (VTK's GPU mapper lets it exceed 1 for
+ * small weights, the fixed-point mapper clamps it). `combine` is called with (c, rgb, a) for
+ * every component of positive weight and returns false to leave the component out (NaN, zero
+ * opacity); the result is a colour (not premultiplied) and an opacity.
+ */
+template <class PerComponent>
+OV_HOT bool CombineComponents(const Frame& f, PerComponent&& component, float rgba[4])
+{
+  const int n = int(f.ComponentSteps.size());
+  float total = 0.f, squares = 0.f, premult[3] = { 0.f, 0.f, 0.f };
+  int contributing = 0;
+  bool unitWeight = false; // the first contributing component has weight 1
+  for (int c = 0; c < n; ++c)
+  {
+    const float w = f.ComponentWeights[std::size_t(c)];
+    float rgb[3] = { 0.f, 0.f, 0.f }, a = 0.f;
+    if (!(w > 0.f) || !component(c, rgb, a) || !(a > 0.f))
+    {
+      continue;
+    }
+    if (++contributing == 1 && w == 1.f)
+    {
+      unitWeight = true;
+      std::copy(rgb, rgb + 3, rgba);
+      rgba[3] = a; // kept while it is the only one: a^2 / a, without the rounding
+    }
+    total += w * a;
+    squares += a * a;
+    for (int q = 0; q < 3; ++q)
+    {
+      premult[q] += w * a * rgb[q];
+    }
+  }
+  if (!(total > 0.f))
+  {
+    return false;
+  }
+  if (contributing == 1 && unitWeight)
+  {
+    return true; // one component of weight 1: its own colour and opacity
+  }
+  const float alpha = std::min(squares / total, 1.f);
+  for (int q = 0; q < 3; ++q)
+  {
+    rgba[q] = premult[q] / alpha;
+  }
+  rgba[3] = alpha;
+  return true;
+}
+
+/**
+ * Independent components (Frame::ComponentSteps, point data): each component interpolated at
+ * the sample, in place, classified by its own table (and lit with its own gradient), then
+ * combined by CombineComponents. Whole steps take each table's corrected opacity, partial
+ * steps and lit samples an exact correction for their length, as PostClassifier does.
+ */
+template <class Field>
+class IndependentClassifier
+{
+public:
+  static constexpr bool Cells = false;
+
+  IndependentClassifier(const Frame& f, Field& field)
+    : F(f)
+    , Fld(field)
+    , Lit(f.NeedGradient)
+  {
+  }
+
+  OV_HOT bool Step(const SampleGrid& g, std::int64_t k, double t, float rgba[4])
+  {
+    const auto p = this->Fld.Position(t);
+    const bool full = g.IsFull(k);
+    const double length = g.StepLength(k);
+    return CombineComponents(
+      this->F,
+      [&](int c, float rgb[3], float& a)
+      {
+        const StepTable& st = this->F.ComponentSteps[std::size_t(c)];
+        const double v = double(this->Fld.ComponentValue(p, c));
+        if (this->Lit)
+        {
+          float op;
+          if (!RawColor(st, v, rgb, op) || !(op > 0))
+          {
+            return false;
+          }
+          ApplyLighting(this->F, this->Fld.GetRay(), this->Fld.ComponentGradient(p, c), rgb, op);
+          a = PathAlpha(op, length, st.UnitDistance);
+          return true;
+        }
+        std::size_t i;
+        float w;
+        if (!st.Lookup(v, i, w))
+        {
+          return false;
+        }
+        const float* e = &st.RGBA[4 * i];
+        for (int q = 0; q < 3; ++q)
+        {
+          rgb[q] = e[q] + w * (e[q + 4] - e[q]);
+        }
+        if (full)
+        {
+          a = e[3] + w * (e[7] - e[3]);
+        }
+        else
+        {
+          const double op = st.Opacity[i] + w * (st.Opacity[i + 1] - st.Opacity[i]);
+          a = PathAlpha(op, length, st.UnitDistance);
+        }
+        return true;
+      },
+      rgba);
+  }
+
+  /// Colour and opacity per unit distance (First Hit): the components' uncorrected opacities
+  /// combined as the step opacities are.
+  OV_HOT bool Raw(double t, float rgb[3], float& opacity)
+  {
+    const auto p = this->Fld.Position(t);
+    float rgba[4] = { 0.f, 0.f, 0.f, 0.f };
+    if (!CombineComponents(
+          this->F,
+          [&](int c, float crgb[3], float& a)
+          {
+            const double v = double(this->Fld.ComponentValue(p, c));
+            if (!RawColor(this->F.ComponentSteps[std::size_t(c)], v, crgb, a))
+            {
+              return false;
+            }
+            if (this->Lit)
+            {
+              ApplyLighting(
+                this->F, this->Fld.GetRay(), this->Fld.ComponentGradient(p, c), crgb, a);
+            }
+            return true;
+          },
+          rgba))
+    {
+      return false;
+    }
+    std::copy(rgba, rgba + 3, rgb);
+    opacity = rgba[3];
+    return true;
+  }
+
+private:
+  const Frame& F;
+  Field& Fld;
+  bool Lit;
+};
+
 /// Cell-centred scalars and packed RGBA voxels: one constant material per cell.
 template <typename T>
 class CellClassifier
@@ -313,6 +474,13 @@ public:
   OV_HOT bool Cell(
     const std::array<std::int64_t, 3>& cell, float rgb[3], double& a, double& logT) const
   {
+    if constexpr (IsTuple<T>)
+    {
+      if (!this->F.ComponentSteps.empty())
+      {
+        return this->IndependentCell(cell, rgb, a, logT);
+      }
+    }
     const T v = this->Vox.Raw(cell[0], cell[1], cell[2]);
     float op = 0;
     double unit = this->F.UnitDistance;
@@ -352,20 +520,8 @@ public:
     }
     if (this->F.NeedGradient)
     {
-      Vec3 g{ 0, 0, 0 };
-      const auto& n = this->Vox.Dims();
-      for (int q = 0; q < 3; ++q)
-      {
-        auto lo = cell, hi = cell;
-        lo[q] = std::max<std::int64_t>(cell[q] - 1, 0);
-        hi[q] = std::min<std::int64_t>(cell[q] + 1, n[q] - 1);
-        if (hi[q] > lo[q])
-        {
-          g[q] = (this->ShadingValue(hi) - this->ShadingValue(lo)) /
-            (double(hi[q] - lo[q]) * this->F.Vol->spacing[q]);
-        }
-      }
-      ApplyLighting(this->F, this->Ray, g, rgb, op);
+      ApplyLighting(this->F, this->Ray,
+        this->CellGradient(cell, [&](const auto& q) { return this->ShadingValue(q); }), rgb, op);
     }
     a = op;
     logT = std::log1p(-std::min(a, 1.0)) / unit;
@@ -373,6 +529,74 @@ public:
   }
 
 private:
+  // Central differences of value(cell) one cell apart, one-sided at the box faces.
+  template <class Value>
+  Vec3 CellGradient(const std::array<std::int64_t, 3>& cell, Value&& value) const
+  {
+    Vec3 g{ 0, 0, 0 };
+    const auto& n = this->Vox.Dims();
+    for (int q = 0; q < 3; ++q)
+    {
+      auto lo = cell, hi = cell;
+      lo[q] = std::max<std::int64_t>(cell[q] - 1, 0);
+      hi[q] = std::min<std::int64_t>(cell[q] + 1, n[q] - 1);
+      if (hi[q] > lo[q])
+      {
+        g[q] = (value(hi) - value(lo)) / (double(hi[q] - lo[q]) * this->F.Vol->spacing[q]);
+      }
+    }
+    return g;
+  }
+
+  // Independent components of a cell: each component's opacity per unit distance brought to
+  // component 0's unit distance, then combined as CombineComponents combines steps (a lone
+  // component of weight 1 keeps its own opacity and unit distance).
+  bool IndependentCell(
+    const std::array<std::int64_t, 3>& cell, float rgb[3], double& a, double& logT) const
+  {
+    double unit = this->F.ComponentSteps[0].UnitDistance;
+    float rgba[4] = { 0.f, 0.f, 0.f, 0.f };
+    int contributing = 0, last = 0;
+    float lastOpacity = 0.f; // per its own unit distance
+    const bool any = CombineComponents(
+      this->F,
+      [&](int c, float crgb[3], float& op)
+      {
+        const StepTable& st = this->F.ComponentSteps[std::size_t(c)];
+        if (!RawColor(st, this->Vox.Component(cell[0], cell[1], cell[2], c), crgb, op) || !(op > 0))
+        {
+          return false;
+        }
+        if (this->F.NeedGradient)
+        {
+          ApplyLighting(this->F, this->Ray,
+            this->CellGradient(
+              cell, [&](const auto& q) { return this->Vox.Component(q[0], q[1], q[2], c); }),
+            crgb, op);
+        }
+        ++contributing;
+        last = c;
+        lastOpacity = op;
+        op = PathAlpha(op, unit, st.UnitDistance);
+        return op > 0;
+      },
+      rgba);
+    if (!any)
+    {
+      return false;
+    }
+    std::copy(rgba, rgba + 3, rgb);
+    a = rgba[3];
+    if (contributing == 1 && this->F.ComponentWeights[std::size_t(last)] == 1.f)
+    {
+      // One component of weight 1: its own material, as a one-component volume has it.
+      unit = this->F.ComponentSteps[std::size_t(last)].UnitDistance;
+      a = lastOpacity;
+    }
+    logT = std::log1p(-std::min(a, 1.0)) / unit;
+    return a > 0;
+  }
+
   // The value a cell is shaded by: the scalar, or the alpha of a packed voxel.
   double ShadingValue(const std::array<std::int64_t, 3>& c) const
   {

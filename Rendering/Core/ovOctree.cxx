@@ -147,14 +147,98 @@ std::uint8_t Octree::ClassifyBlock(const Volume& volume, const TransferFunction*
   std::int64_t bx, std::int64_t by, std::int64_t bz, bool storeRange)
 {
   const auto& cd = this->LevelDims[0];
-  std::uint8_t mask = 0;
+  const bool point = volume.centering == Centering::Point;
   double blockLo = Inf, blockHi = -Inf;
+  // The cells of the block that `visible(lo, hi)` calls non-empty, from the values v the cells
+  // read (3^3 points, or 2^3 cell values); widens blockLo/blockHi to the values' range if asked.
+  auto cellMask = [&](const double(&v)[3][3][3], auto&& visible, bool widenBlock)
+  {
+    std::uint8_t mask = 0;
+    for (int cz = 0; cz < 2; ++cz)
+    {
+      for (int cy = 0; cy < 2; ++cy)
+      {
+        for (int cx = 0; cx < 2; ++cx)
+        {
+          if (2 * bx + cx >= cd[0] || 2 * by + cy >= cd[1] || 2 * bz + cz >= cd[2])
+          {
+            continue;
+          }
+          bool nonEmpty;
+          if (this->Packed)
+          {
+            nonEmpty = AlphaOf(std::uint32_t(v[cz][cy][cx])) > 0;
+          }
+          else
+          {
+            double lo = Inf, hi = -Inf;
+            if (point)
+            {
+              for (int c = 0; c < 8; ++c)
+              {
+                Widen(v[cz + (c >> 2)][cy + ((c >> 1) & 1)][cx + (c & 1)], lo, hi);
+              }
+            }
+            else
+            {
+              Widen(v[cz][cy][cx], lo, hi);
+            }
+            if (widenBlock)
+            {
+              Widen(lo, blockLo, blockHi);
+              Widen(hi, blockLo, blockHi);
+            }
+            nonEmpty = visible(lo, hi);
+          }
+          if (nonEmpty)
+          {
+            mask |= std::uint8_t(1u << (cx | cy << 1 | cz << 2));
+          }
+        }
+      }
+    }
+    return mask;
+  };
+  std::uint8_t mask = 0;
   DispatchVoxels(volume,
     [&](const auto& vox)
     {
-      // Load the values the block's cells read once: 3^3 points, or 2^3 cell values.
-      const bool point = volume.centering == Centering::Point;
+      using T = typename std::decay_t<decltype(vox)>::Stored;
       double v[3][3][3];
+      if constexpr (IsTuple<T>)
+      {
+        if (tf && tf->HasComponents())
+        {
+          // Independent components: a cell is empty only where every component of positive
+          // weight is transparent over the values it reads. No value range is kept (Reclassify
+          // reads these blocks again).
+          const auto& parts = tf->Components();
+          const auto& weights = tf->ComponentWeights();
+          const int n = std::min(vox.Components(), int(parts.size()));
+          for (int c = 0; c < n; ++c)
+          {
+            if (!(weights[std::size_t(c)] > 0) || mask == 0xff)
+            {
+              continue;
+            }
+            if (point)
+            {
+              vox.template ComponentBlock<3>(c, 2 * bx, 2 * by, 2 * bz, v);
+            }
+            else
+            {
+              vox.template ComponentBlock<2>(c, 2 * bx, 2 * by, 2 * bz, v);
+            }
+            const TransferFunction& part = parts[std::size_t(c)];
+            mask |= cellMask(
+              v, [&](double lo, double hi) { return part.MayBeVisible(lo, hi); }, false);
+          }
+          blockLo = -Inf;
+          blockHi = Inf;
+          return;
+        }
+      }
+      // Load the values the block's cells read once: 3^3 points, or 2^3 cell values.
       if (point)
       {
         vox.template Block<3>(2 * bx, 2 * by, 2 * bz, v);
@@ -163,46 +247,8 @@ std::uint8_t Octree::ClassifyBlock(const Volume& volume, const TransferFunction*
       {
         vox.template Block<2>(2 * bx, 2 * by, 2 * bz, v);
       }
-      for (int cz = 0; cz < 2; ++cz)
-      {
-        for (int cy = 0; cy < 2; ++cy)
-        {
-          for (int cx = 0; cx < 2; ++cx)
-          {
-            if (2 * bx + cx >= cd[0] || 2 * by + cy >= cd[1] || 2 * bz + cz >= cd[2])
-            {
-              continue;
-            }
-            bool nonEmpty;
-            if (this->Packed)
-            {
-              nonEmpty = AlphaOf(std::uint32_t(v[cz][cy][cx])) > 0;
-            }
-            else
-            {
-              double lo = Inf, hi = -Inf;
-              if (point)
-              {
-                for (int c = 0; c < 8; ++c)
-                {
-                  Widen(v[cz + (c >> 2)][cy + ((c >> 1) & 1)][cx + (c & 1)], lo, hi);
-                }
-              }
-              else
-              {
-                Widen(v[cz][cy][cx], lo, hi);
-              }
-              Widen(lo, blockLo, blockHi);
-              Widen(hi, blockLo, blockHi);
-              nonEmpty = tf && tf->MayBeVisible(lo, hi);
-            }
-            if (nonEmpty)
-            {
-              mask |= std::uint8_t(1u << (cx | cy << 1 | cz << 2));
-            }
-          }
-        }
-      }
+      mask = cellMask(
+        v, [&](double lo, double hi) { return tf && tf->MayBeVisible(lo, hi); }, true);
     });
   if (storeRange && !this->Packed)
   {
@@ -351,7 +397,8 @@ void Octree::Reclassify(const Volume& volume, const TransferFunction& tf, int th
         const std::size_t b = this->MaskIndex(bx, by, bz);
         double lo, hi;
         this->DequantizeRange(this->RangeLo[b], this->RangeHi[b], lo, hi);
-        this->Mask[b] = tf.MayBeVisible(lo, hi)
+        // Independent components keep no value range (ClassifyBlock): every block is read.
+        this->Mask[b] = tf.HasComponents() || tf.MayBeVisible(lo, hi)
           ? this->ClassifyBlock(volume, &tf, bx, by, bz, /*storeRange=*/false)
           : std::uint8_t(0);
       }

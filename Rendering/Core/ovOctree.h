@@ -11,7 +11,10 @@
  * - packed RGBA voxels: alpha > 0;
  * - scalar voxels: the transfer function has opacity > 0 somewhere in the range of values the
  *   cell can produce (its eight corner values for point data, its value for cell data). Trilinear
- *   and nearest interpolation both stay inside that range, so skipping is conservative.
+ *   and nearest interpolation both stay inside that range, so skipping is conservative;
+ * - independent components (TransferFunction::HasComponents): the same test per component,
+ *   each over its own values with its own function; a cell is empty only if every component of
+ *   positive weight is transparent there.
  *
  * Storage (per level-0 cell, n = number of cells):
  * - levels 0 and 1 together: one byte per level-1 cell, one bit per child (n/8 bytes); the

@@ -55,6 +55,10 @@ struct Frame
   /// Scalar classification for steps of Settings.sampleDistance (TransferFunction::Steps).
   StepTable Steps;
   double UnitDistance = 1;
+  /// Independent components (TransferFunction::HasComponents): the step table of each
+  /// component's function (its own unit distance) and its weight; empty otherwise.
+  std::vector<StepTable> ComponentSteps;
+  std::vector<float> ComponentWeights;
   int LeafLevel = 0; // octree level of the segments for point data
   // Packed RGBA: ln(1 - alpha/255) / voxelUnitDistance per alpha byte.
   std::array<double, 256> LogTransmit{};

@@ -568,6 +568,13 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
   {
     stats.error = tf ? tf->Validate() : std::string("scalar volume without transfer function");
   }
+  if (stats.error.empty() && tf && tf->HasComponents() &&
+    (volume.components != int(tf->Components().size()) || IsPackedRGBA(volume.type) ||
+      volume.color != DependentColor::None))
+  {
+    stats.error = "independent components: " + std::to_string(tf->Components().size()) +
+      " functions for a volume of " + std::to_string(volume.components) + " components";
+  }
   if (stats.error.empty() && settings.useOctree &&
     (!octree.IsBuilt() || octree.Dimensions(0) != volume.CellDims()))
   {
@@ -602,6 +609,11 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
   {
     f.Steps = tf->Steps(f.Settings.sampleDistance);
     f.UnitDistance = tf->UnitDistance();
+    for (std::size_t c = 0; c < tf->Components().size(); ++c)
+    {
+      f.ComponentSteps.push_back(tf->Components()[c].Steps(f.Settings.sampleDistance));
+      f.ComponentWeights.push_back(float(tf->ComponentWeights()[c]));
+    }
   }
   // Level 2 (4^3-cell blocks) measured fastest on sparse, shell and dense 128^3 scenes: fewer
   // traversal steps outweigh the samples taken in empty cells of non-empty blocks.
@@ -667,10 +679,11 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
     f.GradientScale = span > 0 ? double(f.GradientTable.size() - 1) / span : 0.0;
   }
   const double minSpacing = std::min({ volume.spacing[0], volume.spacing[1], volume.spacing[2] });
-  // Dependent colours (two components, or RGBA point data) are point-sampled.
+  // Dependent colours (two components, or RGBA point data) and independent components are
+  // point-sampled.
   const bool preIntegrate = f.Settings.preIntegration && tf &&
     volume.centering == Centering::Point && !IsPackedRGBA(volume.type) &&
-    volume.color == DependentColor::None;
+    volume.color == DependentColor::None && f.ComponentSteps.empty();
   if (preIntegrate)
   {
     PrepareAdaptiveSteps(f, octree, minSpacing);
@@ -722,6 +735,12 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
             if (volume.color != DependentColor::None)
             {
               CastTilesInMode<PointKind<T, DependentClassifier>>(f, voxels, grid, image, tileStats);
+              return;
+            }
+            if (!f.ComponentSteps.empty())
+            {
+              CastTilesInMode<PointKind<T, IndependentClassifier>>(
+                f, voxels, grid, image, tileStats);
               return;
             }
           }

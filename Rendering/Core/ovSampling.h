@@ -271,7 +271,18 @@ public:
 
   /// Gradient (scalar units per world unit) at grid position p: central differences one voxel
   /// apart, one-sided where the box ends.
-  Vec3 Gradient(const std::array<double, 3>& p) const
+  Vec3 Gradient(const std::array<double, 3>& p) const { return this->GradientOf(p, -1); }
+
+  /// As Gradient, of component `component` of multi-component voxels (independent components
+  /// are lit each with its own gradient, as VTK's GPU mapper lights them).
+  Vec3 ComponentGradient(const std::array<double, 3>& p, int component) const
+  {
+    return this->GradientOf(p, component);
+  }
+
+private:
+  // The gradient of the scalar (component < 0) or of one component.
+  Vec3 GradientOf(const std::array<double, 3>& p, int component) const
   {
     Vec3 g{ 0, 0, 0 };
     for (int a = 0; a < 3; ++a)
@@ -282,13 +293,13 @@ public:
       const double span = hi[a] - lo[a];
       if (span > 0)
       {
-        g[a] = (this->Uncached(hi) - this->Uncached(lo)) / (span * this->F.Vol->spacing[a]);
+        g[a] = (this->Uncached(hi, component) - this->Uncached(lo, component)) /
+          (span * this->F.Vol->spacing[a]);
       }
     }
     return g;
   }
 
-private:
   // The cell of grid position p and the weights inside it.
   OV_HOT void Locate(const std::array<double, 3>& p, std::int64_t c[3], Real w[3]) const
   {
@@ -319,8 +330,9 @@ private:
     return Trilinear(v, w);
   }
 
-  // Trilinear value at any grid position, clamped to the box, without the cache.
-  double Uncached(std::array<double, 3> p) const
+  // Trilinear value (of the scalar, or of `component` >= 0) at any grid position, clamped to the
+  // box, without the cache.
+  double Uncached(std::array<double, 3> p, int component) const
   {
     std::int64_t c[3];
     double w[3];
@@ -333,6 +345,14 @@ private:
       w[a] = std::clamp(pa - double(i), 0.0, 1.0);
     }
     double v[8];
+    if constexpr (IsTuple<T>)
+    {
+      if (component >= 0)
+      {
+        this->Vox.ComponentCorners(component, c[0], c[1], c[2], v);
+        return Trilinear(v, w);
+      }
+    }
     this->Vox.Corners(c[0], c[1], c[2], v);
     return Trilinear(v, w);
   }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 namespace ov
 {
@@ -193,7 +194,36 @@ std::string TransferFunction::Validate() const
   {
     err << "unit distance must be finite and > 0; ";
   }
+  if (this->Parts.size() == 1 || this->Parts.size() > 4 ||
+    this->Weights.size() != this->Parts.size())
+  {
+    err << "independent components need 2 to 4 functions and one weight each; ";
+  }
+  for (std::size_t c = 0; c < this->Parts.size(); ++c)
+  {
+    const std::string e = this->Parts[c].Validate();
+    if (!e.empty())
+    {
+      err << "component " << c << ": " << e;
+    }
+    if (this->Parts[c].HasComponents())
+    {
+      err << "component " << c << " has components of its own; ";
+    }
+    if (c < this->Weights.size() && !(this->Weights[c] >= 0 && this->Weights[c] <= 1))
+    {
+      err << "component " << c << "'s weight must lie in [0, 1]; ";
+    }
+  }
   return err.str();
+}
+
+//------------------------------------------------------------------------------
+void TransferFunction::SetComponents(
+  std::vector<TransferFunction> functions, std::vector<double> weights)
+{
+  this->Parts = std::move(functions);
+  this->Weights = std::move(weights);
 }
 
 } // namespace ov

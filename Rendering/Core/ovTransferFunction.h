@@ -123,9 +123,36 @@ public:
   /// Octree::Reclassify().
   bool SameVisibility(const TransferFunction& other) const
   {
+    if (this->Parts.size() != other.Parts.size() || this->Weights != other.Weights)
+    {
+      return false;
+    }
+    for (std::size_t c = 0; c < this->Parts.size(); ++c)
+    {
+      if (!this->Parts[c].SameVisibility(other.Parts[c]))
+      {
+        return false;
+      }
+    }
     return this->Min == other.Min && this->Max == other.Max && this->Scale == other.Scale &&
       this->PositivePrefix == other.PositivePrefix;
   }
+
+  /**
+   * Independent components (VTK's IndependentComponents on with a function per component, as
+   * vtkVolumeProperty's GetRGBTransferFunction(c) / GetScalarOpacity(c) /
+   * GetScalarOpacityUnitDistance(c) / GetComponentWeight(c)): component c of a volume with
+   * Volume::components == Components().size() (2 to 4) is classified by Components()[c] and
+   * weighted by ComponentWeights()[c] in [0, 1]; a component of weight 0 adds nothing. The
+   * samples combine as VTK's GPU ray cast mapper combines them (ovClassify.h,
+   * IndependentClassifier); the octree calls a cell empty only where every component of
+   * positive weight has zero opacity. This function's own tables stay those given to
+   * SetTables (unused by the classification). Empty vectors (the default): one function.
+   */
+  void SetComponents(std::vector<TransferFunction> functions, std::vector<double> weights);
+  const std::vector<TransferFunction>& Components() const { return this->Parts; }
+  const std::vector<double>& ComponentWeights() const { return this->Weights; }
+  bool HasComponents() const { return !this->Parts.empty(); }
 
   /// Empty string when usable, else what is wrong.
   std::string Validate() const;
@@ -140,6 +167,8 @@ private:
   std::vector<float> Opacity{ 0.f };
   std::vector<std::uint32_t> PositivePrefix{ 0, 0 }; // [i] = entries < i with opacity > 0
   PreIntegration Pre;
+  std::vector<TransferFunction> Parts; // independent components (SetComponents)
+  std::vector<double> Weights;
 };
 
 } // namespace ov

@@ -223,19 +223,20 @@ public:
   template <int Span>
   void Block(std::int64_t x0, std::int64_t y0, std::int64_t z0, double (&v)[3][3][3]) const
   {
-    static_assert(Span >= 1 && Span <= 3, "blocks of at most 3^3 values");
-    for (int dz = 0; dz < Span; ++dz)
-    {
-      for (int dy = 0; dy < Span; ++dy)
-      {
-        for (int dx = 0; dx < Span; ++dx)
-        {
-          v[dz][dy][dx] = this->Value(std::min(x0 + dx, this->N[0] - 1),
-            std::min(y0 + dy, this->N[1] - 1), std::min(z0 + dz, this->N[2] - 1));
-        }
-      }
-    }
+    this->BlockOf<Span>([this](std::size_t first) { return this->ScalarAt(first); }, x0, y0, z0, v);
   }
+  /// As Block, of component c (independent components: the octree classifies each).
+  template <int Span>
+  void ComponentBlock(
+    int c, std::int64_t x0, std::int64_t y0, std::int64_t z0, double (&v)[3][3][3]) const
+  {
+    this->BlockOf<Span>([this, c](std::size_t first)
+      { return double(this->Data[first + std::size_t(c)]); },
+      x0, y0, z0, v);
+  }
+
+  /// Values per voxel.
+  int Components() const { return int(this->C); }
 
   /// Row (j, k): not consecutive scalars here, a view whose [i] is voxel (i, j, k).
   struct RowView
@@ -247,6 +248,24 @@ public:
   RowView Row(std::int64_t j, std::int64_t k) const { return RowView{ this, j, k }; }
 
 private:
+  template <int Span, class Read>
+  void BlockOf(
+    Read&& read, std::int64_t x0, std::int64_t y0, std::int64_t z0, double (&v)[3][3][3]) const
+  {
+    static_assert(Span >= 1 && Span <= 3, "blocks of at most 3^3 values");
+    for (int dz = 0; dz < Span; ++dz)
+    {
+      for (int dy = 0; dy < Span; ++dy)
+      {
+        for (int dx = 0; dx < Span; ++dx)
+        {
+          v[dz][dy][dx] = read(this->Tuple0(std::min(x0 + dx, this->N[0] - 1),
+            std::min(y0 + dy, this->N[1] - 1), std::min(z0 + dz, this->N[2] - 1)));
+        }
+      }
+    }
+  }
+
   // Index of the first value of voxel (i, j, k).
   std::size_t Tuple0(std::int64_t i, std::int64_t j, std::int64_t k) const
   {

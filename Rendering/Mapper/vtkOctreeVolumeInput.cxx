@@ -123,6 +123,12 @@ vtkOctreeVolumeInput::Reading vtkOctreeVolumeInput::Classify(
       r.scalarComponent =
         vectorMode == 0 ? ov::Volume::Magnitude : std::min(std::max(vectorComponent, 0), nc - 1);
     }
+    else if (nc <= 4) // vtkVolumeProperty holds functions for 4 components (VTK_MAX_VRCOMP)
+    {
+      r.kind = Kind::Scalars;
+      r.components = nc;
+      r.independent = true;
+    }
     return r;
   }
   if (nc == 2)
@@ -316,8 +322,9 @@ std::string vtkOctreeVolumeInput::DescribeUnsupportedArray(
   std::ostringstream s;
   s << "array '" << (a->GetName() ? a->GetName() : "") << "' has " << a->GetNumberOfComponents()
     << " components of type " << a->GetDataTypeAsString()
-    << ": supported are 1 component of a numeric type; with IndependentComponents on, the "
-       "magnitude or one component of 2 or more (SetVectorMode); with IndependentComponents off, "
+    << ": supported are 1 component of a numeric type; with IndependentComponents on, 2 to 4 "
+       "components each through its own functions, or the magnitude or one component of 2 or "
+       "more (SetVectorMode); with IndependentComponents off, "
        "2 components (colour, opacity) or 4 unsigned char components (RGBA); several "
        "components of char, short, int, float or double only";
   if (a->GetNumberOfComponents() > 1)
@@ -350,22 +357,26 @@ std::string vtkOctreeVolumeInput::CheckTupleCount(vtkDataArray* a, const ov::Vol
 }
 
 //------------------------------------------------------------------------------
-std::string vtkOctreeVolumeInput::CheckTransferFunctions(vtkVolumeProperty* prop)
+std::string vtkOctreeVolumeInput::CheckTransferFunctions(vtkVolumeProperty* prop, int functions)
 {
-  if (prop->GetScalarOpacity(0)->GetSize() == 0)
+  for (int c = 0; c < functions; ++c)
   {
-    return "the scalar opacity function has no points";
-  }
-  if (prop->GetColorChannels(0) == 1)
-  {
-    if (prop->GetGrayTransferFunction(0)->GetSize() == 0)
+    const std::string of = c == 0 ? std::string() : " of component " + std::to_string(c);
+    if (prop->GetScalarOpacity(c)->GetSize() == 0)
     {
-      return "the gray transfer function has no points";
+      return "the scalar opacity function" + of + " has no points";
     }
-  }
-  else if (prop->GetRGBTransferFunction(0)->GetSize() == 0)
-  {
-    return "the colour transfer function has no points";
+    if (prop->GetColorChannels(c) == 1)
+    {
+      if (prop->GetGrayTransferFunction(c)->GetSize() == 0)
+      {
+        return "the gray transfer function" + of + " has no points";
+      }
+    }
+    else if (prop->GetRGBTransferFunction(c)->GetSize() == 0)
+    {
+      return "the colour transfer function" + of + " has no points";
+    }
   }
   return std::string();
 }

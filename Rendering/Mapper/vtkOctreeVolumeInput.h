@@ -45,11 +45,15 @@ public:
     int components = 1;
     int scalarComponent = 0; // a component, or ov::Volume::Magnitude
     ov::DependentColor color = ov::DependentColor::None;
+    /// Independent components, each classified by the property's functions of its index
+    /// (ov::TransferFunction::SetComponents); scalarComponent is then unused.
+    bool independent = false;
 
     bool operator==(const Reading& o) const
     {
       return this->kind == o.kind && this->components == o.components &&
-        this->scalarComponent == o.scalarComponent && this->color == o.color;
+        this->scalarComponent == o.scalarComponent && this->color == o.color &&
+        this->independent == o.independent;
     }
     bool operator!=(const Reading& o) const { return !(*this == o); }
   };
@@ -60,8 +64,9 @@ public:
    * - one component: scalars; with IndependentComponents off a 32- or 64-bit integer is packed
    *   RGBA (voxels);
    * - IndependentComponents on, 2 or more components: the magnitude (vectorMode 0) or component
-   *   `vectorComponent` (vectorMode 1) is the scalar; vectorMode -1: Invalid (per-component
-   *   functions are not supported);
+   *   `vectorComponent` (vectorMode 1) is the scalar; vectorMode -1 with 2 to 4 components:
+   *   each component through the property's colour and opacity functions of its own index,
+   *   with its weight (`independent`), as VTK's mappers draw them; more components: Invalid;
    * - IndependentComponents off, 2 components: colour from the first through the colour
    *   function, opacity from the second;
    * - IndependentComponents off, 4 unsigned char components: point data interpolates them,
@@ -103,8 +108,8 @@ public:
     vtkDataArray* array, bool independentComponents, int vectorMode);
   /// One tuple per value of the grid (counted in 64 bits).
   static std::string CheckTupleCount(vtkDataArray* array, const ov::Volume& volume, bool cells);
-  /// Colour and opacity functions without nodes.
-  static std::string CheckTransferFunctions(vtkVolumeProperty* property);
+  /// Colour and opacity functions without nodes, of indices 0 .. functions - 1.
+  static std::string CheckTransferFunctions(vtkVolumeProperty* property, int functions = 1);
   /// NaN or infinite camera (view-projection) or vtkVolume matrices.
   static std::string CheckMatrices(
     const vtkMatrix4x4* viewProjection, const vtkMatrix4x4* dataToWorld, vtkCamera* camera);

@@ -125,22 +125,27 @@ struct TableKey
   }
 };
 
-// Modification time of everything in the property that the colour and opacity tables read.
-vtkMTimeType TableTime(vtkVolumeProperty* prop)
+// Modification time of everything in the property that the colour and opacity tables of
+// functions 0 .. functions - 1 read.
+vtkMTimeType TableTime(vtkVolumeProperty* prop, int functions)
 {
-  vtkMTimeType t = std::max(prop->GetMTime(), prop->GetScalarOpacity(0)->GetMTime());
-  if (prop->GetColorChannels(0) == 1)
+  vtkMTimeType t = prop->GetMTime();
+  for (int c = 0; c < functions; ++c)
   {
-    return std::max(t, prop->GetGrayTransferFunction(0)->GetMTime());
+    t = std::max(t, prop->GetScalarOpacity(c)->GetMTime());
+    t = std::max(t,
+      prop->GetColorChannels(c) == 1 ? prop->GetGrayTransferFunction(c)->GetMTime()
+                                     : prop->GetRGBTransferFunction(c)->GetMTime());
   }
-  return std::max(t, prop->GetRGBTransferFunction(0)->GetMTime());
+  return t;
 }
 
 // The range a table spans: the nodes of the functions it samples (VTK's functions clamp outside
 // them), not the data's range, so every piece of a distributed dataset classifies identically.
 // Only functions whose nodes span nothing fall back to the data's range of `component` (-1: the
 // magnitude; VTK computes it once per data change).
-void FunctionRange(vtkVolumeProperty* prop, bool color, bool opacity, vtkDataArray* scalars,
+// `fn`: the index of the property's functions.
+void FunctionRange(vtkVolumeProperty* prop, int fn, bool color, bool opacity, vtkDataArray* scalars,
   int component, double range[2])
 {
   range[0] = std::numeric_limits<double>::infinity();
@@ -148,20 +153,20 @@ void FunctionRange(vtkVolumeProperty* prop, bool color, bool opacity, vtkDataArr
   double r[2];
   if (color)
   {
-    if (prop->GetColorChannels(0) == 1)
+    if (prop->GetColorChannels(fn) == 1)
     {
-      prop->GetGrayTransferFunction(0)->GetRange(r);
+      prop->GetGrayTransferFunction(fn)->GetRange(r);
     }
     else
     {
-      prop->GetRGBTransferFunction(0)->GetRange(r);
+      prop->GetRGBTransferFunction(fn)->GetRange(r);
     }
     range[0] = std::min(range[0], r[0]);
     range[1] = std::max(range[1], r[1]);
   }
   if (opacity)
   {
-    prop->GetScalarOpacity(0)->GetRange(r);
+    prop->GetScalarOpacity(fn)->GetRange(r);
     range[0] = std::min(range[0], r[0]);
     range[1] = std::max(range[1], r[1]);
   }
@@ -179,17 +184,18 @@ void FunctionRange(vtkVolumeProperty* prop, bool color, bool opacity, vtkDataArr
   }
 }
 
-// Samples the property's colour (or gray) and scalar opacity functions into the kernel's tables.
-// The opacity applies per ScalarOpacityUnitDistance of component `unitComponent`.
-void FillTables(vtkVolumeProperty* prop, const double range[2], int n, int unitComponent,
+// Samples the property's colour (or gray) and scalar opacity functions of index `fn` into the
+// kernel's tables. The opacity applies per ScalarOpacityUnitDistance of component
+// `unitComponent`.
+void FillTables(vtkVolumeProperty* prop, int fn, const double range[2], int n, int unitComponent,
   ov::TransferFunction& tf)
 {
   std::vector<float> rgb(3 * std::size_t(n));
   std::vector<float> opacity(static_cast<std::size_t>(n));
-  if (prop->GetColorChannels(0) == 1)
+  if (prop->GetColorChannels(fn) == 1)
   {
     std::vector<float> gray(static_cast<std::size_t>(n));
-    prop->GetGrayTransferFunction(0)->GetTable(range[0], range[1], n, gray.data());
+    prop->GetGrayTransferFunction(fn)->GetTable(range[0], range[1], n, gray.data());
     for (int i = 0; i < n; ++i)
     {
       rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = gray[i];
@@ -197,9 +203,9 @@ void FillTables(vtkVolumeProperty* prop, const double range[2], int n, int unitC
   }
   else
   {
-    prop->GetRGBTransferFunction(0)->GetTable(range[0], range[1], n, rgb.data());
+    prop->GetRGBTransferFunction(fn)->GetTable(range[0], range[1], n, rgb.data());
   }
-  prop->GetScalarOpacity(0)->GetTable(range[0], range[1], n, opacity.data());
+  prop->GetScalarOpacity(fn)->GetTable(range[0], range[1], n, opacity.data());
   const double unit = prop->GetScalarOpacityUnitDistance(unitComponent);
   tf.SetTables(range[0], range[1], std::move(rgb), std::move(opacity), unit > 0 ? unit : 1.0);
 }
@@ -211,23 +217,46 @@ void FillTables(vtkVolumeProperty* prop, const double range[2], int n, int unitC
 //   table over the opacity function's range at the opacity component, with that component's
 //   ScalarOpacityUnitDistance (as vtkOpenGLGPUVolumeRayCastMapper takes it; ParaView sets only
 //   component 0's, so 1 applies there, for "Volume" as for us); with two components also a
-//   colour table (`colors`) over the colour function's own range, at component 0.
-void MakeTables(vtkVolumeProperty* prop, vtkDataArray* scalars, const ov::Volume& volume, int n,
-  ov::TransferFunction& tf, ov::TransferFunction* colors, TableKey& key)
+//   colour table (`colors`) over the colour function's own range, at component 0;
+// - independent components with functions of their own (`independent`): component c through
+//   the functions of index c over their range, with its unit distance and weight
+//   (ov::TransferFunction::SetComponents); tf's own tables are component 0's.
+void MakeTables(vtkVolumeProperty* prop, vtkDataArray* scalars, const ov::Volume& volume,
+  bool independent, int n, ov::TransferFunction& tf, ov::TransferFunction* colors, TableKey& key)
 {
   key.Resolution = n;
-  if (volume.color == ov::DependentColor::None)
+  if (independent)
   {
-    FunctionRange(prop, true, true, scalars, volume.scalarComponent, key.Range);
-    FillTables(prop, key.Range, n, 0, tf);
+    std::vector<ov::TransferFunction> parts(std::size_t(volume.components));
+    std::vector<double> weights;
+    for (int c = 0; c < volume.components; ++c)
+    {
+      double range[2];
+      FunctionRange(prop, c, true, true, scalars, c, range);
+      FillTables(prop, c, range, n, c, parts[std::size_t(c)]);
+      weights.push_back(prop->GetComponentWeight(c));
+      if (c == 0)
+      {
+        std::copy(range, range + 2, key.Range);
+      }
+    }
+    tf = parts[0];
+    tf.SetComponents(std::move(parts), std::move(weights));
     return;
   }
-  FunctionRange(prop, false, true, scalars, volume.scalarComponent, key.Range);
-  FillTables(prop, key.Range, n, volume.scalarComponent, tf);
+  tf.SetComponents({}, {});
+  if (volume.color == ov::DependentColor::None)
+  {
+    FunctionRange(prop, 0, true, true, scalars, volume.scalarComponent, key.Range);
+    FillTables(prop, 0, key.Range, n, 0, tf);
+    return;
+  }
+  FunctionRange(prop, 0, false, true, scalars, volume.scalarComponent, key.Range);
+  FillTables(prop, 0, key.Range, n, volume.scalarComponent, tf);
   if (volume.color == ov::DependentColor::OneComponent && colors)
   {
-    FunctionRange(prop, true, false, scalars, 0, key.ColorRange);
-    FillTables(prop, key.ColorRange, n, volume.scalarComponent, *colors);
+    FunctionRange(prop, 0, true, false, scalars, 0, key.ColorRange);
+    FillTables(prop, 0, key.ColorRange, n, volume.scalarComponent, *colors);
   }
 }
 
@@ -787,7 +816,9 @@ bool vtkOctreeVolumeMapper::UpdateTransferFunction()
   {
     return true; // colours carried by the voxels
   }
-  const std::string noNodes = Input::CheckTransferFunctions(f.Property);
+  const bool independent = in.Data.Reading.independent;
+  const int functions = independent ? in.Volume.components : 1;
+  const std::string noNodes = Input::CheckTransferFunctions(f.Property, functions);
   if (!noNodes.empty())
   {
     this->ReportError(noNodes);
@@ -795,15 +826,15 @@ bool vtkOctreeVolumeMapper::UpdateTransferFunction()
   }
   // The tables are made again when the property, a function, the resolution or the data
   // changed; the ranges depend on nothing else (the functions' nodes, or the data's range).
-  const vtkMTimeType time = TableTime(f.Property);
+  const vtkMTimeType time = TableTime(f.Property, functions);
   f.TFTime = time;
   if (time != in.Tables.Time || this->TransferFunctionResolution != in.Tables.Resolution ||
     f.DataChanged)
   {
     TableKey key;
     key.Time = time;
-    MakeTables(
-      f.Property, f.Scalars, in.Volume, this->TransferFunctionResolution, in.TF, &in.ColorTF, key);
+    MakeTables(f.Property, f.Scalars, in.Volume, independent, this->TransferFunctionResolution,
+      in.TF, &in.ColorTF, key);
     in.Tables = key;
     in.ImageValid = false;
   }
@@ -990,6 +1021,29 @@ bool vtkOctreeVolumeMapper::UpdateSettings()
   {
     this->ReportUnsupported("2-D transfer functions (TF_2D) are not supported: the 1-D colour "
                             "and opacity functions are used");
+  }
+  if (!f.Packed && in.Data.Reading.independent)
+  {
+    vtkVolumeProperty* p = f.Property;
+    auto gradientOpacity = [p](int c)
+    { return p->HasGradientOpacity(c) && !p->GetDisableGradientOpacity(c); };
+    for (int c = 1; c < in.Volume.components; ++c)
+    {
+      if (gradientOpacity(0) || gradientOpacity(c) ||
+        f.Property->GetShade(c) != f.Property->GetShade(0) ||
+        (f.Property->GetShade(0) &&
+          (f.Property->GetAmbient(c) != f.Property->GetAmbient(0) ||
+            f.Property->GetDiffuse(c) != f.Property->GetDiffuse(0) ||
+            f.Property->GetSpecular(c) != f.Property->GetSpecular(0) ||
+            f.Property->GetSpecularPower(c) != f.Property->GetSpecularPower(0))))
+      {
+        this->ReportUnsupported("independent components: shading follows component 0's settings "
+                                "(Shade(0), Ambient(0), ...) and gradient opacity component 0's "
+                                "function, for every component; component " +
+          std::to_string(c) + "'s own are not used");
+        break;
+      }
+    }
   }
   if (f.Property->GetScatteringAnisotropy() != 0)
   {
@@ -1374,12 +1428,14 @@ vtkIdType vtkOctreeVolumeMapper::CountNonEmptyCells(
   const bool packed = reading.kind != Input::Kind::Scalars;
   if (!packed)
   {
-    if (!Input::CheckTransferFunctions(property).empty())
+    const int functions = reading.independent ? volume.components : 1;
+    if (!Input::CheckTransferFunctions(property, functions).empty())
     {
       return -1;
     }
     TableKey key;
-    MakeTables(property, scalars, volume, this->TransferFunctionResolution, tf, nullptr, key);
+    MakeTables(property, scalars, volume, reading.independent, this->TransferFunctionResolution, tf,
+      nullptr, key);
   }
   ov::Octree octree;
   if (!BuildOctree(octree, volume, packed ? nullptr : &tf, this->NumberOfThreads, {}).empty())

@@ -13,7 +13,8 @@
  * - one component of any numeric type, mapped by the volume property's colour and scalar
  *   opacity functions (ScalarOpacityUnitDistance, gradient opacity and shading apply);
  * - 2 or more components with IndependentComponents on: their magnitude or one component
- *   (SetVectorMode), mapped like one component;
+ *   (SetVectorMode), mapped like one component; with VectorMode DISABLED (the default) 2 to 4
+ *   components each through its own functions and weight (VTK's independent components);
  * - 2 components with IndependentComponents off: colour from the first through the colour
  *   function, opacity from the second through the opacity function (VTK's dependent
  *   components; ParaView's separate opacity array is such an array);
@@ -230,9 +231,12 @@ public:
    * Arrays of 2 or more components with IndependentComponents on: MAGNITUDE renders the
    * Euclidean norm of each tuple, COMPONENT the component VectorComponent, both computed per
    * voxel read, in place (no copy of the array), and the octree classifies on the same quantity.
-   * DISABLED (default) leaves such arrays unrendered (per-component transfer functions are not
-   * supported). One-component arrays ignore it. VectorComponent: range [0, 255], default 0
-   * (clamped to the array's last component).
+   * DISABLED (default, as vtkSmartVolumeMapper's) renders 2 to 4 components each through
+   * the property's functions of its own index (GetRGBTransferFunction(c), GetScalarOpacity(c),
+   * GetScalarOpacityUnitDistance(c)) weighted by GetComponentWeight(c), combined per sample as
+   * vtkOpenGLGPUVolumeRayCastMapper does, read in place; the octree calls a cell empty where
+   * every weighted component is transparent. One-component arrays ignore it. VectorComponent: range
+   * [0, 255], default 0 (clamped to the array's last component).
    */
   vtkSetClampMacro(VectorMode, int, DISABLED, COMPONENT);
   vtkGetMacro(VectorMode, int);

@@ -653,11 +653,14 @@ def case_multicomponent():
         check(visible(ours) > 0.05, mode + ": nothing visible")
         check(np.array_equal(ours, reference), mode + ": differs from its one-component array")
         compare_baseline("vector_" + mode, ours, w2i)
+    # Without a vector mode 2-4 components are independent components (case
+    # independent_components); five draw nothing and say why, once.
     messages = ovtest.Messages()
-    none, *_ = render_case(image_from(vec), prop)
-    check(visible(none) == 0.0, "without a vector mode nothing is drawn")
+    five = np.concatenate([vec, vec[..., :2]], axis=3)
+    none, *_ = render_case(image_from(five), prop)
+    check(visible(none) == 0.0, "five components without a vector mode: nothing is drawn")
     check(len(messages.errors) == 1 and "VectorMode DISABLED" in messages.errors[0],
-          "without a vector mode: one error naming it (%s)" % messages.errors)
+          "five components without a vector mode: one error naming it (%s)" % messages.errors)
     # RGBA point data, VTK's semantics, against VTK's GPU mapper.
     rgba = np.zeros((n, n, n, 4), np.uint8)
     rgba[..., 0] = (255 * x).astype(np.uint8)
@@ -689,6 +692,135 @@ def case_multicomponent():
     compare_baseline("rgba8_point", ours, w2i)
 
 
+def independent_property(n, weights, shade=False):
+    """A vtkVolumeProperty with IndependentComponents on and `n` components, each with its own
+    colour ramp, opacity threshold, unit distance and the given weight."""
+    from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
+    from vtkmodules.vtkRenderingCore import vtkColorTransferFunction
+    colours = ((1.0, 0.25, 0.1), (0.1, 0.9, 0.3), (0.2, 0.35, 1.0), (0.9, 0.9, 0.2))
+    p = vtkVolumeProperty()
+    p.IndependentComponentsOn()
+    p.SetInterpolationTypeToLinear()
+    for c in range(n):
+        ctf = vtkColorTransferFunction()
+        r, g, b = colours[c]
+        ctf.AddRGBPoint(0.0, 0.3 * r, 0.3 * g, 0.3 * b)
+        ctf.AddRGBPoint(1.0, r, g, b)
+        otf = vtkPiecewiseFunction()
+        otf.AddPoint(0.0, 0.0)
+        otf.AddPoint(0.35 + 0.1 * c, 0.0)
+        otf.AddPoint(1.0, 0.35 + 0.1 * c)
+        p.SetColor(c, ctf)
+        p.SetScalarOpacity(c, otf)
+        p.SetScalarOpacityUnitDistance(c, 1.0 + 0.5 * c)
+        p.SetComponentWeight(c, weights[c])
+        if shade:  # the same lighting for every component (the kernel lights with 0's)
+            p.SetShade(c, 1)
+            p.SetAmbient(c, 0.2)
+            p.SetDiffuse(c, 0.8)
+            p.SetSpecular(c, 0.2)
+    return p
+
+
+def peer_frame(data, prop, cls, sample_distance=0.5):
+    """What VTK's GPU or fixed-point mapper draws of `data` in the standard view."""
+    ren, rw = make_window(None)
+    m = cls()
+    m.SetSampleDistance(sample_distance)
+    m.AutoAdjustSampleDistancesOff()
+    if cls is vtkFixedPointVolumeRayCastMapper:
+        m.SetImageSampleDistance(1.0)
+    ren.AddVolume(volume_for(data, prop, m)[0])
+    close_view(ren)
+    return capture(rw)
+
+
+def close_view(ren):
+    """The standard view, zoomed so that the blobs fill most of the image."""
+    standard_view(ren, zoom=2.2)
+
+
+def case_independent_components():
+    """Independent components with functions of their own (IndependentComponents on, the vector
+    mode disabled: vtkSmartVolumeMapper's default): 2, 3 and 4 float32 components of three
+    overlapping blob fields, each with its own colour, opacity, unit distance and weight, against
+    VTK's GPU mapper and fixed-point mapper on the same data (weights 1 and 0, where both VTK
+    mappers agree on the rule; weight 0.5 against the GPU mapper only), lit against the GPU
+    mapper; a component of weight 0 draws as the others alone; the octree skips only where
+    every weighted component is transparent."""
+    n = 32
+    fields = [blobs(n, seed=s).astype(np.float32) for s in (3, 7, 11, 5)]
+    results, gpu3 = [], []
+    for ncomp, weights, shade, peers in (
+            (3, (1, 1, 1), False, ("gpu", "fixedpoint")),
+            (2, (1, 1), False, ("gpu",)),
+            (4, (1, 1, 1, 1), False, ("gpu",)),
+            (3, (1, 0.5, 1), False, ("gpu",)),
+            (3, (1, 1, 1), True, ("gpu",))):
+        data = image_from(np.stack(fields[:ncomp], axis=3))
+        prop = independent_property(ncomp, weights, shade)
+        tag = "%d components, weights %s%s" % (ncomp, weights, ", lit" if shade else "")
+        messages = ovtest.Messages()
+        ours, w2i, m, *_ = render_case(data, prop, lambda m: m.SetSampleDistance(0.5),
+                                       view=close_view)
+        check(not messages.errors and not messages.warnings,
+              "%s: messages %s %s" % (tag, messages.errors, messages.warnings))
+        check(visible(ours) > 0.05, tag + ": nothing visible")
+        for peer in peers:
+            cls = vtkOpenGLGPUVolumeRayCastMapper if peer == "gpu" else \
+                vtkFixedPointVolumeRayCastMapper
+            arr, pw2i = peer_frame(data, prop, cls)
+            e = rmse(ours, arr)
+            if peer == "gpu" and ncomp == 3 and not shade:
+                gpu3.append(arr)
+            results.append((tag, peer, e))
+            print("%s: RMSE %.2f against the %s mapper" % (tag, e, peer))
+            if ncomp == 3 and weights == (1, 1, 1) and not shade:
+                save_png(w2i, os.path.join(args.out, "independent_ours.png"))
+                save_png(pw2i, os.path.join(args.out, "independent_%s.png" % peer))
+            # Measured 0.17-0.25 (GPU, Mesa llvmpipe) and 0.65-0.72 (fixed point) unlit; lit
+            # 5.40: each component lit alone differs from the GPU mapper by 3.2-3.5 on these
+            # fields in this view (the kernel's shading against the GPU's, as for a one-component
+            # array of the same field), the three together add up.
+            bound = (6.0 if shade else 1.0) if peer == "gpu" else 1.5
+            check(e < bound, "%s: RMSE %.2f against the %s mapper (bound %.1f)"
+                  % (tag, e, peer, bound))
+        if ncomp == 3 and weights == (1, 1, 1) and not shade:
+            compare_baseline("independent_3", ours, w2i)
+    # The comparison tells the weights apart: weights (1, 1, 1) and (1, 0.5, 1) differ by far
+    # more than the bound.
+    e = rmse(gpu3[0], gpu3[1])
+    print("GPU mapper, weights (1, 1, 1) against (1, 0.5, 1): RMSE %.2f" % e)
+    check(e > 3.0, "weights (1, 1, 1) and (1, 0.5, 1) too alike to test (RMSE %.2f)" % e)
+    # Weight 0 on component 1: the same picture as components 0 and 2 alone.
+    data = image_from(np.stack(fields[:3], axis=3))
+    without, *_ = render_case(data, independent_property(3, (1, 0, 1)))
+    pair = independent_property(2, (1, 1))
+    # component 2's functions moved to index 1
+    three = independent_property(3, (1, 1, 1))
+    pair.SetColor(1, three.GetRGBTransferFunction(2))
+    pair.SetScalarOpacity(1, three.GetScalarOpacity(2))
+    pair.SetScalarOpacityUnitDistance(1, three.GetScalarOpacityUnitDistance(2))
+    alone, *_ = render_case(image_from(np.stack([fields[0], fields[2]], axis=3)), pair)
+    e = rmse(without, alone)
+    print("weight 0 on component 1 against components 0 and 2 alone: RMSE %.4f" % e)
+    check(np.array_equal(without, alone), "weight 0: differs from the other components alone")
+    all3, *_ = render_case(data, three)
+    check(rmse(all3, without) > 1.0, "component 1 does not show with weight 1")
+    # The octree: empty only where every weighted component is transparent.
+    m = vtkOctreeVolumeMapper()
+    counts = []
+    for c in range(3):
+        single = ovtest.scalar_property(0, 1)
+        single.SetColor(three.GetRGBTransferFunction(c))
+        single.SetScalarOpacity(three.GetScalarOpacity(c))
+        counts.append(m.CountNonEmptyCells(image_from(fields[c]), single))
+    together = m.CountNonEmptyCells(data, three)
+    print("non-empty cells: components %s, together %d" % (counts, together))
+    check(max(counts) < together <= sum(counts), "octree of independent components: %d for %s"
+          % (together, counts))
+
+
 CASES = {
     "modes": case_modes,
     "input_kinds": case_input_kinds,
@@ -707,6 +839,7 @@ CASES = {
     "nonempty_cells": case_nonempty_cells,
     "voxel_edits": case_voxel_edits,
     "multicomponent": case_multicomponent,
+    "independent_components": case_independent_components,
 }
 
 os.makedirs(args.out, exist_ok=True)
