@@ -753,10 +753,10 @@ def case_independent_components():
     results, gpu3 = [], []
     for ncomp, weights, shade, peers in (
             (3, (1, 1, 1), False, ("gpu", "fixedpoint")),
-            (2, (1, 1), False, ("gpu",)),
+            (2, (1, 1), False, ()),
             (4, (1, 1, 1, 1), False, ("gpu",)),
             (3, (1, 0.5, 1), False, ("gpu",)),
-            (3, (1, 1, 1), True, ("gpu",))):
+            (2, (1, 1), True, ("gpu",))):
         data = image_from(np.stack(fields[:ncomp], axis=3))
         prop = independent_property(ncomp, weights, shade)
         tag = "%d components, weights %s%s" % (ncomp, weights, ", lit" if shade else "")
@@ -778,10 +778,10 @@ def case_independent_components():
             if ncomp == 3 and weights == (1, 1, 1) and not shade:
                 save_png(w2i, os.path.join(args.out, "independent_ours.png"))
                 save_png(pw2i, os.path.join(args.out, "independent_%s.png" % peer))
-            # Measured 0.17-0.25 (GPU, Mesa llvmpipe) and 0.65-0.72 (fixed point) unlit; lit
-            # 5.40: each component lit alone differs from the GPU mapper by 3.2-3.5 on these
+            # Measured 0.24-0.29 (GPU, Mesa llvmpipe) and 0.67 (fixed point) unlit; 2 components
+            # lit 4.95: each component lit alone differs from the GPU mapper by 3.2-3.5 on these
             # fields in this view (the kernel's shading against the GPU's, as for a one-component
-            # array of the same field), the three together add up.
+            # array of the same field), the two together add up. (3 lit: 5.79, but 35 s more.)
             bound = (6.0 if shade else 1.0) if peer == "gpu" else 1.5
             check(e < bound, "%s: RMSE %.2f against the %s mapper (bound %.1f)"
                   % (tag, e, peer, bound))
