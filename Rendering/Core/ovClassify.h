@@ -316,6 +316,7 @@ OV_HOT bool CombineComponents(const Frame& f, PerComponent&& component, float rg
   float total = 0.f, squares = 0.f, premult[3] = { 0.f, 0.f, 0.f };
   int contributing = 0;
   bool unitWeight = false; // the first contributing component has weight 1
+  std::fill(rgba, rgba + 4, 0.f);
   for (int c = 0; c < n; ++c)
   {
     const float w = f.ComponentWeights[std::size_t(c)];

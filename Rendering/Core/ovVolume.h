@@ -105,7 +105,9 @@ struct Volume
   /// values of `type` per voxel, interleaved (VTK's layout). The voxel's scalar, which the
   /// opacity (and, without a dependent colour, the colour) transfer function and the octree
   /// read, is component `scalarComponent`, or with scalarComponent == Magnitude the Euclidean
-  /// norm of all components (VTK's vector modes). See ovVoxels.h (Voxels<Tuple<S>>).
+  /// norm of all components (VTK's vector modes). See ovVoxels.h (Voxels<Tuple<S>>). With
+  /// independent components (TransferFunction::HasComponents) each component goes through its
+  /// own function instead, and scalarComponent is unused.
   static constexpr int Magnitude = -1;
   int components = 1;
   int scalarComponent = 0;
