@@ -112,7 +112,18 @@ void StepField::Compute(
           std::vector<double> hi(lo.size(), -std::numeric_limits<double>::infinity());
           std::vector<double> curv(lo.size(), 0.0);
           std::vector<double> slope(lo.size(), 0.0);
+          // The point row's figures, term by term over the whole row (each loop free of
+          // per-point branches), then reduced per block: v, its curvature c (second differences
+          // along each axis, twists across each pair, forward cell) and slope g (first
+          // differences to the forward neighbours). NaN fails every comparison: it widens
+          // nothing, as before.
+          const std::int64_t iBegin = bi0 * B, iEnd = std::min(bi1 * B + B, n[0] - 1);
+          const std::int64_t xLast = n[0] - 1; // points i < xLast have a forward neighbour
+          const std::size_t points = static_cast<std::size_t>(n[0]);
+          std::vector<double> rv(points), rc(points), rg(points);
+          auto raise = [](double& m, double x) { m = x > m ? x : m; };
           using T = typename std::decay_t<decltype(vox)>::Stored;
+          auto d = [](T x) { return AsDouble(x); };
           for (std::int64_t k = k0; k <= k1; ++k)
           {
             for (std::int64_t j = bj0 * B; j <= std::min(bj1 * B + B, n[1] - 1); ++j)
@@ -129,80 +140,100 @@ void StepField::Compute(
               const auto zm = vox.Row(j, hasZm ? k - 1 : k);
               const auto zp = vox.Row(j, hasZp ? k + 1 : k);
               const auto yzp = vox.Row(hasYp ? j + 1 : j, hasZp ? k + 1 : k);
-              auto d = [](T x) { return AsDouble(x); };
-              for (std::int64_t i = bi0 * B; i <= std::min(bi1 * B + B, n[0] - 1); ++i)
+              // Forward terms need i + 1 <= iEnd + 1 <= xLast.
+              const std::int64_t fEnd = std::min(iEnd, xLast - 1);
+              double* const v = rv.data();
+              double* const c = rc.data();
+              double* const g = rg.data();
+              for (std::int64_t i = iBegin; i <= std::min(iEnd + 1, xLast); ++i)
               {
-                const double v = d(r0[i]);
-                double c = 0;
-                // Second differences along each axis, twists across each pair (forward cell).
-                const bool xf = i + 1 < n[0];
-                if (i > 0 && xf)
+                v[i] = d(r0[i]);
+              }
+              for (std::int64_t i = iBegin; i <= iEnd; ++i)
+              {
+                c[i] = 0;
+                g[i] = 0;
+              }
+              for (std::int64_t i = std::max<std::int64_t>(iBegin, 1); i <= fEnd; ++i)
+              {
+                raise(c[i], std::fabs(v[i + 1] - 2 * v[i] + v[i - 1]));
+              }
+              if (hasYm && hasYp)
+              {
+                for (std::int64_t i = iBegin; i <= iEnd; ++i)
                 {
-                  c = std::max(c, std::fabs(d(r0[i + 1]) - 2 * v + d(r0[i - 1])));
+                  raise(c[i], std::fabs(d(yp[i]) - 2 * v[i] + d(ym[i])));
                 }
-                if (hasYm && hasYp)
+              }
+              if (hasZm && hasZp)
+              {
+                for (std::int64_t i = iBegin; i <= iEnd; ++i)
                 {
-                  c = std::max(c, std::fabs(d(yp[i]) - 2 * v + d(ym[i])));
+                  raise(c[i], std::fabs(d(zp[i]) - 2 * v[i] + d(zm[i])));
                 }
-                if (hasZm && hasZp)
+              }
+              if (hasYp)
+              {
+                for (std::int64_t i = iBegin; i <= fEnd; ++i)
                 {
-                  c = std::max(c, std::fabs(d(zp[i]) - 2 * v + d(zm[i])));
+                  raise(c[i], std::fabs(d(yp[i + 1]) - v[i + 1] - d(yp[i]) + v[i]));
                 }
-                if (xf && hasYp)
+              }
+              if (hasYp && hasZp)
+              {
+                for (std::int64_t i = iBegin; i <= iEnd; ++i)
                 {
-                  c = std::max(c, std::fabs(d(yp[i + 1]) - d(r0[i + 1]) - d(yp[i]) + v));
+                  raise(c[i], std::fabs(d(yzp[i]) - d(yp[i]) - d(zp[i]) + v[i]));
                 }
-                if (hasYp && hasZp)
+              }
+              if (hasZp)
+              {
+                for (std::int64_t i = iBegin; i <= fEnd; ++i)
                 {
-                  c = std::max(c, std::fabs(d(yzp[i]) - d(yp[i]) - d(zp[i]) + v));
+                  raise(c[i], std::fabs(d(zp[i + 1]) - v[i + 1] - d(zp[i]) + v[i]));
                 }
-                if (xf && hasZp)
+              }
+              for (std::int64_t i = iBegin; i <= fEnd; ++i)
+              {
+                raise(g[i], std::fabs(v[i + 1] - v[i]));
+              }
+              if (hasYp)
+              {
+                for (std::int64_t i = iBegin; i <= iEnd; ++i)
                 {
-                  c = std::max(c, std::fabs(d(zp[i + 1]) - d(r0[i + 1]) - d(zp[i]) + v));
+                  raise(g[i], std::fabs(d(yp[i]) - v[i]));
                 }
-                // First differences to the forward neighbours (the cells' edges).
-                double g = 0;
-                if (xf)
+              }
+              if (hasZp)
+              {
+                for (std::int64_t i = iBegin; i <= iEnd; ++i)
                 {
-                  g = std::max(g, std::fabs(d(r0[i + 1]) - v));
+                  raise(g[i], std::fabs(d(zp[i]) - v[i]));
                 }
-                if (hasYp)
+              }
+              // Block bi holds points [bi B, bi B + B] (a boundary point belongs to both its
+              // blocks), the last block up to the last point.
+              for (std::int64_t bi = bi0; bi <= bi1; ++bi)
+              {
+                double bl = std::numeric_limits<double>::infinity(), bh = -bl, bc = 0, bg = 0;
+                for (std::int64_t i = bi * B; i <= std::min(bi * B + B, xLast); ++i)
                 {
-                  g = std::max(g, std::fabs(d(yp[i]) - v));
+                  bl = v[i] < bl ? v[i] : bl;
+                  bh = v[i] > bh ? v[i] : bh;
+                  raise(bc, c[i]);
+                  raise(bg, g[i]);
                 }
-                if (hasZp)
-                {
-                  g = std::max(g, std::fabs(d(zp[i]) - v));
-                }
-                const std::int64_t biA = std::min(i / B, this->Blocks[0] - 1);
-                const std::int64_t biB = (i % B == 0 && i > 0) ? i / B - 1 : biA;
                 for (std::int64_t bj : { bjA, bjB })
                 {
-                  for (std::int64_t bi : { biA, biB })
+                  if (bj < bj0 || bj > bj1)
                   {
-                    if (bi < bi0 || bi > bi1 || bj < bj0 || bj > bj1)
-                    {
-                      continue;
-                    }
-                    const std::size_t b = std::size_t((bj - bj0) * wi + (bi - bi0));
-                    // NaN fails every comparison: it widens nothing.
-                    if (v < lo[b])
-                    {
-                      lo[b] = v;
-                    }
-                    if (v > hi[b])
-                    {
-                      hi[b] = v;
-                    }
-                    if (c > curv[b])
-                    {
-                      curv[b] = c;
-                    }
-                    if (g > slope[b])
-                    {
-                      slope[b] = g;
-                    }
+                    continue;
                   }
+                  const std::size_t b = std::size_t((bj - bj0) * wi + (bi - bi0));
+                  lo[b] = bl < lo[b] ? bl : lo[b];
+                  hi[b] = bh > hi[b] ? bh : hi[b];
+                  raise(curv[b], bc);
+                  raise(slope[b], bg);
                 }
               }
             }
