@@ -140,12 +140,14 @@ void StepField::Compute(
               const auto zm = vox.Row(j, hasZm ? k - 1 : k);
               const auto zp = vox.Row(j, hasZp ? k + 1 : k);
               const auto yzp = vox.Row(hasYp ? j + 1 : j, hasZp ? k + 1 : k);
-              // Forward terms need i + 1 <= iEnd + 1 <= xLast.
+              // Values from the point before the box (backward terms) to the one after it
+              // (forward terms: i + 1 <= iEnd + 1 <= xLast).
               const std::int64_t fEnd = std::min(iEnd, xLast - 1);
               double* const v = rv.data();
               double* const c = rc.data();
               double* const g = rg.data();
-              for (std::int64_t i = iBegin; i <= std::min(iEnd + 1, xLast); ++i)
+              for (std::int64_t i = std::max<std::int64_t>(iBegin - 1, 0);
+                   i <= std::min(iEnd + 1, xLast); ++i)
               {
                 v[i] = d(r0[i]);
               }
