@@ -119,11 +119,24 @@ void StepField::Compute(
           // nothing, as before.
           const std::int64_t iBegin = bi0 * B, iEnd = std::min(bi1 * B + B, n[0] - 1);
           const std::int64_t xLast = n[0] - 1; // points i < xLast have a forward neighbour
-          const std::size_t points = static_cast<std::size_t>(n[0]);
-          std::vector<double> rv(points), rc(points), rg(points);
-          auto raise = [](double& m, double x) { m = x > m ? x : m; };
+          // Integers of up to 16 bits in single precision: their differences (at most four
+          // terms) are exact in float, so the figures equal double's, at twice the vector width.
           using T = typename std::decay_t<decltype(vox)>::Stored;
-          auto d = [](T x) { return AsDouble(x); };
+          using R = std::conditional_t<std::is_integral_v<T> && sizeof(T) <= 2, float, double>;
+          const std::size_t points = static_cast<std::size_t>(n[0]);
+          std::vector<R> rv(points), rc(points), rg(points);
+          auto raise = [](auto& m, auto x) { m = x > m ? x : m; };
+          auto d = [](T x)
+          {
+            if constexpr (std::is_arithmetic_v<T>)
+            {
+              return R(x);
+            }
+            else
+            {
+              return R(AsDouble(x));
+            }
+          };
           for (std::int64_t k = k0; k <= k1; ++k)
           {
             for (std::int64_t j = bj0 * B; j <= std::min(bj1 * B + B, n[1] - 1); ++j)
@@ -143,9 +156,9 @@ void StepField::Compute(
               // Values from the point before the box (backward terms) to the one after it
               // (forward terms: i + 1 <= iEnd + 1 <= xLast).
               const std::int64_t fEnd = std::min(iEnd, xLast - 1);
-              double* const v = rv.data();
-              double* const c = rc.data();
-              double* const g = rg.data();
+              R* const v = rv.data();
+              R* const c = rc.data();
+              R* const g = rg.data();
               for (std::int64_t i = std::max<std::int64_t>(iBegin - 1, 0);
                    i <= std::min(iEnd + 1, xLast); ++i)
               {
@@ -222,8 +235,8 @@ void StepField::Compute(
                 {
                   bl = v[i] < bl ? v[i] : bl;
                   bh = v[i] > bh ? v[i] : bh;
-                  raise(bc, c[i]);
-                  raise(bg, g[i]);
+                  raise(bc, double(c[i]));
+                  raise(bg, double(g[i]));
                 }
                 for (std::int64_t bj : { bjA, bjB })
                 {
