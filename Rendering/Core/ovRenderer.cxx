@@ -199,6 +199,30 @@ void CoverBlocks(Frame& f, const Octree& tree, const TileGrid& g)
   f.CoverFar = std::move(zf);
 }
 
+// Calls fn(b, k, empty) for every block b (in slab k) of the step field, in parallel over slabs:
+// empty by the octree when `treeOk` (its level of the field's blocks), else by the block's value
+// range under the frame's transfer function.
+template <typename Fn>
+void ForEachStepBlock(
+  const Frame& f, const StepField& field, const Octree& octree, bool treeOk, Fn&& fn)
+{
+  const auto& dims = field.BlockDims();
+  ParallelFor(dims[2], f.Settings.numberOfThreads,
+    [&](std::int64_t k)
+    {
+      for (std::int64_t j = 0; j < dims[1]; ++j)
+      {
+        for (std::int64_t i = 0; i < dims[0]; ++i)
+        {
+          const std::size_t b = field.Index(i, j, k);
+          const bool empty = treeOk ? octree.Count(StepField::Level, i, j, k) == 0
+                                    : !f.TF->MayBeVisible(field.Min(b), field.Max(b));
+          fn(b, k, empty);
+        }
+      }
+    });
+}
+
 // Adaptive steps (ovSegmentWalk.h): the step of every block of the step field for this frame's
 // transfer function and nominal step, EmptyBlock where the block is empty. Emptiness comes from
 // the octree whenever it is built (UseOctree on or off alike), else from the block's value range.
@@ -221,20 +245,11 @@ void PrepareAdaptiveSteps(Frame& f, const Octree& octree, double minSpacing)
   f.BlockShift.assign(std::size_t(dims[0] * dims[1] * dims[2]), Frame::EmptyBlock);
   const PreIntegration& pi = f.TF->PreIntegrated();
   const double h = f.Settings.sampleDistance;
-  ParallelFor(dims[2], f.Settings.numberOfThreads,
-    [&](std::int64_t k)
+  ForEachStepBlock(f, *field, octree, treeOk,
+    [&](std::size_t b, std::int64_t, bool empty)
     {
-      for (std::int64_t j = 0; j < dims[1]; ++j)
-      {
-        for (std::int64_t i = 0; i < dims[0]; ++i)
-        {
-          const std::size_t b = field->Index(i, j, k);
-          const bool empty = treeOk ? octree.Count(level, i, j, k) == 0
-                                    : !f.TF->MayBeVisible(field->Min(b), field->Max(b));
-          f.BlockShift[b] = empty ? Frame::EmptyBlock
-                                  : static_cast<signed char>(field->ShiftFor(b, pi, h, minSpacing));
-        }
-      }
+      f.BlockShift[b] =
+        empty ? Frame::EmptyBlock : static_cast<signed char>(field->ShiftFor(b, pi, h, minSpacing));
     });
 }
 
@@ -259,22 +274,13 @@ void PrepareFineSteps(Frame& f, const Octree& octree, double minSpacing)
   const double h = f.Settings.sampleDistance;
   bool any = false;
   std::vector<unsigned char> anyRow(std::size_t(dims[2]), 0);
-  ParallelFor(dims[2], f.Settings.numberOfThreads,
-    [&](std::int64_t k)
+  ForEachStepBlock(f, *field, octree, treeOk,
+    [&](std::size_t b, std::int64_t k, bool empty)
     {
-      for (std::int64_t j = 0; j < dims[1]; ++j)
+      if (!empty)
       {
-        for (std::int64_t i = 0; i < dims[0]; ++i)
-        {
-          const std::size_t b = field->Index(i, j, k);
-          const bool empty = treeOk ? octree.Count(level, i, j, k) == 0
-                                    : !f.TF->MayBeVisible(field->Min(b), field->Max(b));
-          if (!empty)
-          {
-            fine[b] = 1 << -field->FineShiftFor(b, pi, h, minSpacing);
-            anyRow[std::size_t(k)] |= fine[b] > 1 ? 1 : 0;
-          }
-        }
+        fine[b] = 1 << -field->FineShiftFor(b, pi, h, minSpacing);
+        anyRow[std::size_t(k)] |= fine[b] > 1 ? 1 : 0;
       }
     });
   for (unsigned char r : anyRow)
