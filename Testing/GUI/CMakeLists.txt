@@ -29,4 +29,29 @@ add_test(NAME TestGUIPanel
 set_tests_properties(TestGUIPanel PROPERTIES LABELS "paraview;gui" TIMEOUT 120
   ENVIRONMENT "OCTREEVOLUME_PLUGIN=${OCTREEVOLUME_PLUGIN};DASHBOARD_TEST_FROM_CTEST=1")
 
+# Data parity in the GUI: TestParity.py's cases and TestMultiblock.py ("Octree Volume" against
+# "Volume", same data and view) run by the paraview executable itself, in its Qt render views
+# (TestGUIParity.py). They pass on the script's last line (an error in a --script leaves
+# paraview's exit status 0).
+set(_representation "${PROJECT_SOURCE_DIR}/Testing/Representation")
+set(_gui_runs)
+foreach (_case IN ITEMS vector_magnitude vector_component rgba_points separate_opacity
+    two_components max_intensity)
+  list(APPEND _gui_runs "${_case}@TestParity.py@${OCTREEVOLUME_PLUGIN}|${_case}|${OCTREEVOLUME_TEST_OUTPUT}/gui-parity")
+endforeach ()
+list(APPEND _gui_runs "multiblock@TestMultiblock.py@${OCTREEVOLUME_PLUGIN}|${OCTREEVOLUME_TEST_OUTPUT}/gui-multiblock")
+foreach (_run IN LISTS _gui_runs)
+  string(REPLACE "@" ";" _parts "${_run}")
+  list(GET _parts 0 _name)
+  list(GET _parts 1 _script)
+  list(GET _parts 2 _args)
+  add_test(NAME TestGUIParity.${_name}
+    COMMAND "${OCTREEVOLUME_PARAVIEW}" --dr "--script=${CMAKE_CURRENT_SOURCE_DIR}/TestGUIParity.py"
+            --exit)
+  set_tests_properties(TestGUIParity.${_name} PROPERTIES LABELS "paraview;gui" TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "GUI test: ok"
+    ENVIRONMENT "OCTREEVOLUME_GUI_SCRIPT=${_representation}/${_script};OCTREEVOLUME_GUI_ARGS=${_args};DASHBOARD_TEST_FROM_CTEST=1")
+  octreevolume_rendering_test(TestGUIParity.${_name})
+endforeach ()
+
 octreevolume_rendering_test(TestGUI TestGUIPluginsOption TestPluginManagerAutoLoad TestGUIPanel)

@@ -259,9 +259,14 @@ def save_png(w2i, path):
 # ------------------------------------------------------------------ ParaView views
 def new_view(size=260):
     """A paraview.simple render view with a fixed background, no FXAA, no orientation axes;
-    size: the edge of a square view, or [width, height]."""
-    from paraview.simple import CreateRenderView
+    size: the edge of a square view, or [width, height] (in the GUI, OCTREEVOLUME_IN_GUI set, the
+    layout's widget decides)."""
+    from paraview.simple import AssignViewToLayout, CreateRenderView
     v = CreateRenderView()
+    if os.environ.get("OCTREEVOLUME_IN_GUI"):
+        # In the GUI a view renders only once it has a widget: place it in the visible layout
+        # (the widget then sets its size).
+        AssignViewToLayout(view=v)
     v.ViewSize = list(size) if isinstance(size, (list, tuple)) else [size, size]
     v.OrientationAxesVisibility = 0
     # FXAA (on by default in parallel runs) would smooth the multi-rank images only.
