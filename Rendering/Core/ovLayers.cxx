@@ -4,6 +4,7 @@
 #include "ovParallel.h"
 
 #include <algorithm>
+#include <limits>
 
 namespace ov
 {
@@ -81,6 +82,72 @@ void CompositeLayers(const std::vector<ImageLayer>& layers, int width, int heigh
         if (depth)
         {
           (*depth)[o] = hits.front().depth;
+        }
+      }
+    });
+}
+
+//------------------------------------------------------------------------------
+void SelectExtremeLayers(const std::vector<ImageLayer>& layers, int width, int height, bool maximum,
+  int threads, std::vector<float>& rgba, std::vector<float>* depth, std::vector<double>* value)
+{
+  const std::size_t n = std::size_t(std::max(width, 0)) * std::size_t(std::max(height, 0));
+  rgba.assign(4 * n, 0.f);
+  if (depth)
+  {
+    depth->assign(n, 1.f);
+  }
+  if (value)
+  {
+    value->assign(n, std::numeric_limits<double>::quiet_NaN());
+  }
+  ParallelFor(std::max(height, 0), threads,
+    [&](std::int64_t row)
+    {
+      const int y = int(row);
+      for (int x = 0; x < width; ++x)
+      {
+        const float* best = nullptr;
+        double bestValue = 0;
+        float bestDepth = 1.f;
+        int bestOrder = 0;
+        for (const ImageLayer& l : layers)
+        {
+          const int lx = x - l.x0, ly = y - l.y0;
+          if (!l.value || lx < 0 || ly < 0 || lx >= l.width || ly >= l.height)
+          {
+            continue;
+          }
+          const std::size_t i = std::size_t(ly) * std::size_t(l.width) + std::size_t(lx);
+          const double v = l.value[i * l.valueStride];
+          if (v != v)
+          {
+            continue;
+          }
+          const float d = l.depth ? l.depth[i * l.depthStride] : 1.f;
+          const bool better = !best || (maximum ? v > bestValue : v < bestValue) ||
+            (v == bestValue && (d < bestDepth || (d == bestDepth && l.order < bestOrder)));
+          if (better)
+          {
+            best = l.rgba + i * l.rgbaStride;
+            bestValue = v;
+            bestDepth = d;
+            bestOrder = l.order;
+          }
+        }
+        if (!best)
+        {
+          continue;
+        }
+        const std::size_t o = std::size_t(y) * std::size_t(width) + std::size_t(x);
+        std::copy(best, best + 4, &rgba[4 * o]);
+        if (depth)
+        {
+          (*depth)[o] = bestDepth;
+        }
+        if (value)
+        {
+          (*value)[o] = bestValue;
         }
       }
     });

@@ -607,6 +607,7 @@ void Image::Resize(int w, int h)
   const std::size_t n = std::size_t(this->width) * std::size_t(this->height);
   this->rgba.assign(4 * n, 0.f);
   this->depth.assign(n, 1.f);
+  this->value.clear();
 }
 
 //------------------------------------------------------------------------------
@@ -615,6 +616,10 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
 {
   FrameStats stats;
   image.Resize(camera.width, camera.height);
+  if (IsIntensityMode(settings.mode))
+  {
+    image.value.assign(image.depth.size(), std::numeric_limits<double>::quiet_NaN());
+  }
   if (camera.width <= 0 || camera.height <= 0)
   {
     stats.error = "empty viewport";

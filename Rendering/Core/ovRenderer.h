@@ -234,6 +234,9 @@ struct Image
   int height = 0;
   std::vector<float> rgba;  ///< premultiplied, 4 per pixel
   std::vector<float> depth; ///< window depth, 1 = nothing
+  /// The intensity projections only (empty otherwise): per pixel the extreme scalar the ray met,
+  /// NaN where it met none. Pieces of one volume combine by it (ov::SelectExtremeLayers).
+  std::vector<double> value;
 
   void Resize(int w, int h);
 };

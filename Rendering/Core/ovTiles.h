@@ -61,7 +61,7 @@ struct CellKind
 
 template <class Kind, class Compositor, typename T>
 void CastPixel(const Frame& f, const Voxels<T>& voxels, int px, int py, float* rgba, float* depth,
-  FrameStats& stats)
+  double* value, FrameStats& stats)
 {
   GridRay r;
   Vec3 nearP, dir;
@@ -88,6 +88,13 @@ void CastPixel(const Frame& f, const Voxels<T>& voxels, int px, int py, float* r
   if (acc.t == acc.t && rgba[3] > 0)
   {
     *depth = WindowDepth(f, nearP, dir, r.tEntry + acc.t);
+  }
+  if constexpr (IsIntensity<Compositor>::value)
+  {
+    if (value)
+    {
+      *value = comp.Extreme;
+    }
   }
 }
 
@@ -173,7 +180,8 @@ OV_HOT void CastTile(const Frame& f, const Voxels<T>& voxels, const TileGrid& g,
       if (tp.Casts(px, py))
       {
         const std::size_t p = std::size_t(py) * f.Width + px;
-        CastPixel<Kind, Compositor>(f, voxels, px, py, &image.rgba[4 * p], &image.depth[p], st);
+        CastPixel<Kind, Compositor>(f, voxels, px, py, &image.rgba[4 * p], &image.depth[p],
+          image.value.empty() ? nullptr : &image.value[p], st);
       }
     }
   }

@@ -1649,6 +1649,7 @@ bool vtkOctreeVolumeMapper::CastDeferredFrame(const double worldToClip[16], int 
   image.height = castH;
   image.rgba.swap(cast.rgba);
   image.depth.swap(cast.depth);
+  image.value.swap(cast.value);
   return true;
 }
 
@@ -2198,6 +2199,7 @@ bool vtkOctreeVolumeMapper::CastLeaves(const double worldToClip[16], int viewpor
     l.height = casts[i].height;
     l.rgba = casts[i].rgba.data();
     l.depth = casts[i].depth.data();
+    l.value = casts[i].value.empty() ? nullptr : casts[i].value.data();
     l.order = int(i);
     layers.push_back(l);
   }
@@ -2208,11 +2210,22 @@ bool vtkOctreeVolumeMapper::CastLeaves(const double worldToClip[16], int viewpor
   const double t0 = vtkTimerLog::GetUniversalTime();
   image.width = layers.front().width;
   image.height = layers.front().height;
-  // Front to back stops where one ray through all the leaves would; back to front never stops.
-  const double termination =
-    this->CompositingMode == FrontToBack ? this->EarlyTerminationOpacity : 2.0;
-  ov::CompositeLayers(layers, image.width, image.height, termination,
-    this->CompositingMode == FirstHit, this->NumberOfThreads, image.rgba, &image.depth);
+  if (layers.front().value) // the leaves projected intensities (one-component scalars)
+  {
+    // The projections combine by the leaves' extremes, not by blending their colours.
+    ov::SelectExtremeLayers(layers, image.width, image.height,
+      this->BlendMode == vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, this->NumberOfThreads,
+      image.rgba, &image.depth, &image.value);
+  }
+  else
+  {
+    // Front to back stops where one ray through all the leaves would; back to front never
+    // stops.
+    const double termination =
+      this->CompositingMode == FrontToBack ? this->EarlyTerminationOpacity : 2.0;
+    ov::CompositeLayers(layers, image.width, image.height, termination,
+      this->CompositingMode == FirstHit, this->NumberOfThreads, image.rgba, &image.depth);
+  }
   this->LastRaysCast = rays;
   this->LastSamples = samples;
   this->LastCastTime = castTime + (vtkTimerLog::GetUniversalTime() - t0);

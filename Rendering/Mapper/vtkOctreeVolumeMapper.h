@@ -359,13 +359,16 @@ public:
   bool GetDeferredFrame(double worldToClip[16], int viewportSize[2]);
 
 #ifndef __VTK_WRAP__
-  /// A cast image: premultiplied RGBA and window depth per pixel, rows from the bottom.
+  /// A cast image: premultiplied RGBA and window depth per pixel, rows from the bottom; in the
+  /// maximum and minimum intensity projections also the extreme scalar per pixel (NaN where the
+  /// ray met none; empty in the other blend modes), by which pieces combine.
   struct CastImage
   {
     int width = 0;
     int height = 0;
     std::vector<float> rgba;
     std::vector<float> depth;
+    std::vector<double> value;
   };
 
   /**

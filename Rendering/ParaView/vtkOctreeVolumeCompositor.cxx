@@ -36,11 +36,20 @@ namespace
 constexpr float AfterSynchronizers = -1.0f;
 constexpr float BeforeSynchronizers = 1.0f;
 
-// Floats per pixel of a layer: premultiplied RGBA and the depth of the first contribution.
+// Floats per pixel of a layer: premultiplied RGBA and the depth of the first contribution; in the
+// intensity projections also the extreme scalar in two parts.
 constexpr int LayerFloats = 5;
+constexpr int IntensityLayerFloats = 7;
 
-// The header each rank gathers to the root: layer x0, y0, width, height, cast width, height.
-constexpr int HeaderInts = 6;
+// The header each rank gathers to the root: layer x0, y0, width, height, cast width, height,
+// floats per pixel.
+constexpr int HeaderInts = 7;
+
+bool IsProjection(int blendMode)
+{
+  return blendMode == vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND ||
+    blendMode == vtkVolumeMapper::MINIMUM_INTENSITY_BLEND;
+}
 } // namespace
 
 //------------------------------------------------------------------------------
@@ -150,6 +159,7 @@ void vtkOctreeVolumeCompositor::OnStart(vtkObject*, unsigned long, void*)
     this->LastFallbackReason = "not configured: " + this->NotConfiguredReason;
     vtkVLogF(PARAVIEW_LOG_RENDERING_VERBOSITY(), "Octree Volume: left to IceT, %s",
       this->LastFallbackReason.c_str());
+    this->WarnIfProjectionBlended();
     return;
   }
   if (!this->Controller)
@@ -183,6 +193,27 @@ void vtkOctreeVolumeCompositor::OnStart(vtkObject*, unsigned long, void*)
   }
   vtkVLogF(PARAVIEW_LOG_RENDERING_VERBOSITY(), "Octree Volume: %s%s",
     this->FrameExact ? "exact compositing" : "left to IceT, ", this->LastFallbackReason.c_str());
+  this->WarnIfProjectionBlended();
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeCompositor::WarnIfProjectionBlended()
+{
+  vtkMultiProcessController* global = vtkMultiProcessController::GetGlobalController();
+  if (this->FrameExact || !this->Mapper || !IsProjection(this->Mapper->GetBlendMode()) || !global ||
+    global->GetNumberOfProcesses() < 2 || this->LastFallbackReason == "no volume" ||
+    this->LastFallbackReason == "the volume is hidden" ||
+    this->LastFallbackReason == "a hardware selection pass" ||
+    this->LastFallbackReason == this->WarnedReason)
+  {
+    return;
+  }
+  this->WarnedReason = this->LastFallbackReason;
+  vtkWarningMacro(<< "maximum and minimum intensity projections are combined across ranks only "
+                     "by the exact compositing; this frame is left to IceT ("
+                  << this->LastFallbackReason
+                  << "), which blends the ranks' projections: the image depends on the number "
+                     "of ranks");
 }
 
 //------------------------------------------------------------------------------
@@ -304,7 +335,11 @@ void vtkOctreeVolumeCompositor::Exchange()
   timed(
     [&]
     {
-      // The box of this rank's non-empty pixels, packed as a layer.
+      // The box of this rank's non-empty pixels, packed as a layer. In the intensity projections
+      // a pixel whose extreme is transparent still counts: another piece's visible value may
+      // not be the ray's extreme.
+      const bool values = cast && !image.value.empty();
+      const int floats = values ? IntensityLayerFloats : LayerFloats;
       int box[4] = { 0, 0, -1, -1 }; // x0, y0, x1, y1
       if (cast)
       {
@@ -314,7 +349,8 @@ void vtkOctreeVolumeCompositor::Exchange()
         {
           for (int x = 0; x < image.width; ++x)
           {
-            if (image.rgba[4 * (std::size_t(y) * image.width + x) + 3] > 0)
+            const std::size_t i = std::size_t(y) * image.width + x;
+            if (values ? image.value[i] == image.value[i] : image.rgba[4 * i + 3] > 0)
             {
               box[0] = std::min(box[0], x);
               box[1] = std::min(box[1], y);
@@ -325,27 +361,31 @@ void vtkOctreeVolumeCompositor::Exchange()
         }
       }
       const int w = std::max(0, box[2] - box[0] + 1), h = std::max(0, box[3] - box[1] + 1);
-      std::vector<float> packed(std::size_t(w) * h * LayerFloats);
+      std::vector<float> packed(std::size_t(w) * h * floats);
       for (int y = 0; y < h; ++y)
       {
         for (int x = 0; x < w; ++x)
         {
           const std::size_t from = std::size_t(y + box[1]) * image.width + (x + box[0]);
-          float* to = &packed[(std::size_t(y) * w + x) * LayerFloats];
+          float* to = &packed[(std::size_t(y) * w + x) * floats];
           std::copy(&image.rgba[4 * from], &image.rgba[4 * from] + 4, to);
           to[4] = image.depth[from];
+          if (values)
+          {
+            EncodeValue(image.value[from], to + 5);
+          }
         }
       }
       const int mine[HeaderInts] = { box[0], box[1], w, h, cast ? image.width : 0,
-        cast ? image.height : 0 };
+        cast ? image.height : 0, floats };
       std::vector<int> headers(rank == 0 ? std::size_t(HeaderInts) * ranks : 0);
       c->Gather(mine, headers.data(), HeaderInts, 0);
       std::vector<vtkIdType> lengths(rank == 0 ? ranks : 0), offsets(rank == 0 ? ranks : 0);
       vtkIdType total = 0;
       for (int r = 0; r < (rank == 0 ? ranks : 0); ++r)
       {
-        lengths[r] =
-          vtkIdType(headers[HeaderInts * r + 2]) * headers[HeaderInts * r + 3] * LayerFloats;
+        lengths[r] = vtkIdType(headers[HeaderInts * r + 2]) * headers[HeaderInts * r + 3] *
+          headers[HeaderInts * r + 6];
         offsets[r] = total;
         total += lengths[r];
         castSize[0] = std::max(castSize[0], headers[HeaderInts * r + 4]);
@@ -365,6 +405,7 @@ void vtkOctreeVolumeCompositor::Exchange()
         return; // nothing of the volume in view on any rank
       }
       std::vector<Layer> layers;
+      bool projected = false;
       for (int r = 0; r < ranks; ++r)
       {
         const int* hd = &headers[HeaderInts * r];
@@ -377,8 +418,17 @@ void vtkOctreeVolumeCompositor::Exchange()
           l.height = hd[3];
           l.rank = r;
           l.pixels = received.data() + offsets[r];
+          l.floats = hd[6];
+          projected = projected || l.floats == IntensityLayerFloats;
           layers.push_back(l);
         }
+      }
+      if (projected)
+      {
+        // Intensity projections: the extreme across the pieces, classified as each piece did.
+        SelectExtremes(layers, castSize[0], castSize[1],
+          this->Mapper->GetBlendMode() == vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, rgba);
+        return;
       }
       const int mode = this->Mapper->GetCompositingMode();
       const double termination = mode == vtkOctreeVolumeMapper::FrontToBack
@@ -429,13 +479,64 @@ void vtkOctreeVolumeCompositor::CompositeLayers(const std::vector<Layer>& layers
     v.width = l.width;
     v.height = l.height;
     v.rgba = l.pixels;
-    v.rgbaStride = LayerFloats;
+    v.rgbaStride = std::size_t(l.floats);
     v.depth = l.pixels + 4;
-    v.depthStride = LayerFloats;
+    v.depthStride = std::size_t(l.floats);
     v.order = l.rank;
     views.push_back(v);
   }
   ov::CompositeLayers(views, width, height, terminationOpacity, false, 0, rgba, nullptr);
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeCompositor::EncodeValue(double v, float parts[2])
+{
+  parts[0] = static_cast<float>(v);
+  parts[1] = v == v && std::isfinite(parts[0]) ? static_cast<float>(v - double(parts[0])) : 0.f;
+}
+
+//------------------------------------------------------------------------------
+double vtkOctreeVolumeCompositor::DecodeValue(const float parts[2])
+{
+  return double(parts[0]) + double(parts[1]);
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeCompositor::SelectExtremes(
+  const std::vector<Layer>& layers, int width, int height, bool maximum, std::vector<float>& rgba)
+{
+  // The values decoded to doubles, one array per layer.
+  std::vector<std::vector<double>> values;
+  std::vector<ov::ImageLayer> views;
+  for (const Layer& l : layers)
+  {
+    if (l.floats != IntensityLayerFloats || l.width < 1 || l.height < 1)
+    {
+      continue;
+    }
+    const std::size_t n = std::size_t(l.width) * std::size_t(l.height);
+    values.emplace_back(n);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      values.back()[i] = DecodeValue(l.pixels + i * IntensityLayerFloats + 5);
+    }
+    ov::ImageLayer v;
+    v.x0 = l.x0;
+    v.y0 = l.y0;
+    v.width = l.width;
+    v.height = l.height;
+    v.rgba = l.pixels;
+    v.rgbaStride = IntensityLayerFloats;
+    v.depth = l.pixels + 4;
+    v.depthStride = IntensityLayerFloats;
+    v.order = l.rank;
+    views.push_back(v);
+  }
+  for (std::size_t k = 0; k < views.size(); ++k)
+  {
+    views[k].value = values[k].data();
+  }
+  ov::SelectExtremeLayers(views, width, height, maximum, 0, rgba, nullptr, nullptr);
 }
 
 //------------------------------------------------------------------------------

@@ -21,6 +21,11 @@
  *    of the global communicator). The root composites the partial images per pixel in visibility
  *    order (by the depth of each piece's first contribution: pieces are convex and disjoint, so
  *    that is their order along the ray).
+ *    Maximum and minimum intensity projections combine by the extreme instead: each rank sends
+ *    with every pixel the extreme scalar its piece's stretch of the ray met, and the root takes
+ *    per pixel the piece with the largest (smallest) one, whose colour is the classification of
+ *    that extreme (every rank classifies with the same tables): the one-rank image, whatever the
+ *    number of ranks.
  * 3. The root puts the result into the final image with one rounding: pvbatch draws it after the
  *    synchronizer has pushed the composited geometry and applied FXAA (EndEvent, after the
  *    synchronizers), as one rank draws volumes after FXAA; pvserver blends it into IceT's
@@ -31,7 +36,9 @@
  * no IceT pass or more than one tile, a hardware-selection render, an invisible volume. Level-of-
  * detail frames draw the outline instead and need nothing. Nothing here can wait on a rank that
  * does not come: both collectives run at renderer events every rank goes through, and every
- * decision after the first all-reduce derives from values all ranks received.
+ * decision after the first all-reduce derives from values all ranks received. Such fallback
+ * frames of an intensity projection on several ranks blend the ranks' projections, which
+ * depends on the number of ranks: a warning says so, once per reason.
  */
 
 #ifndef vtkOctreeVolumeCompositor_h
@@ -99,14 +106,23 @@ public:
   vtkGetMacro(NumberOfFallbackFrames, int);
   ///@}
 
-  /// A piece's partial image: `width` x `height` pixels at (x0, y0) of the whole image, five
-  /// floats per pixel (premultiplied red, green, blue, alpha, and the window depth of the piece's
-  /// first contribution), rows from the bottom; `rank` breaks ties between equal depths.
+  /// A piece's partial image: `width` x `height` pixels at (x0, y0) of the whole image, rows
+  /// from the bottom, `floats` floats per pixel: premultiplied red, green, blue, alpha, and the
+  /// window depth of the piece's first contribution (5); in the intensity projections (7) then
+  /// the extreme scalar as a high and a low part (EncodeValue). `rank` breaks ties.
   struct Layer
   {
     int x0 = 0, y0 = 0, width = 0, height = 0, rank = 0;
     const float* pixels = nullptr;
+    int floats = 5;
   };
+
+  ///@{
+  /// A double as two floats, high = float(v) and low = float(v - high) (about 48 bits; NaN
+  /// stays NaN), and back.
+  static void EncodeValue(double v, float parts[2]);
+  static double DecodeValue(const float parts[2]);
+  ///@}
 
   /**
    * Composites the layers per pixel, front to back in the order of their depths, into `rgba`
@@ -116,6 +132,15 @@ public:
    */
   static void CompositeLayers(const std::vector<Layer>& layers, int width, int height,
     double terminationOpacity, std::vector<float>& rgba);
+
+  /**
+   * Combines the maximum (`maximum` true) or minimum intensity projections of the layers (of 7
+   * floats per pixel; others are ignored) into `rgba` (4 floats per pixel, zero where no layer
+   * has a value): per pixel the RGBA of the layer with the largest (smallest) extreme scalar,
+   * ties to the nearer depth, then the lower rank (ov::SelectExtremeLayers).
+   */
+  static void SelectExtremes(const std::vector<Layer>& layers, int width, int height, bool maximum,
+    std::vector<float>& rgba);
 
   /**
    * Blends a premultiplied float image over a premultiplied 8-bit RGBA image of the same size
@@ -142,6 +167,9 @@ protected:
   vtkIceTCompositePass* FindIceTPass();
   void Exchange();
   void StopObserving();
+  /// Warns once per reason when a frame of an intensity projection on several ranks is left to
+  /// IceT's blend.
+  void WarnIfProjectionBlended();
 
   vtkOctreeVolumeMapper* Mapper = nullptr;
   vtkVolume* Volume = nullptr;

@@ -678,19 +678,8 @@ void vtkOctreeVolumeRepresentation::UpdateMapperParameters()
     this->OctreeMapper->GetCompositingMode() != vtkOctreeVolumeMapper::FirstHit &&
     !this->Compositor->GetConfigured());
 
-  // The intensity projections of the pieces would need a maximum (minimum) across ranks, not
-  // the blend that ordered compositing and the exact compositor do: say so instead of drawing a
-  // picture that depends on the number of ranks without a word.
-  const int blend = this->OctreeMapper->GetBlendMode();
-  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
-  if ((blend == vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND ||
-        blend == vtkVolumeMapper::MINIMUM_INTENSITY_BLEND) &&
-    controller && controller->GetNumberOfProcesses() > 1)
-  {
-    this->WarnUnsupported("maximum and minimum intensity projections are drawn per rank: on "
-                          "several ranks the pieces' projections are blended, not combined "
-                          "into the extreme (one process draws them right)");
-  }
+  // The intensity projections of the pieces combine across ranks by their extremes in the
+  // compositor (which warns about the frames it leaves to IceT's blend).
 
   // Vectors: what ParaView's "Volume" gives vtkSmartVolumeMapper, the colour map's vector
   // mode and component (MAGNITUDE, COMPONENT) with independent components; dependent

@@ -27,6 +27,7 @@ ov::ImageLayer LayerOf(const ov::Image& img, int order)
   l.height = img.height;
   l.rgba = img.rgba.data();
   l.depth = img.depth.data();
+  l.value = img.value.empty() ? nullptr : img.value.data();
   l.order = order;
   return l;
 }
@@ -69,6 +70,54 @@ TEST(Layers, OrderFromDepthNotFromList)
   EXPECT_FLOAT_EQ(depth[0], 1.f);
 }
 
+// Intensity projections combine by the extreme value, not by blending: the layer holding the
+// largest (smallest) value gives the pixel, even when its classification is transparent; equal
+// values go to the nearer layer; pixels without a value (NaN) and layers without values do not
+// take part.
+TEST(Layers, IntensityProjectionsTakeTheExtreme)
+{
+  const std::vector<float> red{ 0.5f, 0, 0, 0.5f }, clear{ 0, 0, 0, 0 }, blue{ 0, 0, 0.8f, 0.8f };
+  const std::vector<float> near{ 0.2f }, far{ 0.6f }, none{ 1.f };
+  const double nan = std::nan("");
+  const std::vector<double> v3{ 3.0 }, v7{ 7.0 }, v5{ 5.0 }, vNaN{ nan };
+  auto layer = [](const std::vector<float>& c, const std::vector<float>& d,
+                 const std::vector<double>& v, int order)
+  {
+    ov::ImageLayer l;
+    l.width = l.height = 1;
+    l.rgba = c.data();
+    l.depth = d.data();
+    l.value = v.data();
+    l.order = order;
+    return l;
+  };
+  std::vector<float> rgba, depth;
+  std::vector<double> value;
+  // red (3, near), transparent (7, far), blue (5, far): the maximum is the transparent 7.
+  const std::vector<ov::ImageLayer> three{ layer(red, near, v3, 0), layer(clear, none, v7, 1),
+    layer(blue, far, v5, 2) };
+  ov::SelectExtremeLayers(three, 1, 1, true, 1, rgba, &depth, &value);
+  EXPECT_FLOAT_EQ(rgba[3], 0.f);
+  EXPECT_EQ(value[0], 7.0);
+  ov::SelectExtremeLayers(three, 1, 1, false, 1, rgba, &depth, &value);
+  EXPECT_FLOAT_EQ(rgba[0], 0.5f);
+  EXPECT_FLOAT_EQ(depth[0], 0.2f);
+  EXPECT_EQ(value[0], 3.0);
+  // Ties: the nearer layer, whatever the list's order.
+  ov::SelectExtremeLayers(
+    { layer(blue, far, v5, 0), layer(red, near, v5, 1) }, 1, 1, true, 1, rgba, &depth, &value);
+  EXPECT_FLOAT_EQ(rgba[0], 0.5f);
+  EXPECT_FLOAT_EQ(depth[0], 0.2f);
+  // NaN and layers without values: nothing.
+  ov::ImageLayer plain = layer(blue, far, v5, 0);
+  plain.value = nullptr;
+  ov::SelectExtremeLayers(
+    { layer(red, near, vNaN, 1), plain }, 1, 1, true, 1, rgba, &depth, &value);
+  EXPECT_FLOAT_EQ(rgba[3], 0.f);
+  EXPECT_FLOAT_EQ(depth[0], 1.f);
+  EXPECT_TRUE(std::isnan(value[0]));
+}
+
 // Blocks [from, to] (point or cell indices along each axis) of `whole`, as their own volumes.
 OwnedVolume Block(const OwnedVolume& whole, std::array<std::int64_t, 3> from,
   std::array<std::int64_t, 3> to, const ovtest::ValueFn& fn)
@@ -108,6 +157,12 @@ ov::Image RenderBlocks(const std::vector<OwnedVolume>& blocks, const ov::Volume&
   ov::Image out;
   out.width = cam.width;
   out.height = cam.height;
+  if (ov::IsIntensityMode(rs.mode))
+  {
+    ov::SelectExtremeLayers(layers, cam.width, cam.height,
+      rs.mode == ov::CompositingMode::MaximumIntensity, 0, out.rgba, &out.depth, &out.value);
+    return out;
+  }
   const double stop =
     rs.mode == ov::CompositingMode::FrontToBack ? rs.earlyTerminationOpacity : 2.0;
   ov::CompositeLayers(layers, cam.width, cam.height, stop, rs.mode == ov::CompositingMode::FirstHit,
@@ -138,7 +193,8 @@ TEST(Layers, BlocksSharingFacesEqualTheWhole)
     ov::Octree tree;
     tree.Build(whole.view, &tf);
     for (ov::CompositingMode mode : { ov::CompositingMode::FrontToBack,
-           ov::CompositingMode::BackToFront, ov::CompositingMode::FirstHit })
+           ov::CompositingMode::BackToFront, ov::CompositingMode::FirstHit,
+           ov::CompositingMode::MaximumIntensity, ov::CompositingMode::MinimumIntensity })
     {
       for (double azimuth : { 30.0, 200.0 })
       {

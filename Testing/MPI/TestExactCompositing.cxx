@@ -138,3 +138,46 @@ TEST(ExactCompositing, ResampleLikeLinearFiltering)
     EXPECT_FLOAT_EQ(twice[4 * i + 3], 1.f);
   }
 }
+
+// Intensity projections: a value survives its two-float encoding to about 48 bits (NaN stays
+// NaN); the layer with the extreme value gives the pixel as it is, even when transparent, and a
+// layer of the plain five floats per pixel takes no part.
+TEST(ExactCompositing, IntensityProjectionsSelectTheExtreme)
+{
+  for (double v : { 0.0, 1.0 / 3.0, -277.123456789012345, 1e30 })
+  {
+    float parts[2];
+    vtkOctreeVolumeCompositor::EncodeValue(v, parts);
+    EXPECT_NEAR(vtkOctreeVolumeCompositor::DecodeValue(parts), v, std::fabs(v) * 1e-14) << v;
+  }
+  float parts[2];
+  vtkOctreeVolumeCompositor::EncodeValue(std::nan(""), parts);
+  EXPECT_TRUE(std::isnan(vtkOctreeVolumeCompositor::DecodeValue(parts)));
+  // Two values that one float cannot tell apart: the larger wins.
+  const double big = 100.0 + 1e-9, small = 100.0;
+  auto pixels = [](float r, float g, float b, float a, float depth, double v)
+  {
+    std::vector<float> p{ r, g, b, a, depth, 0, 0 };
+    vtkOctreeVolumeCompositor::EncodeValue(v, &p[5]);
+    return p;
+  };
+  const auto red = pixels(0.5f, 0, 0, 0.5f, 0.2f, small);
+  const auto blue = pixels(0, 0, 0.8f, 0.8f, 0.6f, big);
+  const auto clear = pixels(0, 0, 0, 0, 1.f, 300.0);
+  Layer a = MakeLayer(red, 0, 0, 1, 1, 0), b = MakeLayer(blue, 0, 0, 1, 1, 1),
+        c = MakeLayer(clear, 0, 0, 1, 1, 2);
+  a.floats = b.floats = c.floats = 7;
+  std::vector<float> rgba;
+  vtkOctreeVolumeCompositor::SelectExtremes({ a, b }, 1, 1, true, rgba);
+  EXPECT_FLOAT_EQ(rgba[2], 0.8f);
+  EXPECT_FLOAT_EQ(rgba[3], 0.8f);
+  vtkOctreeVolumeCompositor::SelectExtremes({ b, a }, 1, 1, false, rgba);
+  EXPECT_FLOAT_EQ(rgba[0], 0.5f);
+  EXPECT_FLOAT_EQ(rgba[3], 0.5f);
+  vtkOctreeVolumeCompositor::SelectExtremes({ a, c, b }, 1, 1, true, rgba);
+  EXPECT_FLOAT_EQ(rgba[3], 0.f); // the transparent maximum, not a blend of the others
+  const auto plain = Uniform(1, 1, 0.1f, 0.1f, 0.1f, 0.9f, 0.1f);
+  vtkOctreeVolumeCompositor::SelectExtremes(
+    { MakeLayer(plain, 0, 0, 1, 1, 3), a }, 1, 1, true, rgba);
+  EXPECT_FLOAT_EQ(rgba[0], 0.5f);
+}
