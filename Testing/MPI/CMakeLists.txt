@@ -36,5 +36,12 @@ add_test(NAME TestMultiblockParallel
           "${PROJECT_SOURCE_DIR}" "${OCTREEVOLUME_TEST_OUTPUT}/multiblock-parallel")
 set_tests_properties(TestMultiblockParallel PROPERTIES LABELS "paraview;mpi" TIMEOUT 600 RUN_SERIAL TRUE)
 
+# Maximum and minimum intensity projection on 1, 2 and 4 ranks (a wavelet's points and cells, an
+# opaque sphere, replication groups): the same image on every rank count.
+add_test(NAME TestIntensityParallel
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/test-intensity.sh" "${OCTREEVOLUME_PLUGIN}"
+          "${PROJECT_SOURCE_DIR}" "${OCTREEVOLUME_TEST_OUTPUT}/intensity-parallel")
+set_tests_properties(TestIntensityParallel PROPERTIES LABELS "paraview;mpi" TIMEOUT 600 RUN_SERIAL TRUE)
+
 octreevolume_rendering_test(TestParallelPvbatch TestClientServer TestReplicationGroups
-  TestMultiblockParallel)
+  TestMultiblockParallel TestIntensityParallel)

@@ -1,0 +1,91 @@
+"""Maximum and minimum intensity projection of "Octree Volume" under pvbatch on N ranks.
+
+Usage: mpirun -np N pvbatch TestIntensityParallel.py <plugin.so> <out dir> <tag>
+Writes <out>/<tag>_<scene>.png and <out>/<tag>_frames.json (per scene: whether the frame was
+composited exactly); TestIntensityParallelCompare.py compares the rank counts. The scenes: a
+wavelet's maximum and minimum projections whose opacity functions are zero at the extreme end of
+the range (so a piece's own extreme says nothing about the whole ray's), the maximum with an
+opaque sphere cutting into the volume, the maximum of cell data, and the maximum with
+replication groups of 2 ranks. The blend modes are set past the property's domain, as ParaView
+5.11 offers only Composite, Isosurface and Slice in its panel.
+Any failure exits non-zero at once (an uncaught exception would hang the MPI job).
+"""
+import json
+import os
+import sys
+import traceback
+
+try:
+    from paraview.simple import *  # noqa: F401,F403
+
+    plugin, out, tag = sys.argv[1], sys.argv[2], sys.argv[3]
+    os.makedirs(out, exist_ok=True)
+    LoadPlugin(plugin, remote=False, ns=globals())
+    sys.path.insert(0, os.path.join(os.path.dirname(plugin), "python"))
+    import octreevolume.OctreeVolumeRenderingParaView  # noqa: F401
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Python"))
+    import ovtest
+
+    messages = ovtest.Messages()
+    wavelet = Wavelet()
+    wavelet.WholeExtent = [-24, 24, -20, 20, -16, 16]
+    cells = PointDatatoCellData(Input=wavelet)
+    v = ovtest.new_view([220, 170])
+    sphere = Sphere(Radius=8, Center=[10, 6, 6], ThetaResolution=32, PhiResolution=32)
+    sd = Show(sphere, v)
+    sd.DiffuseColor = [0.9, 0.9, 0.9]
+    sd.ColorArrayName = ["POINTS", ""]
+    Hide(sphere, v)
+
+    def show(source, association):
+        d = Show(source, v)
+        d.SetRepresentationType("Octree Volume")
+        ColorBy(d, (association, "RTData"))
+        GetColorTransferFunction("RTData").RescaleTransferFunction(37.0, 277.0)
+        return d
+
+    d = show(wavelet, "POINTS")
+    dc = show(cells, "CELLS")
+    Hide(cells, v)
+    otf = GetOpacityTransferFunction("RTData")
+    # Maximum: the top of the range is transparent, the upper middle opaque.
+    max_points = [37, 0, 0.5, 0, 150, 0.1, 0.5, 0, 215, 0.9, 0.5, 0, 277, 0, 0.5, 0]
+    # Minimum: the bottom of the range is transparent, the lower middle opaque.
+    min_points = [37, 0, 0.5, 0, 70, 0.9, 0.5, 0, 140, 0.3, 0.5, 0, 277, 0, 0.5, 0]
+    # (scene, display, blend mode: 1 maximum, 2 minimum, opacity points, sphere, group size)
+    scenes = [("max", d, 1, max_points, False, 0),
+              ("min", d, 2, min_points, False, 0),
+              ("max_sphere", d, 1, max_points, True, 0),
+              ("max_cells", dc, 1, max_points, False, 0),
+              ("min_groups", d, 2, min_points, False, 2)]
+    frames = {}
+    for name, disp, blend, points, with_sphere, group in scenes:
+        for other in (d, dc):
+            other.Visibility = 1 if other is disp else 0
+        sd.Visibility = 1 if with_sphere else 0
+        disp.ReplicationGroupSize = group
+        otf.Points = points
+        disp.GetProperty("BlendMode").SetElement(0, blend)
+        disp.UpdateVTKObjects()
+        ovtest.frame(v, 35, 25)
+        Render(v)
+        path = os.path.join(out, "%s_%s.png" % (tag, name))
+        SaveScreenshot(path, v)
+        rep = disp.GetClientSideObject().GetActiveRepresentation()
+        compositor = rep.GetCompositor()
+        frames[name] = {"exact": bool(compositor.GetLastFrameExact()),
+                        "reason": compositor.GetLastFallbackReason(),
+                        "members": rep.GetGroupMembers(),
+                        "received_kib": compositor.GetLastBytesReceived() / 1024.0,
+                        "exchange_ms": 1000 * compositor.GetLastExchangeTime()}
+        print("%s %s: %.1f %% visible, %s" % (tag, name, 100 * ovtest.visible(
+            ovtest.read_png(path)), frames[name]))
+    frames["gl_errors"] = messages.gl_errors()
+    frames["warnings"] = messages.warnings
+    with open(os.path.join(out, tag + "_frames.json"), "w") as f:
+        json.dump(frames, f, indent=1)
+    sys.stdout.flush()
+except Exception:
+    traceback.print_exc()
+    sys.stdout.flush()
+    os._exit(1)

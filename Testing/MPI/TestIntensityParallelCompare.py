@@ -1,0 +1,44 @@
+"""Compares the images TestIntensityParallel.py rendered on 1 and on N ranks: every pixel within
+1/255 of the one-rank image (measured: identical), something visible, the frames on several ranks
+composited across ranks (not left to IceT's blend), no OpenGL error and no warning that the
+projections are drawn per rank.
+
+Usage: pvpython TestIntensityParallelCompare.py <out dir> <rank count>...
+"""
+import json
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Python"))
+import ovtest  # noqa: E402
+from ovtest import check, finish  # noqa: E402
+
+out, counts = sys.argv[1], [int(n) for n in sys.argv[2:]]
+scenes = ("max", "min", "max_sphere", "max_cells", "min_groups")
+for n in counts:
+    with open(os.path.join(out, "np%d_frames.json" % n)) as f:
+        frames = json.load(f)
+    check(not frames["gl_errors"], "%d ranks: OpenGL errors %s" % (n, frames["gl_errors"]))
+    per_rank = [w for w in frames["warnings"] if "drawn per rank" in w]
+    check(not per_rank, "%d ranks: %s" % (n, per_rank))
+    for scene in scenes:
+        ref = ovtest.read_png(os.path.join(out, "np1_%s.png" % scene))
+        check(ovtest.visible(ref) > 0.1, "%s: nothing visible on one rank" % scene)
+        img = ovtest.read_png(os.path.join(out, "np%d_%s.png" % (n, scene)))
+        e, d = ovtest.rmse(img, ref), int(np.abs(img - ref).max())
+        frame = frames[scene]
+        print("%s, %d ranks vs 1: RMSE %.3f, max %d/255, %d pixels differ; exact %s %s; root "
+              "received %.0f KiB, exchange %.1f ms"
+              % (scene, n, e, d, int((np.abs(img - ref).max(axis=-1) > 0).sum()),
+                 frame["exact"], frame["reason"], frame.get("received_kib", 0),
+                 frame.get("exchange_ms", 0)))
+        check(d <= 1, "%s: %d ranks differ from one (max %d/255, RMSE %.2f)" % (scene, n, d, e))
+        if n > 1:
+            check(frame["exact"], "%s, %d ranks: not combined across ranks (%s)"
+                  % (scene, n, frame["reason"]))
+        if scene == "min_groups" and n == 4:
+            check(frame["members"] == 2, "min_groups, 4 ranks: %d members, not 2"
+                  % frame["members"])
+finish()
