@@ -16,8 +16,9 @@ foreach (_case IN LISTS _mapper_cases)
 endforeach ()
 
 # Composite input whose leaves are image data (TestMultiblock.py): a volume split into blocks
-# renders like the unsplit one, gaps, empty and non-image leaves, per-leaf caching.
-foreach (_case IN ITEMS split gap_empty_nonimage caching)
+# renders like the unsplit one (also its intensity projections), gaps, empty and non-image
+# leaves, per-leaf caching.
+foreach (_case IN ITEMS split split_intensity gap_empty_nonimage caching)
   add_test(NAME TestMultiblock.${_case}
     COMMAND "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestMultiblock.py"
             --case ${_case}

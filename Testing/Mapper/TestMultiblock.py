@@ -255,8 +255,41 @@ def case_caching():
           % (m.GetLastFrameWasCached(), builds, m.GetNumberOfOctreeBuilds()))
 
 
+def case_split_intensity():
+    """Maximum and minimum intensity projection of the split volume: the leaves combine by their
+    extremes (the unsplit volume's picture), not by blending their projections. The opacity
+    functions are zero at the extreme end of the range, so a leaf's own visible extreme is often
+    not the ray's."""
+    from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
+    data = wavelet()
+    mb = multiblock(split_2x2x1(data))
+    for name, points in (("max", ((37, 0), (150, 0.1), (215, 0.9), (277, 0))),
+                         ("min", ((37, 0), (70, 0.9), (140, 0.3), (277, 0)))):
+        prop = scalar_property(37, 277, opacity=0.3)
+        otf = vtkPiecewiseFunction()
+        for x, y in points:
+            otf.AddPoint(x, y)
+        prop.SetScalarOpacity(otf)
+
+        def conf(m, name=name):
+            if name == "max":
+                m.SetBlendModeToMaximumIntensity()
+            else:
+                m.SetBlendModeToMinimumIntensity()
+        ref, w2i, _, ren0, _ = render(data, prop, configure=conf)
+        arr, w2i_mb, m, _, _ = render(mb, prop, ren0.GetActiveCamera(), conf)
+        save("multiblock_unsplit_" + name, w2i)
+        save("multiblock_split_" + name, w2i_mb)
+        check(visible(ref) > 0.2, name + ": unsplit volume not visible")
+        check(m.GetLastNumberOfLeaves() == 4, "%s: %d leaves rendered, 4 expected"
+              % (name, m.GetLastNumberOfLeaves()))
+        # Measured identical (main, which blended the leaves' projections: 16.6/255 and 9.5/255).
+        compare(name, arr, ref, 0.05, 1, 0.0)
+
+
 CASES = {
     "split": case_split,
+    "split_intensity": case_split_intensity,
     "gap_empty_nonimage": case_gap_empty_nonimage,
     "caching": case_caching,
 }
