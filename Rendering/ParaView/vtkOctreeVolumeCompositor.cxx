@@ -152,6 +152,8 @@ void vtkOctreeVolumeCompositor::OnStart(vtkObject*, unsigned long, void*)
     this->Mapper->SetDeferCasting(false);
     this->Mapper->ClearDeferredFrame();
   }
+  this->LastExchangeTime = this->LastCastTime = this->LastWaitTime = 0;
+  this->LastBytesSent = this->LastBytesReceived = 0;
   vtkMultiProcessController* global = vtkMultiProcessController::GetGlobalController();
   if (!this->Configured || !global || global->GetNumberOfProcesses() < 2)
   {
@@ -179,8 +181,6 @@ void vtkOctreeVolumeCompositor::OnStart(vtkObject*, unsigned long, void*)
   this->LastFrameExact = this->FrameExact;
   this->LastFallbackReason =
     this->FrameExact ? std::string() : (reason.empty() ? "another rank cannot" : reason);
-  this->LastExchangeTime = this->LastCastTime = this->LastWaitTime = 0;
-  this->LastBytesSent = this->LastBytesReceived = 0;
   if (this->FrameExact)
   {
     // Inside IceT's pass the mapper now only prepares the frame and records its camera.

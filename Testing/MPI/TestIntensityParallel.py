@@ -6,7 +6,8 @@ composited exactly); TestIntensityParallelCompare.py compares the rank counts. T
 wavelet's maximum and minimum projections whose opacity functions are zero at the extreme end of
 the range (so a piece's own extreme says nothing about the whole ray's), the maximum with an
 opaque sphere cutting into the volume, the maximum of cell data, and the maximum with
-replication groups of 2 ranks. The blend modes are set past the property's domain, as ParaView
+replication groups of 2 ranks; then the maximum with ExactParallelCompositing off, which IceT
+blends (the one frame allowed to depend on the rank count). The blend modes are set past the property's domain, as ParaView
 5.11 offers only Composite, Isosurface and Slice in its panel.
 Any failure exits non-zero at once (an uncaught exception would hang the MPI job).
 """
@@ -57,13 +58,17 @@ try:
               ("min", d, 2, min_points, False, 0),
               ("max_sphere", d, 1, max_points, True, 0),
               ("max_cells", dc, 1, max_points, False, 0),
-              ("min_groups", d, 2, min_points, False, 2)]
+              ("min_groups", d, 2, min_points, False, 2),
+              # Left to IceT (which blends the ranks' projections): warned about, and the test's
+              # comparison must see the difference.
+              ("max_blended", d, 1, max_points, False, 0)]
     frames = {}
     for name, disp, blend, points, with_sphere, group in scenes:
         for other in (d, dc):
             other.Visibility = 1 if other is disp else 0
         sd.Visibility = 1 if with_sphere else 0
         disp.ReplicationGroupSize = group
+        disp.ExactParallelCompositing = 0 if name == "max_blended" else 1
         otf.Points = points
         disp.GetProperty("BlendMode").SetElement(0, blend)
         disp.UpdateVTKObjects()

@@ -1,7 +1,8 @@
 """Compares the images TestIntensityParallel.py rendered on 1 and on N ranks: every pixel within
 1/255 of the one-rank image (measured: identical), something visible, the frames on several ranks
 composited across ranks (not left to IceT's blend), no OpenGL error and no warning that the
-projections are drawn per rank.
+projections are drawn per rank; and the one frame left to IceT on purpose (ExactParallelCompositing
+off) warned about and far from the one-rank image.
 
 Usage: pvpython TestIntensityParallelCompare.py <out dir> <rank count>...
 """
@@ -23,6 +24,19 @@ for n in counts:
     check(not frames["gl_errors"], "%d ranks: OpenGL errors %s" % (n, frames["gl_errors"]))
     per_rank = [w for w in frames["warnings"] if "drawn per rank" in w]
     check(not per_rank, "%d ranks: %s" % (n, per_rank))
+    # The frame left to IceT: warned about on several ranks, and far from the one-rank image
+    # (the comparison below can fail).
+    blended = [w for w in frames["warnings"] if "left to IceT" in w]
+    check(bool(blended) == (n > 1), "%d ranks: warnings about blended projections: %s"
+          % (n, blended))
+    if n > 1:
+        ref = ovtest.read_png(os.path.join(out, "np1_max_blended.png"))
+        img = ovtest.read_png(os.path.join(out, "np%d_max_blended.png" % n))
+        e = ovtest.rmse(img, ref)
+        print("max_blended (left to IceT), %d ranks vs 1: RMSE %.3f, max %d/255"
+              % (n, e, int(np.abs(img - ref).max())))
+        check(e > 2, "max_blended, %d ranks: IceT's blend equals the one-rank image (RMSE %.3f)"
+              % (n, e))
     for scene in scenes:
         ref = ovtest.read_png(os.path.join(out, "np1_%s.png" % scene))
         check(ovtest.visible(ref) > 0.1, "%s: nothing visible on one rank" % scene)
