@@ -3,7 +3,8 @@
 Usage: pvpython TestClientServer.py <plugin.so> <out.png> [port [ReplicationGroupSize]]
 With a port, connects to localhost:<port> and loads the plugin on both sides; without, renders
 in builtin mode (the reference). Writes <out.png> (Front To Back) and <out>_FirstHit.png (First
-Hit, an opaque sphere cutting into the volume).
+Hit, an opaque sphere cutting into the volume) and <out>_MaxIntensity.png (maximum intensity
+projection with the sphere).
 """
 import os
 import sys
@@ -47,6 +48,14 @@ try:
     GetOpacityTransferFunction("RTData").Points = [37, 0, 0.5, 0, 277, 0.8, 0.5, 0]
     Render(v)
     SaveScreenshot(out.replace(".png", "_FirstHit.png"), v)
+    # Maximum intensity projection (set past the property's domain), the sphere still there, an
+    # opacity function zero at the top of the range: the ranks' pieces combine by the extreme.
+    GetOpacityTransferFunction("RTData").Points = [37, 0, 0.5, 0, 150, 0.1, 0.5, 0,
+                                                   215, 0.9, 0.5, 0, 277, 0, 0.5, 0]
+    d.GetProperty("BlendMode").SetElement(0, 1)
+    d.UpdateVTKObjects()
+    Render(v)
+    SaveScreenshot(out.replace(".png", "_MaxIntensity.png"), v)
     if len(sys.argv) > 3:
         Disconnect()
     print("saved", out)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # pvserver (1 rank, then 2 under mpirun) with a pvpython client that loads the plugin on both
-# sides and renders remotely; the images (Front To Back, First Hit with a sphere) must match the
+# sides and renders remotely; the images (Front To Back, First Hit with a sphere, maximum
+# intensity projection with the sphere) must match the
 # builtin ones within 1/255, and the 2-rank servers' log must show every frame composited exactly.
 # A 2-rank tile display (--tdx=2) must render, end, and leave the volume to IceT.
 # Usage: test-client-server.sh <plugin.so> <source dir> <output dir>
@@ -85,7 +86,7 @@ ref = read(out + "/builtin.png")
 visible = float(np.mean(np.abs(ref - np.array([25, 25, 38])).max(axis=2) > 8))
 ok = visible > 0.15
 print("builtin image: %.1f %% of the pixels show the volume" % (100 * visible))
-for suffix in ("", "_FirstHit"):
+for suffix in ("", "_FirstHit", "_MaxIntensity"):
     ref = read("%s/builtin%s.png" % (out, suffix))
     for tag in ("server1", "server2", "server2k2", "server2k0"):
         d = np.abs(read("%s/%s%s.png" % (out, tag, suffix)) - ref).max(axis=2)
