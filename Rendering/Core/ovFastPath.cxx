@@ -26,6 +26,7 @@
 #define HWY_TARGET_INCLUDE "ovFastPath.cxx"
 #include <hwy/foreach_target.h> // IWYU pragma: keep
 
+#include <hwy/contrib/math/math-inl.h>
 #include <hwy/highway.h>
 
 HWY_BEFORE_NAMESPACE();
@@ -146,6 +147,7 @@ struct LaneRay
 {
   GridRay Ray;
   Vec3 NearP, Dir;
+  RayStretches Stretches;
   std::optional<SampleGrid> Grid;
   std::optional<SampleRuns> Runs;
   std::int64_t Lo = 0, Hi = 0; // current run [Lo, Hi)
@@ -193,7 +195,7 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
   using VD = hn::Vec<decltype(dd)>;
 
   LaneRay<T> lane[kLanes];
-  alignas(64) float base[kLanes], anchor[kLanes], o[3][kLanes], d[3][kLanes];
+  alignas(64) float base[kLanes], anchor[kLanes], o[3][kLanes], d[3][kLanes], eye[3][kLanes];
   alignas(64) std::int32_t lo[kLanes], hi[kLanes], last[kLanes], live[kLanes];
   const double h = f.Settings.sampleDistance;
   bool anyLive = false;
@@ -205,18 +207,31 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
     base[l] = anchor[l] = 0;
     for (int a = 0; a < 3; ++a)
     {
-      o[a][l] = d[a][l] = 0;
+      o[a][l] = d[a][l] = eye[a][l] = 0;
     }
     if (!cast[l] || !MakeRay(f, px[l], py[l], L.Ray, L.NearP, L.Dir))
     {
       continue;
     }
     ++st.raysCast;
-    const SampleGrid& g =
-      L.Grid.emplace(0.0, L.Ray.length, h, L.Ray.anchor, Compositor::MidpointGrid);
-    if (g.Count <= 0 || double(g.J0) + double(g.Count) > 4194304.0)
+    // One stretch: clip planes narrow the ray, a piece clips it to its box (FastPathApplies
+    // declines cropping); on a face shared with a neighbouring piece the stretch ends where the
+    // whole steps this piece owns end, as WalkSamples takes them.
+    double t0 = 0, t1 = 0;
+    if (RayIntervals(f, L.Ray, L.Stretches) != 1)
     {
-      continue; // nothing to sample (J0 + k must stay exact in float: 2^22)
+      continue;
+    }
+    t0 = L.Stretches[0][0];
+    t1 = L.Stretches[0][1];
+    if (!Compositor::MidpointGrid && !WholeStepsAtPieceFaces(f, L.Ray, t0, t1))
+    {
+      continue;
+    }
+    const SampleGrid& g = L.Grid.emplace(t0, t1, h, L.Ray.anchor, Compositor::MidpointGrid);
+    if (g.Count <= 0 || double(g.Count) > 4194304.0)
+    {
+      continue; // nothing to sample (k must stay exact in float: 2^22)
     }
     L.Runs.emplace(f, L.Ray, g, rev);
     L.NextRun();
@@ -226,8 +241,11 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
     }
     live[l] = 1;
     anyLive = true;
-    base[l] = float(double(g.J0) + (Compositor::MidpointGrid ? 0.5 : -0.5));
-    anchor[l] = float(g.A);
+    // Sample k at A + (J0 + k -+ 1/2) H: the first in double, the others k steps on in float
+    // (distances from this stretch's first sample, not from a far anchor, keep float's error
+    // relative to the ray's length inside the volume).
+    base[l] = 0.f;
+    anchor[l] = float(g.A + (double(g.J0) + (Compositor::MidpointGrid ? 0.5 : -0.5)) * h);
     lo[l] = std::int32_t(L.Lo);
     hi[l] = std::int32_t(L.Hi);
     last[l] = std::int32_t(g.Count - 1);
@@ -235,6 +253,7 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
     {
       o[a][l] = float(L.Ray.o[a]);
       d[a][l] = float(L.Ray.d[a]);
+      eye[a][l] = float(L.Ray.toEye[a]);
     }
   }
   if (!anyLive)
@@ -242,11 +261,12 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
     return;
   }
   const VF vBase = hn::Load(df, base), vAnchor = hn::Load(df, anchor), vH = hn::Set(df, float(h));
-  VF vO[3], vD[3];
+  VF vO[3], vD[3], vEye[3];
   for (int a = 0; a < 3; ++a)
   {
     vO[a] = hn::Load(df, o[a]);
     vD[a] = hn::Load(df, d[a]);
+    vEye[a] = hn::Load(df, eye[a]);
   }
   const VI vLast = hn::Load(di, last);
   VI vLo = hn::Load(di, lo), vHi = hn::Load(di, hi);
@@ -272,18 +292,152 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
   const std::int32_t fbx = std::int32_t(f.BlockDims[0]), fby = std::int32_t(f.BlockDims[1]);
   const std::int32_t pairs = tb.PairsPerStep;
 
-  // Value, colour and opacity at distance t of every lane (opacities from the table at offset
-  // aOff); the lanes' blocks of the step field when `block` is given.
-  auto classify = [&](VF t, VI aOff, VF rgb[3], VF& a, VI* block)
+  // Trilinear value of every lane at cells ci with weights w; the nearest corner's value (as
+  // PointField's nearest interpolation: the corner on the side of each weight >= 1/2) if
+  // `nearest`.
+  auto interpolate = [&](const VI ci[3], const VF w[3], bool nearest)
+  {
+    const VI off =
+      hn::Add(hn::Add(ci[0], hn::Mul(ci[1], hn::Set(di, sy))), hn::Mul(ci[2], hn::Set(di, sz)));
+    VF v[8];
+    GatherPair(vox, off, thinX, v[0], v[1]);
+    GatherPair(vox, hn::Add(off, dy), thinX, v[2], v[3]);
+    GatherPair(vox, hn::Add(off, dz), thinX, v[4], v[5]);
+    GatherPair(vox, hn::Add(hn::Add(off, dy), dz), thinX, v[6], v[7]);
+    if (nearest)
+    {
+      const VF half = hn::Set(df, 0.5f);
+      const auto ux = hn::Ge(w[0], half), uy = hn::Ge(w[1], half), uz = hn::Ge(w[2], half);
+      const VF y0 =
+        hn::IfThenElse(uy, hn::IfThenElse(ux, v[3], v[2]), hn::IfThenElse(ux, v[1], v[0]));
+      const VF y1 =
+        hn::IfThenElse(uy, hn::IfThenElse(ux, v[7], v[6]), hn::IfThenElse(ux, v[5], v[4]));
+      return hn::IfThenElse(uz, y1, y0);
+    }
+    const VF x00 = Lerp(v[0], v[1], w[0]), x10 = Lerp(v[2], v[3], w[0]);
+    const VF x01 = Lerp(v[4], v[5], w[0]), x11 = Lerp(v[6], v[7], w[0]);
+    return Lerp(Lerp(x00, x10, w[1]), Lerp(x01, x11, w[1]), w[2]);
+  };
+
+  // Lighting (Frame::NeedGradient): the gradient by central differences one voxel apart,
+  // one-sided at the box faces, as PointField::Gradient takes it (values at positions clamped
+  // to the box), then gradient opacity and Phong shading as ApplyLighting, lane by lane.
+  const bool lit = f.NeedGradient;
+  const bool nearestValues = f.Settings.interpolation == Interpolation::Nearest;
+  const RenderSettings& rset = f.Settings;
+  const Shading& shade = rset.shading;
+  const bool gradOpacity = rset.gradientOpacity.enabled && !f.GradientTable.empty();
+  const std::int32_t gradLast = std::int32_t(f.GradientTable.size()) - 1;
+  auto valueAt = [&](const VF p[3])
   {
     VI ci[3];
     VF w[3];
     for (int q = 0; q < 3; ++q)
     {
-      const VF p = hn::MulAdd(t, vD[q], vO[q]);
-      ci[q] = hn::Min(hn::Max(hn::ConvertTo(di, hn::Floor(p)), hn::Zero(di)),
+      const VF pa = hn::Min(hn::Max(p[q], hn::Zero(df)), hn::Set(df, float(f.Extent[q])));
+      ci[q] = hn::Min(hn::ConvertTo(di, pa), hn::Set(di, std::int32_t(cells[q] - 1)));
+      w[q] =
+        hn::Min(hn::Max(hn::Sub(pa, hn::ConvertTo(df, ci[q])), hn::Zero(df)), hn::Set(df, 1.f));
+    }
+    return interpolate(ci, w, false); // gradients from trilinear values, as PointField's
+  };
+  auto lightUp = [&](const VF p[3], VF rgb[3], VF& op)
+  {
+    VF g[3];
+    for (int q = 0; q < 3; ++q)
+    {
+      VF at[3] = { p[0], p[1], p[2] };
+      const VF lo = hn::Max(hn::Sub(p[q], hn::Set(df, 1.f)), hn::Zero(df));
+      const VF hi = hn::Min(hn::Add(p[q], hn::Set(df, 1.f)), hn::Set(df, float(f.Extent[q])));
+      at[q] = hi;
+      const VF vHi = valueAt(at);
+      at[q] = lo;
+      const VF vLo = valueAt(at);
+      const VF span = hn::Sub(hi, lo);
+      g[q] = hn::IfThenElseZero(hn::Gt(span, hn::Zero(df)),
+        hn::Div(hn::Sub(vHi, vLo), hn::Mul(span, hn::Set(df, float(f.Vol->spacing[q])))));
+    }
+    const VF mag = hn::Sqrt(hn::MulAdd(g[0], g[0], hn::MulAdd(g[1], g[1], hn::Mul(g[2], g[2]))));
+    if (gradOpacity)
+    {
+      // A NaN magnitude reads the first entry, as a vanishing gradient does.
+      const VF u = hn::Mul(hn::Sub(mag, hn::Set(df, float(rset.gradientOpacity.rangeMin))),
+        hn::Set(df, float(f.GradientScale)));
+      const VF x =
+        hn::IfThenElseZero(hn::Gt(u, hn::Zero(df)), hn::Min(u, hn::Set(df, float(gradLast))));
+      const VI i = hn::Min(hn::ConvertTo(di, x), hn::Set(di, gradLast - 1));
+      const VF e0 = hn::GatherIndex(df, f.GradientTable.data(), i);
+      const VF e1 = hn::GatherIndex(df, f.GradientTable.data(), hn::Add(i, hn::Set(di, 1)));
+      op = hn::Mul(op, Lerp(e0, e1, hn::Sub(x, hn::ConvertTo(df, i))));
+    }
+    if (!shade.enabled)
+    {
+      return;
+    }
+    const auto flat = hn::Not(hn::Gt(mag, hn::Set(df, float(f.FlatGradient))));
+    const VF inv = hn::Div(hn::Set(df, -1.f), mag);
+    const VF nx = hn::Mul(g[0], inv), ny = hn::Mul(g[1], inv), nz = hn::Mul(g[2], inv);
+    VF diffuse[3] = { hn::Zero(df), hn::Zero(df), hn::Zero(df) };
+    VF specular[3] = { hn::Zero(df), hn::Zero(df), hn::Zero(df) };
+    for (const auto& light : f.Lights)
+    {
+      const VF lx = hn::Set(df, float(light.dir[0])), ly = hn::Set(df, float(light.dir[1])),
+               lz = hn::Set(df, float(light.dir[2]));
+      const VF nl = hn::IfThenElse(
+        flat, hn::Set(df, 1.f), hn::MulAdd(nx, lx, hn::MulAdd(ny, ly, hn::Mul(nz, lz))));
+      const auto faces = hn::Gt(nl, hn::Zero(df));
+      if (hn::AllFalse(df, faces))
+      {
+        continue;
+      }
+      VF spec = hn::Zero(df);
+      if (shade.specular > 0)
+      {
+        const VF hx = hn::Add(lx, vEye[0]), hy = hn::Add(ly, vEye[1]), hz = hn::Add(lz, vEye[2]);
+        const VF hl = hn::Sqrt(hn::MulAdd(hx, hx, hn::MulAdd(hy, hy, hn::Mul(hz, hz))));
+        const VF nh = hn::IfThenElseZero(hn::Gt(hl, hn::Zero(df)),
+          hn::Div(hn::MulAdd(nx, hx, hn::MulAdd(ny, hy, hn::Mul(nz, hz))), hl));
+        const auto shines = hn::AndNot(flat, hn::Gt(nh, hn::Zero(df)));
+        if (!hn::AllFalse(df, shines))
+        {
+          const VF power = hn::Mul(hn::Set(df, shade.specularPower),
+            hn::Log(df, hn::IfThenElse(shines, nh, hn::Set(df, 1.f))));
+          spec = hn::IfThenElseZero(shines, hn::Exp(df, power));
+        }
+      }
+      const VF nlUsed = hn::IfThenElseZero(faces, nl);
+      spec = hn::IfThenElseZero(faces, spec);
+      for (int q = 0; q < 3; ++q)
+      {
+        diffuse[q] = hn::MulAdd(nlUsed, hn::Set(df, light.rgb[q]), diffuse[q]);
+        specular[q] = hn::MulAdd(spec, hn::Set(df, light.rgb[q]), specular[q]);
+      }
+    }
+    for (int q = 0; q < 3; ++q)
+    {
+      const VF v = hn::MulAdd(rgb[q],
+        hn::MulAdd(hn::Set(df, shade.diffuse), diffuse[q], hn::Set(df, shade.ambient)),
+        hn::Mul(hn::Set(df, shade.specular), specular[q]));
+      // Emission in [0,1]; NaN -> 0.
+      rgb[q] = hn::IfThenElseZero(hn::Gt(v, hn::Zero(df)), hn::Min(v, hn::Set(df, 1.f)));
+    }
+  };
+  const float invUnit = float(1.0 / f.UnitDistance);
+
+  // Value, colour and opacity at distance t of every lane (opacities from the table at offset
+  // aOff, unlit; lit: from the opacity per unit distance over a step of `length`); the lanes'
+  // blocks of the step field when `block` is given.
+  auto classify = [&](VF t, VI aOff, VF length, VF rgb[3], VF& a, VI* block)
+  {
+    VI ci[3];
+    VF w[3], p[3];
+    for (int q = 0; q < 3; ++q)
+    {
+      p[q] = hn::MulAdd(t, vD[q], vO[q]);
+      ci[q] = hn::Min(hn::Max(hn::ConvertTo(di, hn::Floor(p[q])), hn::Zero(di)),
         hn::Set(di, std::int32_t(cells[q] - 1)));
-      w[q] = hn::Min(hn::Max(hn::Sub(p, hn::ConvertTo(df, ci[q])), hn::Zero(df)), hn::Set(df, 1.f));
+      w[q] =
+        hn::Min(hn::Max(hn::Sub(p[q], hn::ConvertTo(df, ci[q])), hn::Zero(df)), hn::Set(df, 1.f));
     }
     if (block)
     {
@@ -292,16 +446,7 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
                   hn::Mul(hn::ShiftRightSame(ci[2], fineLevel), hn::Set(di, fby))),
           hn::Set(di, fbx)));
     }
-    const VI off =
-      hn::Add(hn::Add(ci[0], hn::Mul(ci[1], hn::Set(di, sy))), hn::Mul(ci[2], hn::Set(di, sz)));
-    VF v[8];
-    GatherPair(vox, off, thinX, v[0], v[1]);
-    GatherPair(vox, hn::Add(off, dy), thinX, v[2], v[3]);
-    GatherPair(vox, hn::Add(off, dz), thinX, v[4], v[5]);
-    GatherPair(vox, hn::Add(hn::Add(off, dy), dz), thinX, v[6], v[7]);
-    const VF x00 = Lerp(v[0], v[1], w[0]), x10 = Lerp(v[2], v[3], w[0]);
-    const VF x01 = Lerp(v[4], v[5], w[0]), x11 = Lerp(v[6], v[7], w[0]);
-    const VF s = Lerp(Lerp(x00, x10, w[1]), Lerp(x01, x11, w[1]), w[2]);
+    const VF s = interpolate(ci, w, nearestValues);
     // Table position as StepTable::Lookup; NaN is transparent.
     VF x = hn::Mul(hn::Sub(s, hn::Set(df, tb.Min)), hn::Set(df, tb.Scale));
     x = hn::Min(hn::Max(x, hn::Zero(df)), hn::Set(df, tb.Last));
@@ -317,7 +462,32 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
     rgb[0] = entry(tb.R.data(), i2);
     rgb[1] = entry(tb.G.data(), i2);
     rgb[2] = entry(tb.B.data(), i2);
-    a = hn::IfThenElseZero(hn::Eq(s, s), entry(opacityTable, hn::Add(i2, aOff)));
+    if (!lit)
+    {
+      a = hn::IfThenElseZero(hn::Eq(s, s), entry(opacityTable, hn::Add(i2, aOff)));
+      return;
+    }
+    // Lit: the opacity per unit distance, lit, then corrected for the step's length
+    // (PathAlpha); first hits take it uncorrected.
+    VF op = hn::IfThenElseZero(hn::Eq(s, s), entry(tb.O.data(), i2));
+    const auto visible = hn::Gt(op, hn::Zero(df));
+    if (hn::AllFalse(df, visible))
+    {
+      a = hn::Zero(df);
+      return;
+    }
+    lightUp(p, rgb, op);
+    op = hn::IfThenElseZero(hn::And(visible, hn::Gt(op, hn::Zero(df))), op);
+    if (firstHit)
+    {
+      a = op;
+      return;
+    }
+    const VF opc = hn::Min(op, hn::Set(df, 1.f));
+    const auto opaque = hn::Ge(opc, hn::Set(df, 1.f));
+    const VF logT = hn::Log1p(df, hn::Neg(hn::IfThenElseZero(hn::Not(opaque), opc)));
+    a = hn::IfThenElse(opaque, hn::Set(df, 1.f),
+      hn::Neg(hn::Expm1(df, hn::Mul(hn::Mul(length, hn::Set(df, invUnit)), logT))));
   };
 
   // Blends a sample of the lanes in `mask` (their sample index vk), with early termination.
@@ -403,7 +573,7 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
       const VF t = hn::MulAdd(hn::Add(vBase, hn::ConvertTo(df, vk)), vH, vAnchor);
       VF rgb[3], a;
       VI block = hn::Zero(di);
-      classify(t, hn::Zero(di), rgb, a, fine ? &block : nullptr);
+      classify(t, hn::Zero(di), vH, rgb, a, fine ? &block : nullptr);
       if (!firstHit)
       {
         // Partial steps from the reference classifier.
@@ -463,7 +633,7 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
           st.samples += hn::CountTrue(di, m);
           // The centre of part j of the nominal step [t - h/2, t + h/2].
           const VF frac = hn::MulSub(hn::Set(df, float(j) + 0.5f), invN, hn::Set(df, 0.5f));
-          classify(hn::MulAdd(frac, vH, t), aOff, rgb, a, nullptr);
+          classify(hn::MulAdd(frac, vH, t), aOff, hn::Mul(vH, invN), rgb, a, nullptr);
           blend(rgb, a, m, vk);
         }
       }
@@ -673,13 +843,12 @@ double ValueBound(const Volume& vol, const Octree& tree)
 bool FastPathApplies(Frame& f, const Octree& tree)
 {
   const Volume& vol = *f.Vol;
-  // Ray packets need one stretch per ray: no clip planes, no cropping, no piece faces (MPI
-  // pieces take whole steps at shared faces, which the per-ray walker does).
+  // Ray packets take one stretch per ray: clip planes and a piece box (MPI pieces, whole steps
+  // at shared faces) narrow it, cropping would cut it into several.
   if (f.Settings.precision != Precision::Auto || vol.centering != Centering::Point ||
     IsIntensityMode(f.Settings.mode) || vol.components != 1 || vol.color != DependentColor::None ||
-    (f.Settings.preIntegration && f.Settings.mode != CompositingMode::FirstHit) ||
-    f.Settings.interpolation != Interpolation::Linear || f.NeedGradient || !f.TF ||
-    !f.GridPlanes.empty() || f.Settings.cropping.enabled || f.Piece)
+    (f.Settings.preIntegration && f.Settings.mode != CompositingMode::FirstHit) || !f.TF ||
+    f.Settings.cropping.enabled)
   {
     return false;
   }

@@ -5,9 +5,12 @@
  *
  * FastPathApplies decides per frame whether float arithmetic is provably enough (see its
  * criteria) and fills Frame::Fast; CastTilesFast then casts the frame's tiles with a classifier
- * that evaluates a batch of samples of one ray per vector (Highway, dispatched at run time to
- * the best of SSE4, AVX2 and AVX-512), through the same walker and compositors as the reference
- * path. Partial steps (a stretch's first and last sample) stay on the reference classifier.
+ * that casts a packet of rays, one per lane (Highway, dispatched at run time to the best of
+ * SSE4, AVX2 and AVX-512), taking the samples the reference walker takes (one stretch per ray:
+ * clip planes and an MPI piece's box narrow it, whole steps at shared piece faces) and blending
+ * them by the same compositing rules; gradients (shading, gradient opacity) by central
+ * differences as PointField takes them. Partial steps (a stretch's first and last sample) stay on
+ * the reference classifier.
  */
 #pragma once
 

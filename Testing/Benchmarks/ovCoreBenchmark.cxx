@@ -3,7 +3,12 @@
 // Usage: ovCoreBenchmark [--size N] [--image W] [--frames F] [--threads T]
 //                        [--scenes blobs,shell,dense,voxels] [--type float32|uint8|uint16]
 //                        [--sample-distance D] [--edits E] [--precision auto|reference]
-//                        [--leaf L]
+//                        [--leaf L] [--shade 0|1] [--pieces P] [--compare 0|1]
+// --shade 1: Phong shading with one light; --pieces P: the volume cut into P slabs along x with
+// one ghost layer (as MPI ranks hold it), each rendered on the whole volume's sample grid
+// (PieceBox, SampleAnchor) one after another and blended in visibility order (times and samples
+// are the pieces' sums); --compare 1: also the RMSE and largest difference (/255, premultiplied
+// RGBA) of the last frame against the double reference path on the whole volume.
 #include "ovBenchmarkScenes.h"
 
 #include "ovFastPath.h"
@@ -13,6 +18,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -58,12 +64,82 @@ ov::VoxelType ParseType(const std::string& s)
   return ov::VoxelType::Float32;
 }
 
+// A slab [i0, i1] of x points of s (one piece), with the ghost layers [g0, g1].
+struct Piece
+{
+  ovtest::OwnedVolume vol;
+  ov::Octree tree;
+  ov::RenderSettings rs;
+  double x0 = 0, x1 = 0; // owned x range, data coordinates
+};
+
+std::vector<Piece> MakePieces(const ovbench::BenchScene& s, int count, const ov::RenderSettings& rs,
+  const ov::TransferFunction* tf, int threads)
+{
+  const ov::Volume& v = s.vol.view;
+  const auto lo = v.BoundsMin(), hi = v.BoundsMax();
+  std::vector<Piece> out(std::size_t(std::max(count, 1)));
+  const std::int64_t n = v.dims[0];
+  for (int p = 0; p < int(out.size()); ++p)
+  {
+    Piece& pc = out[std::size_t(p)];
+    const std::int64_t i0 = (n - 1) * p / int(out.size()), i1 = (n - 1) * (p + 1) / int(out.size());
+    const std::int64_t g0 = std::max<std::int64_t>(i0 - 1, 0), g1 = std::min(i1 + 1, n - 1);
+    pc.vol = ovtest::MakeVolume({ g1 - g0 + 1, v.dims[1], v.dims[2] }, v.type, v.centering,
+      [&](std::int64_t i, std::int64_t j, std::int64_t k) { return ov::ValueAt(v, i + g0, j, k); },
+      v.spacing, { v.origin[0] + double(g0) * v.spacing[0], v.origin[1], v.origin[2] });
+    pc.tree.Build(pc.vol.view, tf, threads);
+    pc.x0 = v.origin[0] + double(i0) * v.spacing[0];
+    pc.x1 = v.origin[0] + double(i1) * v.spacing[0];
+    pc.rs = rs;
+    pc.rs.sampleAnchor.enabled = true;
+    pc.rs.sampleAnchor.bounds = { lo[0], hi[0], lo[1], hi[1], lo[2], hi[2] };
+    if (out.size() > 1)
+    {
+      pc.rs.piece.enabled = true;
+      pc.rs.piece.bounds = { pc.x0, pc.x1, lo[1], hi[1], lo[2], hi[2] };
+    }
+  }
+  return out;
+}
+
+// The pieces' images blended front to back, nearest slab to the eye (x) first: a ray crosses the
+// slabs in that order.
+ov::Image Blend(const std::vector<Piece>& pieces, const std::vector<ov::Image>& images, double eyeX)
+{
+  std::vector<std::size_t> order(pieces.size());
+  for (std::size_t p = 0; p < order.size(); ++p)
+  {
+    order[p] = p;
+  }
+  auto dist = [&](std::size_t p) {
+    return std::max({ pieces[p].x0 - eyeX, eyeX - pieces[p].x1, 0.0 });
+  };
+  std::stable_sort(
+    order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return dist(a) < dist(b); });
+  ov::Image out = images[order[0]];
+  for (std::size_t q = 1; q < order.size(); ++q)
+  {
+    const ov::Image& back = images[order[q]];
+    for (std::size_t i = 0; i < out.rgba.size(); i += 4)
+    {
+      const float t = 1.f - out.rgba[i + 3];
+      for (int c = 0; c < 4; ++c)
+      {
+        out.rgba[i + c] += t * back.rgba[i + c];
+      }
+    }
+  }
+  return out;
+}
+
 } // namespace
 
 int main(int argc, char** argv)
 {
   std::int64_t n = 256;
-  int image = 512, frames = 5, threads = 0, edits = 20000, leaf = -1;
+  int image = 512, frames = 5, threads = 0, edits = 20000, leaf = -1, shade = 0, pieces = 0,
+      compare = 0;
   double sampleDistance = 1.0;
   std::string scenes = "blobs,shell,dense,voxels", typeName = "float32", precision = "auto";
   for (int i = 1; i + 1 < argc; i += 2)
@@ -89,6 +165,12 @@ int main(int argc, char** argv)
       precision = v;
     else if (k == "--leaf")
       leaf = std::atoi(v.c_str());
+    else if (k == "--shade")
+      shade = std::atoi(v.c_str());
+    else if (k == "--pieces")
+      pieces = std::atoi(v.c_str());
+    else if (k == "--compare")
+      compare = std::atoi(v.c_str());
     else
     {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
@@ -99,14 +181,16 @@ int main(int argc, char** argv)
   const int cores = ov::ResolveThreadCount(threads);
   std::printf("Kernel benchmark: %lld^3 %s point scalars (rgba voxels: packed uint32 cells), "
               "%dx%d image, perspective orbit, sample distance %g voxel, %d threads, median of %d "
-              "frames, SIMD target %s\n\n",
+              "frames, SIMD target %s%s, %d pieces\n\n",
     static_cast<long long>(n), ov::VoxelTypeName(type), image, image, sampleDistance, cores, frames,
-    ov::FastPathTarget());
+    ov::FastPathTarget(), shade ? ", shaded" : "", std::max(pieces, 1));
   std::printf(
     "| scene | non-empty cells | ms/frame | CPU ms/frame | Mrays/s | Msamples/s | ns/sample/core "
     "| octree build ms | build ns/voxel | TF re-derive ms | re-derive / frame "
-    "| voxel update ns | octree memory |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    "| voxel update ns | octree memory |%s\n",
+    compare ? " RMSE vs reference /255 | max /255 |" : "");
+  std::printf(
+    "|---|---|---|---|---|---|---|---|---|---|---|---|---|%s\n", compare ? "---|---|" : "");
   const char* names[] = { "blobs", "shell", "dense", "voxels" };
   for (int which = 0; which < 4; ++which)
   {
@@ -175,18 +259,81 @@ int main(int argc, char** argv)
     rs.sampleDistance = sampleDistance;
     rs.precision = precision == "reference" ? ov::Precision::Reference : ov::Precision::Auto;
     rs.leafLevel = leaf;
+    if (shade)
+    {
+      rs.shading.enabled = true;
+      rs.shading.lights.push_back({ { 0.4, 0.6, 1.0 }, { 1.f, 1.f, 1.f }, 1.f });
+    }
+    std::vector<Piece> parts;
+    if (pieces > 0)
+    {
+      parts = MakePieces(s, pieces, rs, tf, threads);
+    }
     std::vector<double> times, cpu;
     ov::FrameStats stats;
     ov::Image img;
+    double eyeX = 0;
+    ov::Camera cam;
     for (int f = 0; f < frames; ++f)
     {
-      const ov::Camera cam =
-        ovtest::OrbitCamera(s.vol.view, 30.0 + 7 * f, 20.0, image, image, true, 1.6);
+      const double azimuth = 30.0 + 7 * f;
+      cam = ovtest::OrbitCamera(s.vol.view, azimuth, 20.0, image, image, true, 1.6);
+      {
+        // The camera's x, as OrbitCamera places it.
+        const auto lo = s.vol.view.BoundsMin(), hi = s.vol.view.BoundsMax();
+        double d2 = 0;
+        for (int a = 0; a < 3; ++a)
+        {
+          d2 += (hi[a] - lo[a]) * (hi[a] - lo[a]);
+        }
+        eyeX = 0.5 * (lo[0] + hi[0]) +
+          1.6 * std::sqrt(d2) * std::cos(20.0 * M_PI / 180) * std::sin(azimuth * M_PI / 180);
+      }
       const auto t0 = Clock::now();
       const double c0 = CpuMs();
-      stats = ov::Render(s.vol.view, tree, tf, cam, rs, img);
+      if (parts.empty())
+      {
+        stats = ov::Render(s.vol.view, tree, tf, cam, rs, img);
+      }
+      else
+      {
+        std::vector<ov::Image> imgs(parts.size());
+        stats = ov::FrameStats();
+        stats.fastPath = true;
+        for (std::size_t p = 0; p < parts.size(); ++p)
+        {
+          const ov::FrameStats sp =
+            ov::Render(parts[p].vol.view, parts[p].tree, tf, cam, parts[p].rs, imgs[p]);
+          stats.raysCast += sp.raysCast;
+          stats.samples += sp.samples;
+          stats.fastPath = stats.fastPath && sp.fastPath;
+        }
+        img = Blend(parts, imgs, eyeX);
+      }
       cpu.push_back(CpuMs() - c0);
       times.push_back(Ms(t0, Clock::now()));
+    }
+    char compareText[96] = "";
+    if (compare)
+    {
+      // The double path on the whole volume (on the pieces' sample grid: the anchor is the box).
+      ov::RenderSettings rr = rs;
+      rr.precision = ov::Precision::Reference;
+      if (!parts.empty())
+      {
+        rr.sampleAnchor = parts[0].rs.sampleAnchor;
+      }
+      ov::Image ref;
+      ov::Render(s.vol.view, tree, tf, cam, rr, ref);
+      double sum = 0, worst = 0;
+      for (std::size_t i = 0; i < ref.rgba.size(); ++i)
+      {
+        const double e = 255.0 * double(img.rgba[i] - ref.rgba[i]);
+        sum += e * e;
+        worst = std::max(worst, std::fabs(e));
+      }
+      std::snprintf(compareText, sizeof(compareText), " %.4f | %.4f |",
+        std::sqrt(sum / double(std::max<std::size_t>(ref.rgba.size(), 1))), worst);
     }
     const double ms = Median(times);
     const double cpuMs = Median(cpu);
@@ -199,12 +346,12 @@ int main(int argc, char** argv)
     }
     std::printf(
       "| %s%s | %.2f %% | %.1f | %.1f | %.2f | %.1f | %.1f | %.1f | %.2f | %s | %s | %.0f | %.2f "
-      "%% of 4-byte voxels |\n",
+      "%% of 4-byte voxels |%s\n",
       s.name.c_str(), stats.fastPath ? "" : " (reference path)",
       100.0 * double(tree.NumberOfNonEmptyCells()) / voxels, ms, cpuMs,
       double(stats.raysCast) / (ms * 1e3), double(stats.samples) / (ms * 1e3), nsPerSample,
       Median(build), Median(build) * 1e6 / voxels, rederiveText, ratioText, updateNs,
-      100.0 * double(tree.MemoryBytes()) / (4.0 * voxels));
+      100.0 * double(tree.MemoryBytes()) / (4.0 * voxels), compareText);
     std::fflush(stdout);
   }
   return 0;

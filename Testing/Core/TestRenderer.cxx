@@ -120,16 +120,24 @@ TEST(Renderer, ThreadCountsGiveBitIdenticalImages)
   for (const Scene& sc : Scenes())
   {
     const ov::Camera cam = ovtest::OrbitCamera(sc.vol.view, 20, 30, 61, 47, true);
-    ov::RenderSettings rs;
-    rs.tileSize = 8;
-    rs.numberOfThreads = 1;
-    const ov::Image ref = RenderScene(sc, cam, rs);
-    for (int threads : { 2, 3, 8 })
+    // Unlit, and shaded with gradient opacity (both on the SIMD path for point scalars).
+    for (bool lit : { false, true })
     {
-      rs.numberOfThreads = threads;
-      const ov::Image img = RenderScene(sc, cam, rs);
-      EXPECT_EQ(img.rgba, ref.rgba) << sc.name << " threads " << threads;
-      EXPECT_EQ(img.depth, ref.depth) << sc.name << " threads " << threads;
+      ov::RenderSettings rs;
+      rs.tileSize = 8;
+      rs.shading.enabled = rs.gradientOpacity.enabled = lit;
+      rs.shading.lights.push_back({ { 0.3, 0.5, 1 }, { 1, 0.9, 0.8 }, 1 });
+      rs.gradientOpacity.rangeMax = 0.2;
+      rs.gradientOpacity.table = { 0.2f, 1.f };
+      rs.numberOfThreads = 1;
+      const ov::Image ref = RenderScene(sc, cam, rs);
+      for (int threads : { 2, 3, 8 })
+      {
+        rs.numberOfThreads = threads;
+        const ov::Image img = RenderScene(sc, cam, rs);
+        EXPECT_EQ(img.rgba, ref.rgba) << sc.name << " threads " << threads << " lit " << lit;
+        EXPECT_EQ(img.depth, ref.depth) << sc.name << " threads " << threads << " lit " << lit;
+      }
     }
   }
 }
@@ -460,7 +468,8 @@ TEST(Renderer, ReportsBadInputInsteadOfRendering)
 
 // The SIMD single-precision path (Precision::Auto) against the double reference path: it is taken
 // wherever FastPathApplies says float is enough, stays within float rounding of the reference,
-// and steps aside where the stress suite showed float fails.
+// and steps aside where the stress suite showed float fails. Unlit, shaded (Phong, two lights)
+// and shaded with gradient opacity; one view clipped by a plane, one on an anchored grid.
 TEST(Renderer, FastPathMatchesReference)
 {
   const std::array<std::int64_t, 3> d{ 26, 19, 23 };
@@ -474,7 +483,7 @@ TEST(Renderer, FastPathMatchesReference)
   const TypeCase types[] = { { ov::VoxelType::UInt8, 255, 0 }, { ov::VoxelType::Int8, 200, -100 },
     { ov::VoxelType::UInt16, 60000, 0 }, { ov::VoxelType::Int16, 60000, -30000 },
     { ov::VoxelType::Int32, 1e6, -5e5 }, { ov::VoxelType::Float32, 1, 0 } };
-  double worst = 0;
+  double worst = 0, worstLit[4] = { 0, 0, 0, 0 };
   int cases = 0;
   for (const auto& tc : types)
   {
@@ -495,43 +504,77 @@ TEST(Renderer, FastPathMatchesReference)
       {
         for (int view = 0; view < 3; ++view)
         {
-          const ov::Camera cam = ovtest::OrbitCamera(
-            vol.view, 20.0 + 110 * view, 30.0 - 25 * view, 37, 31, view != 1, 1.6 + view);
-          ov::RenderSettings rs;
-          rs.mode = mode;
-          rs.sampleDistance = view == 2 ? 0.31 : 0.9;
-          rs.earlyTerminationOpacity = view == 0 ? 0.95 : 1.0;
-          rs.firstHitOpacityThreshold = 0.05;
-          rs.leafLevel = 2; // both paths on the same segments (Auto picks 4 for the fast path)
-          if (view == 1)
+          for (int lighting = 0; lighting < 4; ++lighting)
           {
-            const auto lo = vol.view.BoundsMin(), hi = vol.view.BoundsMax();
-            rs.sampleAnchor.enabled = true;
-            rs.sampleAnchor.bounds = { lo[0] - 7, hi[0], lo[1], hi[1] + 3, lo[2] - 1, hi[2] };
-          }
-          ov::Image ref, fast;
-          rs.precision = ov::Precision::Reference;
-          const ov::FrameStats sr = ov::Render(vol.view, tree, &tf, cam, rs, ref);
-          rs.precision = ov::Precision::Auto;
-          const ov::FrameStats sf = ov::Render(vol.view, tree, &tf, cam, rs, fast);
-          ASSERT_TRUE(sf.fastPath) << ov::VoxelTypeName(tc.type);
-          EXPECT_FALSE(sr.fastPath);
-          ASSERT_GT(MaxAlpha(ref), 0.1);
-          EXPECT_EQ(sf.samples, sr.samples) << "the same samples in both paths";
-          const double diff = MaxDifference(fast, ref);
-          worst = std::max(worst, diff);
-          ++cases;
-          EXPECT_LT(diff, 2e-5) << ov::VoxelTypeName(tc.type) << " field " << field << " mode "
-                                << int(mode) << " view " << view;
-          if (mode == ov::CompositingMode::FirstHit)
-          {
-            EXPECT_LT(MaxDifference(fast, ref), 1e-6) << "first hits land on the same samples";
+            const ov::Camera cam = ovtest::OrbitCamera(
+              vol.view, 20.0 + 110 * view, 30.0 - 25 * view, 37, 31, view != 1, 1.6 + view);
+            ov::RenderSettings rs;
+            rs.mode = mode;
+            rs.sampleDistance = view == 2 ? 0.31 : 0.9;
+            rs.earlyTerminationOpacity = view == 0 ? 0.95 : 1.0;
+            rs.firstHitOpacityThreshold = 0.05;
+            rs.leafLevel = 2; // both paths on the same segments (Auto picks 4 for the fast path)
+            if (view == 1)
+            {
+              const auto lo = vol.view.BoundsMin(), hi = vol.view.BoundsMax();
+              rs.sampleAnchor.enabled = true;
+              rs.sampleAnchor.bounds = { lo[0] - 7, hi[0], lo[1], hi[1] + 3, lo[2] - 1, hi[2] };
+            }
+            if (view == 2)
+            {
+              ov::ClipPlane cut;
+              cut.normal = { 0.6, -0.3, 0.74 };
+              cut.offset = -(0.6 * 14 - 0.3 * 4 + 0.74 * 18); // through (14, 4, 18)
+              rs.clipPlanes.push_back(cut);
+            }
+            if (lighting > 0)
+            {
+              rs.shading.enabled = true;
+              rs.shading.specularPower = 12;
+              rs.shading.lights.push_back({ { 0.3, 0.5, 1 }, { 1, 0.9, 0.8 }, 1 });
+              rs.shading.lights.push_back({ { -0.7, 0.2, 0.4 }, { 0.3, 0.4, 1 }, 0.6f });
+            }
+            if (lighting == 3)
+            {
+              rs.interpolation = ov::Interpolation::Nearest;
+            }
+            if (lighting == 2)
+            {
+              rs.gradientOpacity.enabled = true;
+              rs.gradientOpacity.rangeMin = 0;
+              rs.gradientOpacity.rangeMax = 0.12 * tc.scale;
+              rs.gradientOpacity.table = { 0.1f, 0.6f, 1.f, 0.8f };
+            }
+            ov::Image ref, fast;
+            rs.precision = ov::Precision::Reference;
+            const ov::FrameStats sr = ov::Render(vol.view, tree, &tf, cam, rs, ref);
+            rs.precision = ov::Precision::Auto;
+            const ov::FrameStats sf = ov::Render(vol.view, tree, &tf, cam, rs, fast);
+            ASSERT_TRUE(sf.fastPath) << ov::VoxelTypeName(tc.type);
+            EXPECT_FALSE(sr.fastPath);
+            ASSERT_GT(MaxAlpha(ref), 0.1);
+            EXPECT_EQ(sf.samples, sr.samples) << "the same samples in both paths";
+            const double diff = MaxDifference(fast, ref);
+            worst = std::max(worst, diff);
+            ++cases;
+            EXPECT_LT(diff, 2e-5) << ov::VoxelTypeName(tc.type) << " field " << field << " mode "
+                                  << int(mode) << " view " << view << " lighting " << lighting;
+            if (mode == ov::CompositingMode::FirstHit && lighting == 0)
+            {
+              // Unlit, trilinear: the same samples (lit ones are lit in float; nearest values meet
+              // the table at a float position).
+              EXPECT_LT(MaxDifference(fast, ref), 1e-6)
+                << "first hits land on the same samples: view " << view << " lighting " << lighting;
+            }
+            worstLit[lighting] = std::max(worstLit[lighting], diff);
           }
         }
       }
     }
   }
-  std::printf("fast path vs reference: %d images, largest difference %.3g\n", cases, worst);
+  std::printf("fast path vs reference: %d images, largest difference %.3g (unlit %.3g, shaded "
+              "%.3g, shaded with gradient opacity %.3g, nearest %.3g)\n",
+    cases, worst, worstLit[0], worstLit[1], worstLit[2], worstLit[3]);
 
   // Where float is not enough or the packets do not apply, Auto takes the reference path.
   const OwnedVolume big = ovtest::MakeVolume(d, ov::VoxelType::Int32, ov::Centering::Point,
@@ -555,10 +598,18 @@ TEST(Renderer, FastPathMatchesReference)
   EXPECT_FALSE(ov::Render(small.view, tree, &tf, cam, rs, img).fastPath) << "cropping";
   rs.cropping.enabled = false;
   rs.shading.enabled = true;
-  EXPECT_FALSE(ov::Render(small.view, tree, &tf, cam, rs, img).fastPath) << "shading";
+  rs.gradientOpacity.enabled = true;
+  EXPECT_TRUE(ov::Render(small.view, tree, &tf, cam, rs, img).fastPath) << "shading";
   rs.shading.enabled = false;
+  rs.gradientOpacity.enabled = false;
+  rs.clipPlanes.push_back({});
+  rs.piece.enabled = true;
+  rs.piece.bounds = { 0, 12, 0, 18, 0, 22 };
+  EXPECT_TRUE(ov::Render(small.view, tree, &tf, cam, rs, img).fastPath) << "clipped piece";
+  rs.clipPlanes.clear();
+  rs.piece.enabled = false;
   rs.interpolation = ov::Interpolation::Nearest;
-  EXPECT_FALSE(ov::Render(small.view, tree, &tf, cam, rs, img).fastPath) << "nearest";
+  EXPECT_TRUE(ov::Render(small.view, tree, &tf, cam, rs, img).fastPath) << "nearest";
 }
 
 // Maximum and minimum intensity projection of cell data seen straight down the columns: each

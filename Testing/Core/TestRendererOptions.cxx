@@ -8,7 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace
 {
@@ -334,6 +336,120 @@ TEST(RendererOptions, PiecesWithGhostLayersCompositeToTheWholeExactly)
       }
     }
   }
+}
+
+// The SIMD path (Precision::Auto) over MPI pieces: a volume cut into 2 and 4 slabs on x, each
+// with one ghost layer beyond every face it shares, rendered on the whole volume's sample grid
+// and blended in visibility order, equals the whole volume's image as closely as the double path
+// holds it (the same blend of the double path's pieces against its whole), unlit and shaded, in
+// both translucent modes; every piece takes the fast path, and the whole stays within the fast
+// path's bound of the reference (FastPathMatchesReference).
+TEST(RendererOptions, FastPathPiecesCompositeToTheWhole)
+{
+  const std::array<std::int64_t, 3> d{ 41, 23, 19 };
+  const std::array<double, 3> spacing{ 0.7, 1.0, 1.3 };
+  const std::array<double, 3> origin{ -5, 2, 7 };
+  auto f = ovtest::SmoothField(d);
+  double worstFast = 0, worstRef = 0;
+  for (auto type : { ov::VoxelType::Float32, ov::VoxelType::UInt16 })
+  {
+    const double scale = type == ov::VoxelType::UInt16 ? 60000 : 1;
+    auto value = [&](std::int64_t i, std::int64_t j, std::int64_t k)
+    { return type == ov::VoxelType::UInt16 ? std::round(scale * f(i, j, k)) : f(i, j, k); };
+    const OwnedVolume whole =
+      ovtest::MakeVolume(d, type, ov::Centering::Point, value, spacing, origin);
+    const ov::TransferFunction tf = ovtest::RampTF(0, scale, 0.2, 0.35);
+    const auto bmin = whole.view.BoundsMin(), bmax = whole.view.BoundsMax();
+    for (bool shaded : { false, true })
+    {
+      ov::RenderSettings rs;
+      rs.earlyTerminationOpacity = 1.0;
+      rs.sampleDistance = 0.9;
+      rs.shading.enabled = shaded;
+      rs.shading.lights.push_back({ { 0.3, 0.5, 1 }, { 1, 0.9, 0.8 }, 1 });
+      rs.sampleAnchor.enabled = true;
+      rs.sampleAnchor.bounds = { bmin[0], bmax[0], bmin[1], bmax[1], bmin[2], bmax[2] };
+      for (auto mode : { ov::CompositingMode::FrontToBack, ov::CompositingMode::BackToFront })
+      {
+        rs.mode = mode;
+        for (double azimuth : { 70.0, 250.0 })
+        {
+          const ov::Camera cam = ovtest::OrbitCamera(whole.view, azimuth, 15, 48, 48, true);
+          ov::Octree tree;
+          ASSERT_TRUE(tree.Build(whole.view, &tf));
+          ov::Image all, ref;
+          ASSERT_TRUE(ov::Render(whole.view, tree, &tf, cam, rs, all).fastPath);
+          ov::RenderSettings rr = rs;
+          rr.precision = ov::Precision::Reference;
+          ASSERT_EQ(ov::Render(whole.view, tree, &tf, cam, rr, ref).error, "");
+          ASSERT_GT(MaxAlpha(all), 0.3);
+          EXPECT_LT(MaxDifference(all, ref), 2e-5);
+          for (int count : { 2, 4 })
+          {
+            // Slabs of owned points [i0, i1], ghosts one point beyond a shared face, rendered
+            // with `precision` and blended from the eye's side (+x in front when
+            // sin(azimuth) > 0).
+            auto composite = [&](ov::Precision precision)
+            {
+              std::vector<ov::Image> parts;
+              for (int p = 0; p < count; ++p)
+              {
+                const std::int64_t i0 = (d[0] - 1) * p / count;
+                const std::int64_t i1 = (d[0] - 1) * (p + 1) / count;
+                const std::int64_t g0 = std::max<std::int64_t>(i0 - 1, 0);
+                const std::int64_t g1 = std::min<std::int64_t>(i1 + 1, d[0] - 1);
+                const OwnedVolume piece =
+                  ovtest::MakeVolume({ g1 - g0 + 1, d[1], d[2] }, type, ov::Centering::Point,
+                    [&](std::int64_t i, std::int64_t j, std::int64_t k)
+                    { return value(i + g0, j, k); },
+                    spacing, { origin[0] + double(g0) * spacing[0], origin[1], origin[2] });
+                ov::RenderSettings rp = rs;
+                rp.precision = precision;
+                rp.piece.enabled = true;
+                rp.piece.bounds = { origin[0] + double(i0) * spacing[0],
+                  origin[0] + double(i1) * spacing[0], bmin[1], bmax[1], bmin[2], bmax[2] };
+                ov::Octree pt;
+                EXPECT_TRUE(pt.Build(piece.view, &tf));
+                ov::Image img;
+                const ov::FrameStats st = ov::Render(piece.view, pt, &tf, cam, rp, img);
+                EXPECT_EQ(st.error, "");
+                EXPECT_EQ(st.fastPath, precision == ov::Precision::Auto)
+                  << "piece " << p << " of " << count;
+                EXPECT_GT(MaxAlpha(img), 0.05);
+                parts.push_back(img);
+              }
+              const bool hiInFront = std::sin(azimuth * M_PI / 180) > 0;
+              ov::Image blended = parts[hiInFront ? count - 1 : 0];
+              for (int q = 1; q < count; ++q)
+              {
+                const ov::Image& back = parts[std::size_t(hiInFront ? count - 1 - q : q)];
+                for (std::size_t i = 0; i < blended.rgba.size(); i += 4)
+                {
+                  const float t = 1.f - blended.rgba[i + 3];
+                  for (int c = 0; c < 4; ++c)
+                  {
+                    blended.rgba[i + c] += t * back.rgba[i + c];
+                  }
+                }
+              }
+              return blended;
+            };
+            const double fastError = MaxDifference(composite(ov::Precision::Auto), all);
+            const double refError = MaxDifference(composite(ov::Precision::Reference), ref);
+            worstFast = std::max(worstFast, fastError);
+            worstRef = std::max(worstRef, refError);
+            // 4 shaded pieces: 2.0e-5 on both paths (the blend of four float layers).
+            EXPECT_LT(refError, 3e-5);
+            EXPECT_LT(fastError, refError + 1e-5)
+              << ov::VoxelTypeName(type) << " shaded " << shaded << " mode " << int(mode)
+              << " azimuth " << azimuth << ", " << count << " pieces (double path " << refError
+              << ")";
+          }
+        }
+      }
+    }
+  }
+  std::printf("pieces against the whole: fast path %.3g, double path %.3g\n", worstFast, worstRef);
 }
 
 // An image split into K interleaved parts (replication groups): every pixel is cast by exactly
