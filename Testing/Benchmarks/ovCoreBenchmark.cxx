@@ -4,11 +4,13 @@
 //                        [--scenes blobs,shell,dense,voxels] [--type float32|uint8|uint16]
 //                        [--sample-distance D] [--edits E] [--precision auto|reference]
 //                        [--leaf L] [--shade 0|1] [--pieces P] [--compare 0|1]
+//                        [--termination A]
 // --shade 1: Phong shading with one light; --pieces P: the volume cut into P slabs along x with
 // one ghost layer (as MPI ranks hold it), each rendered on the whole volume's sample grid
 // (PieceBox, SampleAnchor) one after another and blended in visibility order (times and samples
 // are the pieces' sums); --compare 1: also the RMSE and largest difference (/255, premultiplied
-// RGBA) of the last frame against the double reference path on the whole volume.
+// RGBA) of the last frame against the double reference path on the whole volume; --termination:
+// the early-termination opacity (default 0.99; 1 makes pieces blend to the whole exactly).
 #include "ovBenchmarkScenes.h"
 
 #include "ovFastPath.h"
@@ -140,7 +142,7 @@ int main(int argc, char** argv)
   std::int64_t n = 256;
   int image = 512, frames = 5, threads = 0, edits = 20000, leaf = -1, shade = 0, pieces = 0,
       compare = 0;
-  double sampleDistance = 1.0;
+  double sampleDistance = 1.0, termination = 0.99;
   std::string scenes = "blobs,shell,dense,voxels", typeName = "float32", precision = "auto";
   for (int i = 1; i + 1 < argc; i += 2)
   {
@@ -171,6 +173,8 @@ int main(int argc, char** argv)
       pieces = std::atoi(v.c_str());
     else if (k == "--compare")
       compare = std::atoi(v.c_str());
+    else if (k == "--termination")
+      termination = std::atof(v.c_str());
     else
     {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
@@ -259,6 +263,7 @@ int main(int argc, char** argv)
     rs.sampleDistance = sampleDistance;
     rs.precision = precision == "reference" ? ov::Precision::Reference : ov::Precision::Auto;
     rs.leafLevel = leaf;
+    rs.earlyTerminationOpacity = termination;
     if (shade)
     {
       rs.shading.enabled = true;
