@@ -74,10 +74,11 @@ enum class Interpolation : int
  * Arithmetic of the sampling. Auto takes the SIMD single-precision path (ovFastPath.cxx) where
  * it is provably enough for the volume's type, value range and transfer function (one-component
  * point data without cropping or pre-integration; shading, gradient opacity, clip planes, pieces
- * and nearest interpolation included; see FastPathApplies), and the reference path elsewhere. Reference always takes the scalar double-precision path, whose images are
- * pinned bit for bit by the golden test. Both are bit-identical for any thread count and with
- * the octree on or off; the fast path's bits can differ between processors (AVX-512, AVX2, SSE4
- * and their fused multiply-add).
+ * and nearest interpolation included; see FastPathApplies), and the reference path elsewhere.
+ * Reference always takes the scalar double-precision path, whose images are pinned bit for bit by
+ * the golden test. Both are bit-identical for any thread count and with the octree on or off; the
+ * fast path's bits can differ between processors (AVX-512, AVX2, SSE4 and their fused
+ * multiply-add).
  */
 enum class Precision : int
 {
