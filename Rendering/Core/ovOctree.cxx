@@ -63,6 +63,12 @@ void Octree::Clear()
   this->RangeLo.clear();
   this->RangeHi.clear();
   this->RowNoValue.clear();
+  this->CoarseLo.clear();
+  this->CoarseHi.clear();
+  this->CoarseDirty.clear();
+  this->ClassifiedKnown = false;
+  this->ClassifiedPrefix.clear();
+  this->Coarse = 1;
 }
 
 //------------------------------------------------------------------------------
@@ -98,12 +104,21 @@ void Octree::Allocate(const std::array<std::int64_t, 3>& cellDims, bool withRang
     this->RangeLo.assign(this->Mask.size(), 0);
     this->RangeHi.assign(this->Mask.size(), 0);
     this->RowNoValue.assign(std::size_t(this->LevelDims[1][1] * this->LevelDims[1][2]), 0);
+    this->Coarse = std::max(1, std::min(CoarseLevel, int(this->LevelDims.size()) - 1));
+    const std::size_t coarse = cells(this->LevelDims[std::size_t(this->Coarse)]);
+    this->CoarseLo.assign(coarse, 255);
+    this->CoarseHi.assign(coarse, 0);
+    this->CoarseDirty.assign(coarse, 0);
   }
   else
   {
     this->RangeLo.clear();
     this->RangeHi.clear();
     this->RowNoValue.clear();
+    this->CoarseLo.clear();
+    this->CoarseHi.clear();
+    this->CoarseDirty.clear();
+    this->Coarse = 1;
   }
 }
 
@@ -458,9 +473,9 @@ bool Octree::ClassifyRow(const V& vox, bool point, const TransferFunction* tf, s
 }
 
 //------------------------------------------------------------------------------
-void Octree::BuildCounts(int threads)
+void Octree::BuildCounts(int threads, int from)
 {
-  for (std::size_t L = 2; L < this->LevelDims.size(); ++L)
+  for (std::size_t L = std::size_t(std::max(from, 2)); L < this->LevelDims.size(); ++L)
   {
     const auto d = this->LevelDims[L];
     const auto c = this->LevelDims[L - 1];
@@ -519,6 +534,96 @@ void Octree::BuildCounts(int threads)
           out.Set(LinearIndex(d, x, y, z), sum);
         }
       });
+  }
+}
+
+//------------------------------------------------------------------------------
+void Octree::RecountCoarse(std::int64_t cx, std::int64_t cy, std::int64_t cz)
+{
+  for (int L = 2; L <= this->Coarse; ++L)
+  {
+    const int sh = this->Coarse - L;
+    const auto& d = this->LevelDims[std::size_t(L)];
+    const auto& c = this->LevelDims[std::size_t(L - 1)];
+    const std::int64_t x0 = cx << sh, x1 = std::min((cx + 1) << sh, d[0]);
+    const std::int64_t y0 = cy << sh, y1 = std::min((cy + 1) << sh, d[1]);
+    const std::int64_t z0 = cz << sh, z1 = std::min((cz + 1) << sh, d[2]);
+    CountLevel& out = this->Counts[std::size_t(L - 2)];
+    for (std::int64_t z = z0; z < z1; ++z)
+    {
+      for (std::int64_t y = y0; y < y1; ++y)
+      {
+        for (std::int64_t x = x0; x < x1; ++x)
+        {
+          std::uint64_t sum = 0;
+          for (int k = 0; k < 8; ++k)
+          {
+            const std::int64_t kx = 2 * x + (k & 1), ky = 2 * y + ((k >> 1) & 1),
+                               kz = 2 * z + (k >> 2);
+            if (kx < c[0] && ky < c[1] && kz < c[2])
+            {
+              sum += this->Count(L - 1, kx, ky, kz);
+            }
+          }
+          out.Set(LinearIndex(d, x, y, z), sum);
+        }
+      }
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+void Octree::BuildCoarse(int threads)
+{
+  const auto& dK = this->LevelDims[std::size_t(this->Coarse)];
+  const auto& d1 = this->LevelDims[1];
+  const int s = this->Coarse - 1;
+  ParallelFor(dK[1] * dK[2], threads,
+    [&](std::int64_t row)
+    {
+      const std::int64_t cy = row % dK[1], cz = row / dK[1];
+      const std::int64_t y1 = std::min((cy + 1) << s, d1[1]), z1 = std::min((cz + 1) << s, d1[2]);
+      for (std::int64_t cx = 0; cx < dK[0]; ++cx)
+      {
+        const std::int64_t x0 = cx << s, x1 = std::min((cx + 1) << s, d1[0]);
+        // Blocks of no value (lo code > hi code) take no part.
+        unsigned lo = 255, hi = 0;
+        for (std::int64_t bz = cz << s; bz < z1; ++bz)
+        {
+          for (std::int64_t by = cy << s; by < y1; ++by)
+          {
+            const std::size_t b0 = this->MaskIndex(0, by, bz);
+            for (std::int64_t bx = x0; bx < x1; ++bx)
+            {
+              const unsigned l = this->RangeLo[b0 + std::size_t(bx)];
+              const unsigned h = this->RangeHi[b0 + std::size_t(bx)];
+              const bool valued = l <= h;
+              lo = valued && l < lo ? l : lo;
+              hi = valued && h > hi ? h : hi;
+            }
+          }
+        }
+        const std::size_t c = LinearIndex(dK, cx, cy, cz);
+        this->CoarseLo[c] = std::uint8_t(lo);
+        this->CoarseHi[c] = std::uint8_t(hi);
+        this->CoarseDirty[c] = 0;
+      }
+    });
+}
+
+//------------------------------------------------------------------------------
+void Octree::RememberClassification(const TransferFunction* tf)
+{
+  this->ClassifiedKnown = tf && !tf->HasComponents();
+  if (this->ClassifiedKnown)
+  {
+    this->ClassifiedMin = tf->RangeMin();
+    this->ClassifiedMax = tf->RangeMax();
+    this->ClassifiedPrefix = tf->PositivePrefixCounts();
+  }
+  else
+  {
+    this->ClassifiedPrefix.clear();
   }
 }
 
@@ -625,6 +730,11 @@ bool Octree::Build(const Volume& volume, const TransferFunction* tf, int threads
         });
     });
   this->BuildCounts(threads);
+  if (!this->Packed)
+  {
+    this->BuildCoarse(threads);
+    this->RememberClassification(tf);
+  }
   if (progress)
   {
     progress(1.0);
@@ -635,54 +745,146 @@ bool Octree::Build(const Volume& volume, const TransferFunction* tf, int threads
 //------------------------------------------------------------------------------
 void Octree::Reclassify(const Volume& volume, const TransferFunction& tf, int threads)
 {
+  this->Revisited = this->ReadBlocks = 0;
   if (!this->IsBuilt() || this->Packed)
   {
     return;
   }
-  const auto d1 = this->LevelDims[1];
-  const std::vector<std::uint8_t> codes =
-    tf.HasComponents() ? std::vector<std::uint8_t>() : this->CodeVisibility(&tf);
-  ParallelFor(d1[1] * d1[2], threads,
+  const bool components = tf.HasComponents();
+  // The table entries whose opacity changed between zero and positive since the last
+  // classification, as a prefix count; empty when that is unknown or the tables are not
+  // comparable entry by entry (another range or size): then every cell is revisited.
+  std::vector<std::uint32_t> changes;
+  const std::vector<std::uint32_t>& now = tf.PositivePrefixCounts();
+  if (!components && this->ClassifiedKnown && tf.RangeMin() == this->ClassifiedMin &&
+    tf.RangeMax() == this->ClassifiedMax && now.size() == this->ClassifiedPrefix.size())
+  {
+    const std::vector<std::uint32_t>& was = this->ClassifiedPrefix;
+    changes.assign(now.size(), 0);
+    for (std::size_t i = 0; i + 1 < now.size(); ++i)
+    {
+      changes[i + 1] = changes[i] + ((now[i + 1] - now[i]) != (was[i + 1] - was[i]) ? 1u : 0u);
+    }
+  }
+  // A pair of range codes judged: bits 0-1 its visibility under tf (0 transparent, 1 mixed,
+  // 2 visible throughout), bit 2 set where MayBeVisible may answer otherwise than at the last
+  // classification for an interval inside the codes' range. Such an interval looks only at
+  // entries inside the range's window (TransferFunction::VisibilityWindow), so where no entry
+  // there changed, every cell inside keeps its classification exactly.
+  auto judge = [&](int qlo, int qhi) -> int
+  {
+    if (qlo > qhi)
+    {
+      return 0; // no value but NaN: empty whatever the function
+    }
+    if (components)
+    {
+      return 1 | 4; // independent components keep no value range: every block is read
+    }
+    double lo, hi;
+    this->DequantizeRange(std::uint8_t(qlo), std::uint8_t(qhi), lo, hi);
+    bool changed = true;
+    if (!changes.empty())
+    {
+      std::size_t i0, i1;
+      changed = tf.VisibilityWindow(lo, hi, i0, i1) && changes[i1 + 1] > changes[i0];
+    }
+    return tf.Visibility(lo, hi) | (changed ? 4 : 0);
+  };
+  std::vector<std::uint8_t> table;
+  if (!components && this->Mask.size() >= (std::size_t(1) << 16))
+  {
+    table.assign(std::size_t(1) << 16, 0);
+    for (int lo = 0; lo < 256; ++lo)
+    {
+      for (int hi = lo; hi < 256; ++hi)
+      {
+        table[std::size_t(lo * 256 + hi)] = std::uint8_t(judge(lo, hi));
+      }
+    }
+  }
+  auto lookup = [&](std::uint8_t qlo, std::uint8_t qhi)
+  { return table.empty() ? judge(qlo, qhi) : int(table[std::size_t(qlo * 256 + qhi)]); };
+
+  const auto& d1 = this->LevelDims[1];
+  const auto& dK = this->LevelDims[std::size_t(this->Coarse)];
+  const int s = this->Coarse - 1;
+  // Per row of coarse cells: level-1 cells revisited, read, and whether a mask changed.
+  std::vector<std::uint64_t> revisited(std::size_t(dK[1] * dK[2]), 0);
+  std::vector<std::uint64_t> read(revisited.size(), 0);
+  std::vector<std::uint8_t> recounted(revisited.size(), 0);
+  ParallelFor(dK[1] * dK[2], threads,
     [&](std::int64_t row)
     {
-      const std::int64_t by = row % d1[1];
-      const std::int64_t bz = row / d1[1];
-      // A block whose range is visible throughout holds only non-empty cells, unless one of
-      // them has no value at all (NaN only).
-      const bool full = !this->RowNoValue[std::size_t(row)];
-      for (std::int64_t bx = 0; bx < d1[0]; ++bx)
+      const std::int64_t cy = row % dK[1], cz = row / dK[1];
+      const std::int64_t y1 = std::min((cy + 1) << s, d1[1]), z1 = std::min((cz + 1) << s, d1[2]);
+      std::uint64_t nRevisited = 0, nRead = 0;
+      for (std::int64_t cx = 0; cx < dK[0]; ++cx)
       {
-        const std::size_t b = this->MaskIndex(bx, by, bz);
-        int visibility;
-        if (tf.HasComponents())
+        const std::size_t c = LinearIndex(dK, cx, cy, cz);
+        const bool dirty = this->CoarseDirty[c] != 0;
+        if (!dirty && !(lookup(this->CoarseLo[c], this->CoarseHi[c]) & 4))
         {
-          visibility = 1; // independent components keep no value range: every block is read
+          continue; // no cell inside can have changed
         }
-        else if (!codes.empty())
+        const std::int64_t x0 = cx << s, x1 = std::min((cx + 1) << s, d1[0]);
+        bool changed = false;
+        for (std::int64_t bz = cz << s; bz < z1; ++bz)
         {
-          visibility = codes[this->RangeLo[b] * 256 + this->RangeHi[b]];
+          for (std::int64_t by = cy << s; by < y1; ++by)
+          {
+            // A block whose range is visible throughout holds only non-empty cells, unless one
+            // of them has no value at all (NaN only).
+            const bool full = !this->RowNoValue[std::size_t(bz * d1[1] + by)];
+            for (std::int64_t bx = x0; bx < x1; ++bx)
+            {
+              const std::size_t b = this->MaskIndex(bx, by, bz);
+              const int j = lookup(this->RangeLo[b], this->RangeHi[b]);
+              if (!dirty && !(j & 4))
+              {
+                continue;
+              }
+              ++nRevisited;
+              const int visibility = j & 3;
+              std::uint8_t mask;
+              if (visibility == 0)
+              {
+                mask = 0;
+              }
+              else if (full && visibility == 2)
+              {
+                mask = this->ChildrenInside(bx, by, bz);
+              }
+              else
+              {
+                ++nRead;
+                mask = this->ClassifyBlock(volume, &tf, bx, by, bz, /*storeRange=*/false);
+              }
+              changed = changed || mask != this->Mask[b];
+              this->Mask[b] = mask;
+            }
+          }
         }
-        else
+        this->CoarseDirty[c] = 0;
+        if (changed)
         {
-          double lo, hi;
-          this->DequantizeRange(this->RangeLo[b], this->RangeHi[b], lo, hi);
-          visibility = tf.Visibility(lo, hi);
-        }
-        if (visibility == 0)
-        {
-          this->Mask[b] = 0;
-        }
-        else if (full && visibility == 2)
-        {
-          this->Mask[b] = this->ChildrenInside(bx, by, bz);
-        }
-        else
-        {
-          this->Mask[b] = this->ClassifyBlock(volume, &tf, bx, by, bz, /*storeRange=*/false);
+          this->RecountCoarse(cx, cy, cz);
+          recounted[std::size_t(row)] = 1;
         }
       }
+      revisited[std::size_t(row)] = nRevisited;
+      read[std::size_t(row)] = nRead;
     });
-  this->BuildCounts(threads);
+  for (std::size_t r = 0; r < revisited.size(); ++r)
+  {
+    this->Revisited += revisited[r];
+    this->ReadBlocks += read[r];
+  }
+  if (std::find(recounted.begin(), recounted.end(), 1) != recounted.end())
+  {
+    this->BuildCounts(threads, this->Coarse + 1);
+  }
+  this->RememberClassification(&tf);
 }
 
 //------------------------------------------------------------------------------
@@ -715,9 +917,22 @@ void Octree::UpdateVoxel(
         bool noValue = false;
         const std::uint8_t after = this->ClassifyBlock(volume, tf, bx, by, bz, true, &noValue);
         this->Mask[b] = after;
-        if (noValue && !this->Packed)
+        if (!this->Packed)
         {
-          this->RowNoValue[std::size_t(bz * this->LevelDims[1][1] + by)] = 1;
+          if (noValue)
+          {
+            this->RowNoValue[std::size_t(bz * this->LevelDims[1][1] + by)] = 1;
+          }
+          // The coarse range still holds the block's, and the next Reclassify revisits the
+          // coarse cell whatever changed (the block may have been classified with another
+          // function than the last Build or Reclassify).
+          const std::size_t c = this->CoarseIndexOf(bx, by, bz);
+          if (this->RangeLo[b] <= this->RangeHi[b])
+          {
+            this->CoarseLo[c] = std::min(this->CoarseLo[c], this->RangeLo[b]);
+            this->CoarseHi[c] = std::max(this->CoarseHi[c], this->RangeHi[b]);
+          }
+          this->CoarseDirty[c] = 1;
         }
         const int delta = PopCount8(after) - PopCount8(before);
         if (delta == 0)
@@ -749,8 +964,9 @@ std::uint64_t Octree::NumberOfNonEmptyCells() const
 //------------------------------------------------------------------------------
 std::size_t Octree::MemoryBytes() const
 {
-  std::size_t bytes =
-    this->Mask.size() + this->RangeLo.size() + this->RangeHi.size() + this->RowNoValue.size();
+  std::size_t bytes = this->Mask.size() + this->RangeLo.size() + this->RangeHi.size() +
+    this->RowNoValue.size() + this->CoarseLo.size() + this->CoarseHi.size() +
+    this->CoarseDirty.size() + this->ClassifiedPrefix.size() * sizeof(std::uint32_t);
   for (const auto& c : this->Counts)
   {
     bytes += c.Bytes.size();

@@ -25,7 +25,15 @@
  *   function change without reading the voxels: a block whose range is transparent is empty, a
  *   block whose range lies where every table entry is visible is full; only blocks that straddle
  *   the edge of the visible part are classified from their voxels.
- * In all about 0.145 bytes per cell for packed RGBA (3.6 % of 4-byte voxels) and 0.395 bytes per
+ * - scalar volumes only: per cell of level CoarseLevel (16^3 cells), the union of its level-1
+ *   cells' range codes and a mark set by UpdateVoxel (3 bytes per 4096 cells), and a copy of the
+ *   transfer function's positive-entry counts that the octree was last classified with
+ *   (4 bytes per table entry). Reclassify() revisits only the coarse cells, then the level-1
+ *   cells, whose range covers a table entry whose opacity became or stopped being zero: the
+ *   others keep their cells' classification exactly (MayBeVisible of any interval inside them
+ *   answers as before), so an edit that moves where the opacity starts touches only the blocks
+ *   of values near the old and new edge.
+ * In all about 0.145 bytes per cell for packed RGBA (3.6 % of 4-byte voxels) and 0.396 bytes per
  * cell for scalars (9.9 % of 4-byte voxels); MemoryBytes() reports the exact figure.
  */
 #pragma once
@@ -54,10 +62,15 @@ public:
     const std::function<void(double)>& progress = {});
 
   /**
-   * Re-derives emptiness after a transfer-function change, reusing every allocation. Level-1
-   * cells whose stored value range is transparent are cleared without touching voxel data; the
-   * others are classified exactly from the voxels. The result equals Build() with the new
-   * transfer function. No-op for packed RGBA.
+   * Re-derives emptiness after a transfer-function change, reusing every allocation. When the
+   * new function has the range and table size of the one the octree was last classified with
+   * (Build or Reclassify), only the coarse cells and then the level-1 cells whose stored value
+   * range covers a table entry whose opacity changed between zero and positive are revisited,
+   * and the counts above them recomputed; otherwise every level-1 cell is. A revisited cell whose
+   * stored range is transparent is cleared and one visible throughout is filled without touching
+   * voxel data; the others are classified exactly from the voxels. Cells UpdateVoxel() changed
+   * since are always revisited. The result equals Build() with the new transfer function.
+   * No-op for packed RGBA.
    */
   void Reclassify(const Volume& volume, const TransferFunction& tf, int threads = 0);
 
@@ -110,6 +123,13 @@ public:
   /// Bytes held by the pyramid (all levels and value ranges).
   std::size_t MemoryBytes() const;
 
+  /// The level whose cells Reclassify() judges first (16^3 level-0 cells; lower for a volume of
+  /// fewer levels).
+  static constexpr int CoarseLevel = 4;
+  /// Level-1 cells Reclassify() revisited at its last call, and of those, read from the voxels.
+  std::uint64_t LastRevisitedBlocks() const { return this->Revisited; }
+  std::uint64_t LastReadBlocks() const { return this->ReadBlocks; }
+
 private:
   struct CountLevel
   {
@@ -154,7 +174,19 @@ private:
   }
 
   void Allocate(const std::array<std::int64_t, 3>& cellDims, bool withRanges);
-  void BuildCounts(int threads);
+  // Counts of levels from..top from the level below.
+  void BuildCounts(int threads, int from = 2);
+  // Counts of levels 2..Coarse under coarse cell (cx, cy, cz) from its level-1 cells' masks.
+  void RecountCoarse(std::int64_t cx, std::int64_t cy, std::int64_t cz);
+  // The coarse cells' ranges (the union of their level-1 cells' codes), marks cleared.
+  void BuildCoarse(int threads);
+  std::size_t CoarseIndexOf(std::int64_t bx, std::int64_t by, std::int64_t bz) const
+  {
+    const int s = this->Coarse - 1;
+    return LinearIndex(this->LevelDims[this->Coarse], bx >> s, by >> s, bz >> s);
+  }
+  // Remembers what `tf` makes visible, for the next Reclassify.
+  void RememberClassification(const TransferFunction* tf);
   // Classifies the level-1 cell b (linear index) and, if storeRange, records its value range.
   // Sets *noValue when one of its cells has no value but NaN.
   std::uint8_t ClassifyBlock(const Volume& volume, const TransferFunction* tf, std::int64_t bx,
@@ -183,6 +215,15 @@ private:
   // (such a cell is empty whatever the transfer function, so its block's range cannot vouch for
   // it). Set by Build and UpdateVoxel, never cleared by an edit (conservative).
   std::vector<std::uint8_t> RowNoValue;
+  int Coarse = 1; // CoarseLevel, or lower for small volumes (scalars only)
+  std::vector<std::uint8_t> CoarseLo, CoarseHi; // per coarse cell: union of its cells' codes
+  std::vector<std::uint8_t> CoarseDirty;        // per coarse cell: UpdateVoxel changed it
+  // The function of the last classification (range, size, positive-entry counts); false when
+  // unknown (independent components): then Reclassify revisits every cell.
+  bool ClassifiedKnown = false;
+  double ClassifiedMin = 0.0, ClassifiedMax = 0.0;
+  std::vector<std::uint32_t> ClassifiedPrefix;
+  std::uint64_t Revisited = 0, ReadBlocks = 0;
   double ValueMin = 0.0;
   double ValueMax = 0.0;
   double QuantInverse = 0.0; // 255 / (ValueMax - ValueMin), 0 when that is not finite and > 0

@@ -129,6 +129,17 @@ public:
   /// True if every entry has zero opacity.
   bool IsFullyTransparent() const { return this->PositivePrefix.back() == 0; }
 
+  /// The table entries [i0, i1] that MayBeVisible() and AlwaysVisible() look at for [lo, hi]
+  /// (lo <= hi, not NaN): every interval inside [lo, hi] looks at entries inside [i0, i1]. False
+  /// for an empty table or interval.
+  bool VisibilityWindow(double lo, double hi, std::size_t& i0, std::size_t& i1) const
+  {
+    return lo <= hi && this->EntryWindow(lo, hi, i0, i1);
+  }
+  /// Prefix count of the entries with opacity > 0 (N + 1 values, [i] = such entries below i):
+  /// with the range and size, all that MayBeVisible() depends on.
+  const std::vector<std::uint32_t>& PositivePrefixCounts() const { return this->PositivePrefix; }
+
   /// True when MayBeVisible() answers alike for every interval under both functions (same range
   /// and table size, opacity > 0 at the same entries): an octree classified with one is exactly
   /// the octree of the other, so a colour edit or a change of non-zero opacities needs no

@@ -129,7 +129,7 @@ int main(int argc, char** argv)
       build.push_back(Ms(t0, Clock::now()));
     }
     const double voxels = double(s.vol.view.NumberOfValues());
-    double rederive = 0;
+    double rederive = 0, revisited = 0, read = 0;
     if (!s.packed)
     {
       // A transfer-function edit: the opacity ramp moved a little (as a user drags a node).
@@ -153,6 +153,8 @@ int main(int argc, char** argv)
         const auto t0 = Clock::now();
         tree.Reclassify(s.vol.view, t, threads);
         times.push_back(Ms(t0, Clock::now()));
+        revisited += double(tree.LastRevisitedBlocks()) / double(edited.size());
+        read += double(tree.LastReadBlocks()) / double(edited.size());
       }
       rederive = Median(times);
     }
@@ -194,7 +196,10 @@ int main(int argc, char** argv)
     char rederiveText[64] = "n/a", ratioText[64] = "n/a";
     if (!s.packed)
     {
-      std::snprintf(rederiveText, sizeof(rederiveText), "%.1f", rederive);
+      // The share of level-1 cells (2^3 cells) revisited and read from the voxels, per edit.
+      const double blocks = voxels / 8;
+      std::snprintf(rederiveText, sizeof(rederiveText), "%.1f (%.1f %% revisited, %.1f %% read)",
+        rederive, 100.0 * revisited / blocks, 100.0 * read / blocks);
       std::snprintf(ratioText, sizeof(ratioText), "%.1f %%", 100.0 * rederive / ms);
     }
     std::printf(

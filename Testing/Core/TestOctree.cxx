@@ -360,6 +360,126 @@ TEST(Octree, CellsWithoutValuesStayEmptyUnderFullyVisibleFunctions)
   }
 }
 
+// Reclassify revisits only the cells whose range covers a table entry whose opacity changed
+// between zero and positive since the last classification: after any sequence of random edits
+// (small threshold moves, random runs of zero opacity, a change of range, voxel updates made with
+// a third function) it equals a rebuild exactly, NaN and infinities included, both with the
+// table of range codes (a volume of >= 2^16 level-1 cells) and without.
+TEST(Octree, IncrementalReclassifyEqualsRebuildOnRandomEdits)
+{
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  std::mt19937 rng(29);
+  // A random function over [lo, hi]: runs of zero and positive opacity.
+  auto randomTF = [&](double lo, double hi)
+  {
+    std::vector<float> op(256), rgb(3 * 256, 1.f);
+    std::size_t i = 0;
+    while (i < op.size())
+    {
+      const std::size_t run = 1 + rng() % 40;
+      const float value = rng() % 2 ? 0.f : 0.1f + 0.01f * float(rng() % 50);
+      for (std::size_t e = i; e < std::min(op.size(), i + run); ++e)
+      {
+        op[e] = value;
+      }
+      i += run;
+    }
+    ov::TransferFunction tf;
+    tf.SetTables(lo, hi, rgb, op);
+    return tf;
+  };
+  struct Case
+  {
+    std::array<std::int64_t, 3> dims;
+    ov::Centering centering;
+  };
+  for (const Case& c : { Case{ { 84, 83, 82 }, ov::Centering::Point },
+         Case{ { 23, 17, 30 }, ov::Centering::Point }, Case{ { 40, 31, 9 }, ov::Centering::Cell } })
+  {
+    OwnedVolume vol = ovtest::MakeVolume(c.dims, ov::VoxelType::Float32, c.centering,
+      [&](std::int64_t i, std::int64_t j, std::int64_t k)
+      {
+        const unsigned r = rng() % 1000;
+        if (r < 3)
+        {
+          return r == 0 ? nan : (r == 1 ? inf : -inf);
+        }
+        return 100 * ovtest::SmoothField(c.dims)(i, j, k);
+      });
+    ov::TransferFunction tf = ovtest::RampTF(0, 100, 0.5, 0.5);
+    ov::Octree tree;
+    ASSERT_TRUE(tree.Build(vol.view, &tf, 2));
+    std::uint64_t blocks = 1;
+    for (int a = 0; a < 3; ++a)
+    {
+      blocks *= std::uint64_t(tree.Dimensions(1)[std::size_t(a)]);
+    }
+    for (int edit = 0; edit < 14; ++edit)
+    {
+      const int kind = edit % 7;
+      if (kind == 0 || kind == 1)
+      {
+        // Where the opacity starts moves a little (a user dragging a node).
+        tf = ovtest::RampTF(0, 100, 0.5 + 0.02 * (edit + 1), 0.5);
+      }
+      else if (kind == 2 || kind == 3)
+      {
+        tf = randomTF(0, 100);
+      }
+      else if (kind == 4)
+      {
+        tf = randomTF(-20, 90); // another range: every cell is revisited
+      }
+      else if (kind == 5)
+      {
+        // Voxels changed and updated with a third function, then an edit.
+        const ov::TransferFunction other = randomTF(0, 100);
+        for (int e = 0; e < 30; ++e)
+        {
+          const std::int64_t i = rng() % c.dims[0], j = rng() % c.dims[1], k = rng() % c.dims[2];
+          vol.Set(i, j, k, e % 10 == 0 ? nan : double(rng() % 101));
+          tree.UpdateVoxel(vol.view, &other, i, j, k);
+        }
+        tf = randomTF(0, 100);
+      }
+      else
+      {
+        // The same visibility with other opacities: nothing to revisit.
+        std::vector<float> op = tf.OpacityTable();
+        for (float& o : op)
+        {
+          o = o > 0 ? 0.5f * o + 0.01f : 0.f;
+        }
+        ov::TransferFunction same;
+        same.SetTables(tf.RangeMin(), tf.RangeMax(), tf.RGB(), op);
+        tf = same;
+      }
+      tree.Reclassify(vol.view, tf, 1 + edit % 2);
+      ov::Octree fresh;
+      ASSERT_TRUE(fresh.Build(vol.view, &tf));
+      ExpectSameTree(tree, fresh);
+      ExpectConsistent(tree, vol.view, &tf);
+      EXPECT_LE(tree.LastReadBlocks(), tree.LastRevisitedBlocks());
+      EXPECT_LE(tree.LastRevisitedBlocks(), blocks);
+      if (kind == 1 || edit == 0)
+      {
+        // (After another ramp of the same table size: comparable entry by entry.)
+        EXPECT_LT(tree.LastRevisitedBlocks(), blocks / 2)
+          << "a small threshold move revisits only the cells near the old and new edge";
+      }
+      if (kind == 4)
+      {
+        EXPECT_EQ(tree.LastRevisitedBlocks(), blocks) << "another range: every cell";
+      }
+      if (kind == 6)
+      {
+        EXPECT_EQ(tree.LastRevisitedBlocks(), 0u) << "visibility unchanged";
+      }
+    }
+  }
+}
+
 // AlwaysVisible(lo, hi) promises MayBeVisible on every sub-interval, and is false wherever a
 // value of [lo, hi] alone is transparent.
 TEST(TransferFunction, AlwaysVisibleHoldsOnEverySubInterval)
