@@ -186,9 +186,14 @@ std::uint8_t Octree::ClassifyBlock(const Volume& volume, const TransferFunction*
   double blockLo = Inf, blockHi = -Inf;
   // The cells of the block that `visible(lo, hi)` calls non-empty, from the values v the cells
   // read (3^3 points, or 2^3 cell values); widens blockLo/blockHi to the values' range if asked.
-  auto cellMask = [&](const double(&v)[3][3][3], auto&& visible, bool widenBlock)
+  // With `whole`, one Visibility test over the union of the cells' ranges decides all of them
+  // where it is transparent or visible throughout (as Build does), else each cell decides.
+  auto cellMask =
+    [&](const double(&v)[3][3][3], auto&& visible, bool widenBlock, const TransferFunction* whole)
   {
-    std::uint8_t mask = 0;
+    std::uint8_t mask = 0, valued = 0;
+    double cellLo[8], cellHi[8];
+    double allLo = Inf, allHi = -Inf;
     for (int cz = 0; cz < 2; ++cz)
     {
       for (int cy = 0; cy < 2; ++cy)
@@ -199,41 +204,62 @@ std::uint8_t Octree::ClassifyBlock(const Volume& volume, const TransferFunction*
           {
             continue;
           }
-          bool nonEmpty;
+          const int bit = cx | cy << 1 | cz << 2;
           if (this->Packed)
           {
-            nonEmpty = AlphaOf(std::uint32_t(v[cz][cy][cx])) > 0;
+            if (AlphaOf(std::uint32_t(v[cz][cy][cx])) > 0)
+            {
+              mask |= std::uint8_t(1u << bit);
+            }
+            continue;
+          }
+          double lo = Inf, hi = -Inf;
+          if (point)
+          {
+            for (int c = 0; c < 8; ++c)
+            {
+              Widen(v[cz + (c >> 2)][cy + ((c >> 1) & 1)][cx + (c & 1)], lo, hi);
+            }
           }
           else
           {
-            double lo = Inf, hi = -Inf;
-            if (point)
-            {
-              for (int c = 0; c < 8; ++c)
-              {
-                Widen(v[cz + (c >> 2)][cy + ((c >> 1) & 1)][cx + (c & 1)], lo, hi);
-              }
-            }
-            else
-            {
-              Widen(v[cz][cy][cx], lo, hi);
-            }
-            if (noValue && !(lo <= hi))
+            Widen(v[cz][cy][cx], lo, hi);
+          }
+          if (!(lo <= hi))
+          {
+            if (noValue)
             {
               *noValue = true;
             }
-            if (widenBlock)
-            {
-              Widen(lo, blockLo, blockHi);
-              Widen(hi, blockLo, blockHi);
-            }
-            nonEmpty = visible(lo, hi);
+            continue; // no value but NaN: empty under every function
           }
-          if (nonEmpty)
+          if (widenBlock)
           {
-            mask |= std::uint8_t(1u << (cx | cy << 1 | cz << 2));
+            Widen(lo, blockLo, blockHi);
+            Widen(hi, blockLo, blockHi);
           }
+          valued |= std::uint8_t(1u << bit);
+          cellLo[bit] = lo;
+          cellHi[bit] = hi;
+          allLo = std::min(allLo, lo);
+          allHi = std::max(allHi, hi);
         }
+      }
+    }
+    if (this->Packed || !valued)
+    {
+      return mask;
+    }
+    const int visibility = whole ? whole->Visibility(allLo, allHi) : 1;
+    if (visibility != 1)
+    {
+      return visibility == 2 ? valued : std::uint8_t(0);
+    }
+    for (int bit = 0; bit < 8; ++bit)
+    {
+      if (((valued >> bit) & 1u) && visible(cellLo[bit], cellHi[bit]))
+      {
+        mask |= std::uint8_t(1u << bit);
       }
     }
     return mask;
@@ -270,7 +296,7 @@ std::uint8_t Octree::ClassifyBlock(const Volume& volume, const TransferFunction*
             }
             const TransferFunction& part = parts[std::size_t(c)];
             mask |= cellMask(
-              v, [&](double lo, double hi) { return part.MayBeVisible(lo, hi); }, false);
+              v, [&](double lo, double hi) { return part.MayBeVisible(lo, hi); }, false, nullptr);
           }
           blockLo = -Inf;
           blockHi = Inf;
@@ -287,7 +313,7 @@ std::uint8_t Octree::ClassifyBlock(const Volume& volume, const TransferFunction*
         vox.template Block<2>(2 * bx, 2 * by, 2 * bz, v);
       }
       mask = cellMask(
-        v, [&](double lo, double hi) { return tf && tf->MayBeVisible(lo, hi); }, true);
+        v, [&](double lo, double hi) { return tf && tf->MayBeVisible(lo, hi); }, true, tf);
     });
   if (storeRange && !this->Packed)
   {
@@ -674,6 +700,22 @@ bool Octree::Build(const Volume& volume, const TransferFunction* tf, int threads
           [&](std::int64_t r)
           {
             const auto p = vox.Row(r % n[1], r / n[1]); // a pointer, or a view (Tuple)
+            using T = typename std::decay_t<decltype(vox)>::Stored;
+            if constexpr (std::is_integral_v<T> && !IsPackedStorage<T>)
+            {
+              // Every integer is finite (and double() is monotonic): a branch-free min/max in the
+              // type (vectorised).
+              T mn = std::numeric_limits<T>::max(), mx = std::numeric_limits<T>::lowest();
+              for (std::int64_t i = 0; i < n[0]; ++i)
+              {
+                const T v = p[i];
+                mn = v < mn ? v : mn;
+                mx = v > mx ? v : mx;
+              }
+              rowMin[r] = double(mn);
+              rowMax[r] = double(mx);
+              return;
+            }
             double lo = Inf, hi = -Inf;
             for (std::int64_t i = 0; i < n[0]; ++i)
             {
