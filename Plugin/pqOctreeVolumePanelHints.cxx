@@ -20,9 +20,7 @@ const char* const OctreeVolumeType = "Octree Volume";
 // Properties of "Volume" that vtkOctreeVolumeMapper and vtkOctreeVolumeRepresentation do not
 // draw (each is warned about when set): hidden while the Representation is "Octree Volume".
 const char* const IgnoredProperties[] = {
-  "UseTransfer2D", "UseGradientForTransfer2D", "TransferFunction2D", "ColorArray2Name",
-  "ColorArray2Component", // 2-D transfer function
-  "VolumeRenderingMode",  // vtkSmartVolumeMapper
+  "VolumeRenderingMode", // vtkSmartVolumeMapper
   "GlobalIlluminationReach", "VolumetricScatteringBlending", "VolumeAnisotropy", // GPU mapper
   "BlendMode", "IsosurfaceValues", "SliceFunction" // only Composite is drawn
 };

@@ -22,7 +22,8 @@ add_executable(ovCoreTests
   Core/TestOctree.cxx
   Core/TestRenderer.cxx
   Core/TestRendererGolden.cxx
-  Core/TestRendererOptions.cxx)
+  Core/TestRendererOptions.cxx
+  Core/TestTransfer2D.cxx)
 target_include_directories(ovCoreTests PRIVATE Core)
 target_link_libraries(ovCoreTests PRIVATE OctreeVolumeCore GTest::gtest GTest::gtest_main)
 gtest_discover_tests(ovCoreTests

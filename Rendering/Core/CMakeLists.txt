@@ -9,6 +9,7 @@ set(_ov_core_sources
   ovRay.cxx
   ovRenderer.cxx
   ovStepField.cxx
+  ovTransfer2D.cxx
   ovTransferFunction.cxx
   ovTraversal.cxx
   ovVolume.cxx)
@@ -29,6 +30,7 @@ set(_ov_core_headers
   ovSegmentWalk.h
   ovStepField.h
   ovTiles.h
+  ovTransfer2D.h
   ovTransferFunction.h
   ovTraversal.h
   ovVolume.h

@@ -208,6 +208,72 @@ private:
   bool Lit;
 };
 
+/**
+ * The 2-D transfer function (Frame::T2D, ovTransfer2D.h): colour and opacity per unit distance
+ * from the table at (scalar, y), y the gradient magnitude or the second array at the sample;
+ * shading with the scalar's gradient after the lookup (no gradient opacity); every step's
+ * opacity corrected for its length from the table's unit distance.
+ */
+template <class Field>
+class Transfer2DClassifier
+{
+public:
+  static constexpr bool Cells = false;
+
+  Transfer2DClassifier(const Frame& f, Field& field)
+    : F(f)
+    , Fld(field)
+  {
+  }
+
+  OV_HOT bool Step(const SampleGrid& g, std::int64_t k, double t, float rgba[4])
+  {
+    float op;
+    if (!this->Raw(t, rgba, op) || !(op > 0))
+    {
+      return false;
+    }
+    rgba[3] = PathAlpha(op, g.StepLength(k), this->F.T2D->unitDistance);
+    return rgba[3] > 0;
+  }
+
+  OV_HOT bool Raw(double t, float rgb[3], float& opacity)
+  {
+    const Transfer2D& t2 = *this->F.T2D;
+    const auto p = this->Fld.Position(t);
+    const double v = double(this->Fld.Value(p));
+    if (v != v)
+    {
+      return false;
+    }
+    const bool gradientY = t2.yAxis == Transfer2D::YAxis::Gradient;
+    Vec3 g{ 0, 0, 0 };
+    if (gradientY || this->F.NeedGradient)
+    {
+      g = this->Fld.Gradient(p);
+    }
+    const double y = gradientY
+      ? std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2])
+      : t2.YArrayValue(p, this->F.Settings.interpolation == Interpolation::Nearest);
+    if (!t2.Lookup(v, y, rgb, opacity))
+    {
+      return false;
+    }
+    if (this->F.NeedGradient && opacity > 0)
+    {
+      ApplyLighting(this->F, this->Fld.GetRay(), g, rgb, opacity);
+    }
+    return true;
+  }
+
+  /// The interpolated scalar at distance t (unused: the projections keep the 1-D tables).
+  OV_HOT double Value(double t) { return double(this->Fld.Value(this->Fld.Position(t))); }
+
+private:
+  const Frame& F;
+  Field& Fld;
+};
+
 /// The colour of a multi-component sample whose colour does not come from its scalar
 /// (Volume::color, VTK's IndependentComponents off): the transfer function at component `c0`
 /// (DependentColor::OneComponent), or components c0..c0+2 / 255 (DependentColor::RGB); `at(c)`

@@ -61,6 +61,8 @@ struct Frame
   /// component's function (its own unit distance) and its weight; empty otherwise.
   std::vector<StepTable> ComponentSteps;
   std::vector<float> ComponentWeights;
+  /// The 2-D transfer function in use (Settings.transfer2D where it applies), or nullptr.
+  const Transfer2D* T2D = nullptr;
   int LeafLevel = 0; // octree level of the segments for point data
   // Packed RGBA: ln(1 - alpha/255) / voxelUnitDistance per alpha byte.
   std::array<double, 256> LogTransmit{};

@@ -637,6 +637,15 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
     stats.error = "independent components: " + std::to_string(tf->Components().size()) +
       " functions for a volume of " + std::to_string(volume.components) + " components";
   }
+  if (stats.error.empty() && settings.transfer2D)
+  {
+    stats.error = settings.transfer2D->Validate(volume);
+    if (stats.error.empty() &&
+      (volume.color != DependentColor::None || (tf && tf->HasComponents())))
+    {
+      stats.error = "2-D transfer function: one scalar per voxel only";
+    }
+  }
   if (stats.error.empty() && settings.useOctree &&
     (!octree.IsBuilt() || octree.Dimensions(0) != volume.CellDims()))
   {
@@ -717,6 +726,14 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
       f.Settings.sampleAnchor.enabled && (q % 2 == 0 ? bound > whole[q] : bound < whole[q]);
   }
 
+  // The 2-D function classifies the composited modes (the projections keep the 1-D tables) and
+  // replaces gradient opacity, as in VTK's TF_2D mode.
+  f.T2D = IsIntensityMode(f.Settings.mode) ? nullptr : f.Settings.transfer2D;
+  if (f.T2D)
+  {
+    f.Settings.gradientOpacity.enabled = false;
+    f.Settings.preIntegration = false;
+  }
   const Shading& sh = f.Settings.shading;
   const GradientOpacity& go = f.Settings.gradientOpacity;
   f.NeedGradient = sh.enabled || go.enabled;
@@ -751,7 +768,7 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
   {
     PrepareAdaptiveSteps(f, octree, minSpacing);
   }
-  else if (tf && volume.centering == Centering::Point && !IsPackedRGBA(volume.type) &&
+  else if (tf && !f.T2D && volume.centering == Centering::Point && !IsPackedRGBA(volume.type) &&
     volume.color == DependentColor::None)
   {
     PrepareFineSteps(f, octree, minSpacing);
@@ -760,7 +777,7 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
     IsPackedRGBA(volume.type) || !tf ? 1.0 : std::max(tf->RangeMax() - tf->RangeMin(), 1e-300);
   f.FlatGradient = 1e-12 * valueSpan / minSpacing;
 
-  f.UseFast = FastPathApplies(f, octree);
+  f.UseFast = !f.T2D && FastPathApplies(f, octree);
   if (!f.UseFast)
   {
     f.FineSteps.clear(); // the reference path samples at the nominal step
@@ -821,6 +838,11 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
                 f, voxels, grid, image, tileStats);
               return;
             }
+          }
+          if (f.T2D)
+          {
+            CastTilesInMode<PointKind<T, Transfer2DClassifier>>(f, voxels, grid, image, tileStats);
+            return;
           }
           if (preIntegrate)
           {

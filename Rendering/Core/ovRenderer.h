@@ -34,6 +34,7 @@
 #include "ovOctree.h"
 #include "ovRay.h"
 #include "ovStepField.h"
+#include "ovTransfer2D.h"
 #include "ovTransferFunction.h"
 #include "ovVolume.h"
 
@@ -211,6 +212,13 @@ struct RenderSettings
   /// take the colour function's), the opacity from the opacity table of `tf` at component 1;
   /// nullptr: both from `tf`. Not owned.
   const TransferFunction* dependentColors = nullptr;
+  /// A 2-D transfer function (ovTransfer2D.h) for one-component point data, or nullptr. When set
+  /// it gives every sample's colour and opacity in the composited modes (FrontToBack,
+  /// BackToFront, FirstHit); `tf` passed to Render and the octree's classification must then be
+  /// transfer2D->MaxOverY(). Gradient opacity is not applied (VTK's TF_2D mode), shading is;
+  /// the reference (double) path samples it, without pre-integration or adaptive steps. Not
+  /// owned.
+  const Transfer2D* transfer2D = nullptr;
   Shading shading;
   GradientOpacity gradientOpacity;
   SampleAnchor sampleAnchor;

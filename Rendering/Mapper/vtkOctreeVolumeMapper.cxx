@@ -451,6 +451,11 @@ public:
   ov::TransferFunction TF;      // colour and opacity tables (scalars only)
   ov::TransferFunction ColorTF; // two dependent components: the colour of component 0
   TableKey Tables;              // what TF was sampled from
+  // TF_2D: the property's 2-D table (TF is then its maximum over y, for the octree), the
+  // modification time it was made at, and whether it is in use this frame.
+  ov::Transfer2D T2D;
+  vtkMTimeType T2DTime = 0;
+  bool Use2D = false;
 
   ov::Octree Octree;
   bool OctreeValid = false;
@@ -600,7 +605,10 @@ vtkOctreeVolumeMapper::vtkOctreeVolumeMapper()
 }
 
 //------------------------------------------------------------------------------
-vtkOctreeVolumeMapper::~vtkOctreeVolumeMapper() = default;
+vtkOctreeVolumeMapper::~vtkOctreeVolumeMapper()
+{
+  this->SetTransfer2DYAxisArray(nullptr);
+}
 
 //------------------------------------------------------------------------------
 void vtkOctreeVolumeMapper::ReleaseGraphicsResources(vtkWindow* window)
@@ -850,6 +858,10 @@ bool vtkOctreeVolumeMapper::UpdateTransferFunction()
   {
     return true; // colours carried by the voxels
   }
+  if (this->UpdateTransfer2D())
+  {
+    return true; // TF_2D: the 2-D table, and its maximum over y for the octree
+  }
   const bool independent = in.Data.Reading.independent;
   const int functions = independent ? in.Volume.components : 1;
   const std::string noNodes = Input::CheckTransferFunctions(f.Property, functions);
@@ -872,6 +884,147 @@ bool vtkOctreeVolumeMapper::UpdateTransferFunction()
     in.Tables = key;
     in.ImageValid = false;
   }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeMapper::UpdateTransfer2D()
+{
+  vtkInternals& in = *this->Internals;
+  vtkInternals::FrameState& f = in.Frame;
+  const bool was2D = in.Use2D;
+  in.Use2D = false;
+  vtkVolumeProperty* prop = f.Property;
+  vtkImageData* table = prop->GetTransferFunctionMode() == vtkVolumeProperty::TF_2D
+    ? prop->GetTransferFunction2D()
+    : nullptr;
+  vtkDataArray* entries = table ? table->GetPointData()->GetScalars() : nullptr;
+  const ov::Volume& v = in.Volume;
+  if (!entries || entries->GetNumberOfComponents() != 4 || v.components != 1 ||
+    v.centering != ov::Centering::Point || in.Data.Reading.independent)
+  {
+    if (was2D)
+    {
+      in.Tables = TableKey(); // the 1-D tables again
+    }
+    return false;
+  }
+  // The y axis: the named point array (same tuples as the scalars), else the gradient.
+  vtkDataArray* yArray = nullptr;
+  if (this->Transfer2DYAxisArray && *this->Transfer2DYAxisArray)
+  {
+    yArray = f.Input->GetPointData()->GetArray(this->Transfer2DYAxisArray);
+    if (!yArray || yArray->GetNumberOfTuples() != v.NumberOfValues())
+    {
+      this->ReportUnsupported(std::string("Transfer2DYAxisArray '") + this->Transfer2DYAxisArray +
+        "' is not a point array of the input: the gradient magnitude is the y axis");
+      yArray = nullptr;
+    }
+  }
+  ov::Volume yView;
+  if (yArray)
+  {
+    yView = v;
+    yView.components = yArray->GetNumberOfComponents();
+    yView.scalarComponent = 0;
+    yView.data = yArray->GetVoidPointer(0);
+    switch (yArray->GetDataType())
+    {
+      case VTK_UNSIGNED_CHAR:
+        yView.type = ov::VoxelType::UInt8;
+        break;
+      case VTK_SIGNED_CHAR:
+      case VTK_CHAR:
+        yView.type = ov::VoxelType::Int8;
+        break;
+      case VTK_UNSIGNED_SHORT:
+        yView.type = ov::VoxelType::UInt16;
+        break;
+      case VTK_SHORT:
+        yView.type = ov::VoxelType::Int16;
+        break;
+      case VTK_INT:
+        yView.type = ov::VoxelType::Int32;
+        break;
+      case VTK_FLOAT:
+        yView.type = ov::VoxelType::Float32;
+        break;
+      case VTK_DOUBLE:
+        yView.type = ov::VoxelType::Float64;
+        break;
+      default:
+        this->ReportUnsupported("Transfer2DYAxisArray: arrays of type " +
+          std::string(yArray->GetDataTypeAsString()) +
+          " are not read; the gradient magnitude is the y axis");
+        yArray = nullptr;
+    }
+  }
+  vtkMTimeType time = std::max({ prop->GetMTime(), table->GetMTime(), entries->GetMTime(),
+    f.Scalars->GetMTime(), yArray ? yArray->GetMTime() : vtkMTimeType(0) });
+  in.Use2D = true;
+  const int component =
+    yArray ? std::min(this->Transfer2DYAxisComponent, yArray->GetNumberOfComponents() - 1) : 0;
+  if (was2D && time == in.T2DTime && !f.DataChanged && in.T2D.yComponent == component &&
+    (in.T2D.yAxis == ov::Transfer2D::YAxis::Array) == (yArray != nullptr) &&
+    (!yArray || in.T2D.yArray.data == yView.data))
+  {
+    f.TFTime = time;
+    return true;
+  }
+  ov::Transfer2D& t = in.T2D;
+  const int* dims = table->GetDimensions();
+  t.width = std::max(dims[0], 1);
+  t.height = std::max(dims[1], 1);
+  t.rgba.resize(std::size_t(t.width) * std::size_t(t.height) * 4);
+  for (vtkIdType e = 0; e < vtkIdType(t.width) * t.height; ++e)
+  {
+    for (int q = 0; q < 4; ++q)
+    {
+      t.rgba[std::size_t(e) * 4 + std::size_t(q)] = float(entries->GetComponent(e, q));
+    }
+  }
+  // Both axes as VTK's GPU mapper lays its textures: x over the scalar's finite range; y over
+  // the second array's finite range, or the gradient magnitude (per average spacing) over
+  // [0, 0.25 x scalar range].
+  double range[2];
+  f.Scalars->GetFiniteRange(range, v.scalarComponent);
+  t.xMin = range[0];
+  t.xMax = range[1];
+  if (yArray)
+  {
+    double yr[2];
+    yArray->GetFiniteRange(yr, component);
+    t.yAxis = ov::Transfer2D::YAxis::Array;
+    t.yArray = yView;
+    t.yComponent = component;
+    t.yMin = yr[0];
+    t.yMax = yr[1];
+  }
+  else
+  {
+    const double span = range[1] > range[0] ? range[1] - range[0] : 1.0;
+    const double avgSpacing = (v.spacing[0] + v.spacing[1] + v.spacing[2]) / 3.0;
+    t.yAxis = ov::Transfer2D::YAxis::Gradient;
+    t.yArray = ov::Volume();
+    t.yComponent = 0;
+    t.yMin = 0.0;
+    t.yMax = 0.25 * span / avgSpacing;
+  }
+  // The table's opacities are per sample of VTK's GPU mapper as vtkSmartVolumeMapper (hence
+  // "Volume") drives it in a still render: LockSampleDistanceToInputSpacing, a step of
+  // vtkVolumeMapper::SpacingAdjustedSampleDistance (half the average spacing, less for
+  // volumes under 100^3).
+  double spacing[3] = { v.spacing[0], v.spacing[1], v.spacing[2] };
+  int extent[6];
+  f.Input->GetExtent(extent);
+  const double step = this->SpacingAdjustedSampleDistance(spacing, extent);
+  t.unitDistance =
+    step > 0 && std::isfinite(step) ? step : 0.5 * std::min({ spacing[0], spacing[1], spacing[2] });
+  in.T2DTime = time;
+  f.TFTime = time;
+  in.TF = t.MaxOverY();
+  in.Tables = TableKey(); // the 1-D tables are made again when TF_2D is left
+  in.ImageValid = false;
   return true;
 }
 
@@ -1063,10 +1216,12 @@ bool vtkOctreeVolumeMapper::UpdateSettings()
       "composited (COMPOSITE_BLEND); CompositingMode chooses front to back, back to front or "
       "first hit");
   }
-  if (f.Property->GetTransferFunctionMode() == vtkVolumeProperty::TF_2D)
+  if (f.Property->GetTransferFunctionMode() == vtkVolumeProperty::TF_2D && !in.Use2D)
   {
-    this->ReportUnsupported("2-D transfer functions (TF_2D) are not supported: the 1-D colour "
-                            "and opacity functions are used");
+    this->ReportUnsupported("2-D transfer functions (TF_2D) are drawn for one-component point "
+                            "scalars with a 4-component table (vtkVolumeProperty::"
+                            "SetTransferFunction2D) only: the 1-D colour and opacity functions "
+                            "are used");
   }
   if (!f.Packed && in.Data.Reading.independent)
   {
@@ -1153,7 +1308,12 @@ bool vtkOctreeVolumeMapper::UpdateSettings()
   }
   rs.clipPlanes = ClipPlanesInData(this->ClippingPlanes, f.DataToWorld);
   rs.shading = ShadingInData(prop, ren, f.DataToWorld);
-  if (!f.Packed)
+  if (in.Use2D)
+  {
+    rs.transfer2D = &in.T2D;
+    f.TFTime = std::max(f.TFTime, in.T2DTime);
+  }
+  else if (!f.Packed)
   {
     rs.gradientOpacity = GradientOpacityTable(prop);
     if (rs.gradientOpacity.enabled)
@@ -2226,6 +2386,9 @@ void vtkOctreeVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "SampleDistance: " << this->SampleDistance << "\n";
+  os << indent << "Transfer2DYAxisArray: "
+     << (this->Transfer2DYAxisArray ? this->Transfer2DYAxisArray : "(none)") << "\n";
+  os << indent << "Transfer2DYAxisComponent: " << this->Transfer2DYAxisComponent << "\n";
   os << indent << "LastNumberOfLeaves: " << this->LastNumberOfLeaves << "\n";
   os << indent << "CompositingMode: "
      << (this->CompositingMode == FrontToBack

@@ -272,6 +272,25 @@ public:
 
   ///@{
   /**
+   * The y axis of the property's 2-D transfer function (vtkVolumeProperty's TF_2D mode, as
+   * vtkGPUVolumeRayCastMapper's Transfer2DYAxisArray): the point array of this name, its
+   * component Transfer2DYAxisComponent (range [0, 255], default 0, clamped to the array's last
+   * component), read in place and interpolated at each sample, its table axis spanning the
+   * array's finite range. Unset (nullptr, the default) or not found: the gradient magnitude of
+   * the scalar, the table axis spanning [0, 0.25 x scalar range] per average spacing as in
+   * VTK's GPU mapper. The table's x axis spans the scalar's finite range; its opacities apply per
+   * sample at the step vtkSmartVolumeMapper gives VTK's GPU mapper in a still render
+   * (SpacingAdjustedSampleDistance: half the average spacing, less below 100^3 voxels), corrected
+   * for the actual step.
+   */
+  vtkSetStringMacro(Transfer2DYAxisArray);
+  vtkGetStringMacro(Transfer2DYAxisArray);
+  vtkSetClampMacro(Transfer2DYAxisComponent, int, 0, 255);
+  vtkGetMacro(Transfer2DYAxisComponent, int);
+  ///@}
+
+  ///@{
+  /**
    * Box (xmin, xmax, ymin, ymax, zmin, zmax, in the image's data coordinates) from whose ray
    * entry the samples of point data are laid. Default (0, -1, 0, -1, 0, -1): the input's own box.
    * When the input is one piece of a larger dataset (an MPI rank's share), set the whole
@@ -508,6 +527,8 @@ protected:
   int TransferFunctionResolution = 4096;
   int VectorMode = DISABLED;
   int VectorComponent = 0;
+  char* Transfer2DYAxisArray = nullptr;
+  int Transfer2DYAxisComponent = 0;
   double SampleGridBounds[6] = { 0, -1, 0, -1, 0, -1 };
   int NumberOfImageParts = 1;
   int ImagePart = 0;
@@ -552,6 +573,9 @@ protected:
   bool BeginFrame(vtkRenderer* ren, vtkVolume* vol);
   bool UpdateVolumeView();
   bool UpdateTransferFunction();
+  // TF_2D with a usable table and input: makes the kernel's 2-D table (when it changed) and
+  // returns true; false leaves the 1-D tables to UpdateTransferFunction.
+  bool UpdateTransfer2D();
   bool UpdateOctree();
   bool UpdateSettings();
   bool ReadOpaqueDepth();

@@ -692,6 +692,15 @@ void vtkOctreeVolumeRepresentation::UpdateMapperParameters()
                           "into the extreme (one process draws them right)");
   }
 
+  // The 2-D transfer function: the superclass sets the property's TF_2D mode and table and
+  // gives the y-axis array to vtkMultiBlockVolumeMapper only; ours reads it by name too.
+  const bool secondArray =
+    this->UseTransfer2D && !this->UseGradientForTransfer2D && !this->ColorArray2Name.empty();
+  this->OctreeMapper->SetTransfer2DYAxisArray(
+    secondArray ? this->ColorArray2Name.c_str() : nullptr);
+  this->OctreeMapper->SetTransfer2DYAxisComponent(
+    secondArray ? std::max(this->ColorArray2Component, 0) : 0);
+
   // Vectors: what ParaView's "Volume" gives vtkSmartVolumeMapper, the colour map's vector
   // mode and component (MAGNITUDE, COMPONENT) with independent components; dependent
   // components ignore it.

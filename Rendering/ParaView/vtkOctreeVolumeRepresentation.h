@@ -109,8 +109,9 @@ public:
   /**
    * Settings of "Volume" that only ParaView's GPU and smart mappers have. They are passed on
    * (the properties stay shared with "Volume") and warned about once when set to anything but
-   * their default, since "Octree Volume" does not draw them. (Blend modes, 2-D transfer
-   * functions and scattering are warned about by vtkOctreeVolumeMapper.)
+   * their default, since "Octree Volume" does not draw them. (Blend modes and scattering are
+   * warned about by vtkOctreeVolumeMapper; the 2-D transfer function is drawn, its y-axis array
+   * passed on as vtkOctreeVolumeMapper::Transfer2DYAxisArray.)
    */
   void SetRequestedRenderMode(int mode);
   void SetGlobalIlluminationReach(float reach);

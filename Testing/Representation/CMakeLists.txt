@@ -17,7 +17,7 @@ set_property(TEST TestRepresentation.empty TestRepresentation.modes APPEND PROPE
 # Data parity with "Volume": each kind of data as "Volume" and as "Octree Volume", image against
 # image (TestParity.py).
 foreach (_case IN ITEMS vector_magnitude vector_component rgba_points separate_opacity
-    two_components max_intensity)
+    two_components max_intensity transfer2d_gradient transfer2d_array)
   add_test(NAME TestParity.${_case}
     COMMAND "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestParity.py"
             "${OCTREEVOLUME_PLUGIN}" ${_case} "${OCTREEVOLUME_TEST_OUTPUT}/parity")

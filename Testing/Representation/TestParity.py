@@ -12,6 +12,10 @@ Cases:
   separate_opacity  colour by one array, opacity by another (Use Separate Opacity Array)
   two_components    a 2-component array with Multi Components Mapping on: colour from the first
                     component, opacity from the second
+  max_intensity     the maximum intensity projection
+  transfer2d_gradient  a 2-D transfer function over RTData x its gradient magnitude (Use
+                    Gradient as Y-Axis Array): a box at steep gradients highlights boundaries
+  transfer2d_array  a 2-D transfer function over RTData x a second point array ('other')
 """
 import os
 import sys
@@ -53,6 +57,10 @@ o = numpy_to_vtk(other, deep=1)
 o.SetName('other')
 out.GetPointData().AddArray(o)
 """
+
+# Bounds for the 2-D transfer function's cases, measured 2.43 (gradient: one-sided differences
+# at the box faces here, half-sized in the GPU mapper's clamped texture) and 2.06 (array).
+MAX_RMSE_2D = {"transfer2d_gradient": 3.5, "transfer2d_array": 3.5}
 
 try:
     from paraview.simple import *  # noqa: F401,F403
@@ -159,6 +167,51 @@ try:
         e = ovtest.rmse(mip, ovtest.read_png(path))
         print("max_intensity: projection vs composite RMSE %.2f" % e)
         check(e > 5, "the maximum intensity projection looks like the composite image")
+    elif case in ("transfer2d_gradient", "transfer2d_array"):
+        arrays = ProgrammableFilter(Input=wavelet)
+        arrays.Script = ARRAYS_SCRIPT
+        arrays.CopyArrays = 0
+        arrays.UpdatePipeline()
+        lo, hi = arrays.PointData["RTData"].GetRange()
+        by_gradient = case == "transfer2d_gradient"
+
+        def configure(d):
+            GetColorTransferFunction("RTData")
+            tf2d = GetTransferFunction2D("RTData")
+            if by_gradient:
+                # The table spans the scalar range x [0, 1/4 of it] (VTK's GPU mapper's axes).
+                ymax = 0.25 * (hi - lo)
+                tf2d.Range = [lo, hi, 0.0, ymax]
+                # (x, y, width, height, r, g, b, a): steep flanks of the upper values in orange,
+                # the flat cores faintly in blue.
+                tf2d.Boxes = [140, 0.15 * ymax, hi - 140, 0.85 * ymax, 1.0, 0.55, 0.1, 0.05,
+                              200, 0.0, hi - 200, 0.15 * ymax, 0.2, 0.4, 1.0, 0.02]
+            else:
+                ylo, yhi = arrays.PointData["other"].GetRange()
+                tf2d.Range = [lo, hi, ylo, yhi]
+                mid = 0.5 * (ylo + yhi)
+                tf2d.Boxes = [130, mid, hi - 130, yhi - mid, 1.0, 0.5, 0.2, 0.2,
+                              130, ylo, hi - 130, mid - ylo, 0.2, 0.6, 1.0, 0.04]
+            tf2d.OutputDimensions = [64, 64]
+            d.TransferFunction2D = tf2d
+            d.UseTransfer2D = 1
+            d.UseGradientForTransfer2D = 1 if by_gradient else 0
+            if not by_gradient:
+                d.ColorArray2Name = ["POINTS", "other"]
+        parity(arrays, ("POINTS", "RTData"), configure, MAX_RMSE_2D[case])
+        # The 2-D function is what is drawn: the 1-D functions give another picture.
+        shot2d = ovtest.read_png(os.path.join(out, "%s_Octree_Volume.png" % case))
+        d = GetDisplayProperties(arrays, GetActiveView())
+        d.SetRepresentationType("Octree Volume")
+        GetOpacityTransferFunction("RTData").Points = [37, 0, 0.5, 0, 277, 0.3, 0.5, 0]
+        d.UseTransfer2D = 0
+        path = os.path.join(out, "%s_1d.png" % case)
+        SaveScreenshot(path, GetActiveView())
+        e = ovtest.rmse(shot2d, ovtest.read_png(path))
+        print("%s: 2-D vs 1-D function RMSE %.2f" % (case, e))
+        check(e > 5, "the 2-D transfer function looks like the 1-D one")
+        hits = [w for w in messages.warnings if "2-D" in w or "TF_2D" in w]
+        check(not hits, "2-D transfer function warned about: %s" % hits)
     else:
         raise RuntimeError("unknown case " + case)
 

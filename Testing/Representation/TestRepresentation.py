@@ -182,7 +182,6 @@ try:
         check(not messages.warnings, "defaults warned: %s" % messages.warnings)
         settings = (("BlendMode", "Isosurface", "BlendMode"),
                     ("VolumeRenderingMode", "Ray Cast Only", "VolumeRenderingMode"),
-                    ("UseTransfer2D", 1, "2-D transfer functions"),
                     ("GlobalIlluminationReach", 0.5, "GlobalIlluminationReach"),
                     ("VolumetricScatteringBlending", 0.5, "VolumetricScatteringBlending"),
                     ("VolumeAnisotropy", 0.3, "ScatteringAnisotropy"))
