@@ -3,7 +3,7 @@
 # vtkOctreeVolumeMapper in VTK render windows: one CTest test per case of the script.
 set(_mapper_cases modes input_kinds sphere_inside cropping_clipping views shading anisotropic
   octree_off_identical peers caching depth depth_peeling pack_voxel_colors contexts
-  nonempty_cells voxel_edits multicomponent blend_modes independent_components)
+  nonempty_cells voxel_edits multicomponent blend_modes independent_components transfer2d)
 foreach (_case IN LISTS _mapper_cases)
   add_test(NAME TestOctreeVolumeMapper.${_case}
     COMMAND "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestOctreeVolumeMapper.py"

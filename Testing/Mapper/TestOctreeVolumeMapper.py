@@ -889,6 +889,87 @@ def case_independent_components():
           % (together, counts))
 
 
+def table_2d(w, h, fn):
+    """A 2-D transfer function for vtkVolumeProperty.SetTransferFunction2D: w x h float RGBA
+    entries, fn(u, v) -> (r, g, b, a) at the texel centres, u and v in [0, 1]."""
+    from vtkmodules.vtkCommonCore import vtkFloatArray
+    img = vtkImageData()
+    img.SetDimensions(w, h, 1)
+    a = vtkFloatArray()
+    a.SetNumberOfComponents(4)
+    for j in range(h):
+        for i in range(w):
+            a.InsertNextTuple4(*fn((i + 0.5) / w, (j + 0.5) / h))
+    img.GetPointData().SetScalars(a)
+    return img
+
+
+def case_transfer2d():
+    """The 2-D transfer function (TF_2D) against VTK's GPU mapper in a VTK window, with the
+    sample distance vtkSmartVolumeMapper gives it ("Volume"): scalar x gradient magnitude (a
+    table that shows only the blobs' steep flanks), and scalar x a second point array; leaving
+    TF_2D draws the 1-D functions again, exactly as a fresh mapper does."""
+    n = 32
+    field = blobs(n, seed=5).astype(np.float32)
+    data = image_from(field)
+    z, y, x = np.mgrid[0:n, 0:n, 0:n]
+    second = (0.5 + 0.5 * np.sin(x / 3.0)).astype(np.float32).reshape(-1)
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    arr2 = numpy_to_vtk(second, deep=1)
+    arr2.SetName("second")
+    data.GetPointData().AddArray(arr2)
+    one_d = scalar_property(0, 1, opacity=0.3)
+
+    def prop_2d(table):
+        p = scalar_property(0, 1, opacity=0.3)
+        p.SetTransferFunction2D(table)
+        p.SetTransferFunctionModeTo2D()
+        return p
+    steep = table_2d(48, 32, lambda u, v: (u, 0.4 + 0.6 * v, 1 - u,
+                                           0.12 if u > 0.2 and v > 0.25 else 0.0))
+    banded = table_2d(48, 16, lambda u, v: (1.0, v, 0.2, 0.1 if u > 0.15 and v > 0.5 else 0.01))
+    results = {}
+    for name, table, yarray in (("gradient", steep, None), ("second_array", banded, "second")):
+        prop = prop_2d(table)
+        messages = ovtest.Messages()
+
+        def conf(m, yarray=yarray):
+            m.SetSampleDistance(0.25)  # the thin steep shells band at 0.5 (3.9/255)
+            m.SetTransfer2DYAxisArray(yarray)
+        ours, w2i, m, ren0, rw0, _ = render_case(data, prop, conf, view=close_view)
+        check(not messages.errors and not messages.warnings,
+              "%s: messages %s %s" % (name, messages.errors, messages.warnings))
+        ren, rw = make_window(None)
+        g = vtkOpenGLGPUVolumeRayCastMapper()
+        g.AutoAdjustSampleDistancesOff()
+        g.LockSampleDistanceToInputSpacingOn()
+        g.SetTransfer2DYAxisArray(yarray)
+        ren.AddVolume(volume_for(data, prop, g)[0])
+        close_view(ren)
+        gpu, gw2i = capture(rw)
+        save_png(w2i, os.path.join(args.out, "transfer2d_%s_ours.png" % name))
+        save_png(gw2i, os.path.join(args.out, "transfer2d_%s_gpu.png" % name))
+        e = rmse(ours, gpu)
+        results[name] = ours
+        print("2-D transfer function, y = %s: RMSE %.2f against the GPU mapper, %.1f %% visible"
+              % (name, e, 100 * visible(ours)))
+        check(visible(ours) > 0.05, name + ": nothing visible")
+        check(e < TF2D_BOUNDS[name], "%s: RMSE %.2f against the GPU mapper (bound %.1f)"
+              % (name, e, TF2D_BOUNDS[name]))
+        # The same mapper back in TF_1D: the 1-D picture of a fresh mapper, bit for bit.
+        prop.SetTransferFunctionModeTo1D()
+        back, _ = capture(rw0)
+        again, *_ = render_case(data, one_d, lambda m: m.SetSampleDistance(0.25), view=close_view)
+        check(np.array_equal(back, again), name + ": TF_1D after TF_2D differs from a fresh 1-D")
+        check(rmse(back, ours) > 3.0, name + ": the 2-D picture looks like the 1-D one")
+
+
+# Measured against the GPU mapper (Mesa llvmpipe): 3.74 (gradient) and 1.25 (second array).
+# The gradient's scale matches: the same table stretched along y by 0.8 or 1.25 gives 7.5-7.8;
+# the rest (a little less blue, also at steps of 0.158 like the GPU's) is not explained yet.
+TF2D_BOUNDS = {"gradient": 5.0, "second_array": 2.0}
+
+
 CASES = {
     "modes": case_modes,
     "input_kinds": case_input_kinds,
@@ -909,6 +990,7 @@ CASES = {
     "multicomponent": case_multicomponent,
     "blend_modes": case_blend_modes,
     "independent_components": case_independent_components,
+    "transfer2d": case_transfer2d,
 }
 
 os.makedirs(args.out, exist_ok=True)
