@@ -960,7 +960,7 @@ bool vtkOctreeVolumeMapper::UpdateTransfer2D()
     }
   }
   vtkMTimeType time = std::max({ prop->GetMTime(), table->GetMTime(), entries->GetMTime(),
-    f.Scalars->GetMTime(), yArray ? yArray->GetMTime() : vtkMTimeType(0) });
+    f.Scalars->GetMTime(), yArray ? yArray->GetMTime() : vtkMTimeType(0), this->GetMTime() });
   in.Use2D = true;
   const int component =
     yArray ? std::min(this->Transfer2DYAxisComponent, yArray->GetNumberOfComponents() - 1) : 0;
@@ -1017,6 +1017,16 @@ bool vtkOctreeVolumeMapper::UpdateTransfer2D()
   double spacing[3] = { v.spacing[0], v.spacing[1], v.spacing[2] };
   int extent[6];
   f.Input->GetExtent(extent);
+  const double* grid = this->SampleGridBounds;
+  if (grid[0] <= grid[1] && grid[2] <= grid[3] && grid[4] <= grid[5])
+  {
+    // A leaf or piece of a larger dataset: the whole one's step, so that all agree.
+    for (int a = 0; a < 3; ++a)
+    {
+      extent[2 * a] = 0;
+      extent[2 * a + 1] = int(std::lround((grid[2 * a + 1] - grid[2 * a]) / spacing[a]));
+    }
+  }
   const double step = this->SpacingAdjustedSampleDistance(spacing, extent);
   t.unitDistance =
     step > 0 && std::isfinite(step) ? step : 0.5 * std::min({ spacing[0], spacing[1], spacing[2] });
@@ -2179,6 +2189,8 @@ void vtkOctreeVolumeMapper::RenderLeaves(vtkRenderer* ren, vtkVolume* vol, vtkDa
     m->SetTransferFunctionResolution(this->TransferFunctionResolution);
     m->SetVectorMode(this->VectorMode);
     m->SetVectorComponent(this->VectorComponent);
+    m->SetTransfer2DYAxisArray(this->Transfer2DYAxisArray);
+    m->SetTransfer2DYAxisComponent(this->Transfer2DYAxisComponent);
     m->SetNumberOfImageParts(this->NumberOfImageParts);
     m->SetImagePart(this->ImagePart);
     m->SetBlendMode(this->BlendMode);

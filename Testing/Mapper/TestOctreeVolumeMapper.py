@@ -962,6 +962,30 @@ def case_transfer2d():
         again, *_ = render_case(data, one_d, lambda m: m.SetSampleDistance(0.25), view=close_view)
         check(np.array_equal(back, again), name + ": TF_1D after TF_2D differs from a fresh 1-D")
         check(rmse(back, ours) > 3.0, name + ": the 2-D picture looks like the 1-D one")
+        # The volume cut into two blocks (a vtkMultiBlockDataSet sharing the middle plane) draws
+        # like the whole: the leaves take the whole dataset's step for the table's opacities.
+        prop.SetTransferFunctionModeTo2D()
+        from vtkmodules.vtkImagingCore import vtkExtractVOI
+        from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet
+        mb = vtkMultiBlockDataSet()
+        for b, (x0, x1) in enumerate(((0, 15), (15, n - 1))):
+            e = vtkExtractVOI()
+            e.SetInputData(data)
+            e.SetVOI(x0, x1, 0, n - 1, 0, n - 1)
+            e.Update()
+            mb.SetBlock(b, e.GetOutput())
+        ren3, rw3 = make_window(None)
+        mm = vtkOctreeVolumeMapper()
+        conf(mm)
+        mm.SetInputDataObject(mb)
+        vol3 = ovtest.volume_of(data, prop, mm)
+        mm.SetInputDataObject(mb)
+        ren3.AddVolume(vol3)
+        close_view(ren3)
+        parts, _ = capture(rw3)
+        e = rmse(parts, ours)
+        print("2-D transfer function, y = %s: two blocks against the whole RMSE %.2f" % (name, e))
+        check(e < 1.5, "%s: two blocks differ from the whole (RMSE %.2f)" % (name, e))
 
 
 # Measured against the GPU mapper (Mesa llvmpipe): 3.74 (gradient) and 1.25 (second array).
