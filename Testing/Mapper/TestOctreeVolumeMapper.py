@@ -912,7 +912,7 @@ def case_transfer2d():
     n = 32
     field = blobs(n, seed=5).astype(np.float32)
     data = image_from(field)
-    z, y, x = np.mgrid[0:n, 0:n, 0:n]
+    x = np.mgrid[0:n, 0:n, 0:n][2]
     second = (0.5 + 0.5 * np.sin(x / 3.0)).astype(np.float32).reshape(-1)
     from vtkmodules.util.numpy_support import numpy_to_vtk
     arr2 = numpy_to_vtk(second, deep=1)
@@ -928,7 +928,6 @@ def case_transfer2d():
     steep = table_2d(48, 32, lambda u, v: (u, 0.4 + 0.6 * v, 1 - u,
                                            0.12 if u > 0.2 and v > 0.25 else 0.0))
     banded = table_2d(48, 16, lambda u, v: (1.0, v, 0.2, 0.1 if u > 0.15 and v > 0.5 else 0.01))
-    results = {}
     for name, table, yarray in (("gradient", steep, None), ("second_array", banded, "second")):
         prop = prop_2d(table)
         messages = ovtest.Messages()
@@ -950,7 +949,6 @@ def case_transfer2d():
         save_png(w2i, os.path.join(args.out, "transfer2d_%s_ours.png" % name))
         save_png(gw2i, os.path.join(args.out, "transfer2d_%s_gpu.png" % name))
         e = rmse(ours, gpu)
-        results[name] = ours
         print("2-D transfer function, y = %s: RMSE %.2f against the GPU mapper, %.1f %% visible"
               % (name, e, 100 * visible(ours)))
         check(visible(ours) > 0.05, name + ": nothing visible")
@@ -977,9 +975,8 @@ def case_transfer2d():
         ren3, rw3 = make_window(None)
         mm = vtkOctreeVolumeMapper()
         conf(mm)
-        mm.SetInputDataObject(mb)
         vol3 = ovtest.volume_of(data, prop, mm)
-        mm.SetInputDataObject(mb)
+        mm.SetInputDataObject(mb)  # the blocks instead of the whole
         ren3.AddVolume(vol3)
         close_view(ren3)
         parts, _ = capture(rw3)
