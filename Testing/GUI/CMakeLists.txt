@@ -36,7 +36,7 @@ set_tests_properties(TestGUIPanel PROPERTIES LABELS "paraview;gui" TIMEOUT 120
 set(_representation "${PROJECT_SOURCE_DIR}/Testing/Representation")
 set(_gui_runs)
 foreach (_case IN ITEMS vector_magnitude vector_component rgba_points separate_opacity
-    two_components max_intensity)
+    two_components max_intensity transfer2d_gradient transfer2d_array)
   list(APPEND _gui_runs "${_case}@TestParity.py@${OCTREEVOLUME_PLUGIN}|${_case}|${OCTREEVOLUME_TEST_OUTPUT}/gui-parity")
 endforeach ()
 list(APPEND _gui_runs "multiblock@TestMultiblock.py@${OCTREEVOLUME_PLUGIN}|${OCTREEVOLUME_TEST_OUTPUT}/gui-multiblock")
