@@ -172,6 +172,63 @@ TEST(ShortenedSteps, DefaultsMeetBoundOnSharpShellAndNeverRaiseTheError)
   }
 }
 
+// Shaded (Phong, two lights, one of them coloured) the sharp-TF shell at the defaults: the
+// reference shades each substep with the gradient ov::Shading documents. Shortened steps never
+// raise the error over fixed steps, at nominal steps of 1 and 2 voxels, and meet 0.5/255 RMSE at
+// the default step (measured 0.23 and 0.15/255 in two views, fixed steps 1.8 and 0.99/255).
+TEST(ShortenedSteps, ShadedSharpShellMeetsBoundAndNeverRaisesTheError)
+{
+  Case c = MakeCase("sharp shell", { 40, 36, 32 }, Shell(), SharpShellTF());
+  ov::Shading shading;
+  shading.enabled = true;
+  shading.ambient = 0.15f;
+  shading.diffuse = 0.65f;
+  shading.specular = 0.3f;
+  shading.specularPower = 12.f;
+  shading.lights = { { { 0.3, 0.5, 1.0 }, { 1.f, 1.f, 1.f }, 0.8f },
+    { { -1.0, 0.2, -0.4 }, { 0.9f, 0.6f, 0.3f }, 0.5f } };
+  c.ref.shade = true;
+  c.ref.ambient = shading.ambient;
+  c.ref.diffuse = shading.diffuse;
+  c.ref.specular = shading.specular;
+  c.ref.specularPower = shading.specularPower;
+  for (const ov::Light& l : shading.lights)
+  {
+    c.ref.lights.push_back({ l.direction,
+      { double(l.color[0] * l.intensity), double(l.color[1] * l.intensity),
+        double(l.color[2] * l.intensity) } });
+  }
+  for (int view = 0; view < 2; ++view)
+  {
+    const ov::Camera cam =
+      ovtest::OrbitCamera(c.vol.view, 35.0 + 80 * view, 25.0 - 17 * view, 48, 48, view == 0);
+    const auto ref = ovref::Render(c.ref, cam.viewProjection, cam.width, cam.height, 1.0 / 32);
+    for (double step : { 1.0, 2.0 })
+    {
+      ov::RenderSettings rs = Defaults(c, false);
+      rs.sampleDistance = step;
+      rs.shading = shading;
+      const Result fixed = Render(c, cam, rs);
+      rs.adaptiveSteps = &c.field;
+      const Result shortened = Render(c, cam, rs);
+      const double ef = Rmse(ref, fixed.img), es = Rmse(ref, shortened.img);
+      std::printf("shaded view %d step %g: fixed RMSE %.3f (%llu samples), shortened %.3f (%llu)\n",
+        view, step, ef, static_cast<unsigned long long>(fixed.st.samples), es,
+        static_cast<unsigned long long>(shortened.st.samples));
+      EXPECT_LE(es, ef + 0.01) << "view " << view << " step " << step;
+      EXPECT_GT(shortened.st.samples, fixed.st.samples) << "view " << view << " step " << step;
+      if (step == 1.0)
+      {
+        EXPECT_GT(ef, 0.6) << "the case must be sensitive to the step";
+        EXPECT_LT(es, 0.5) << "default settings RMSE, view " << view;
+      }
+      // Shading must matter here: the unshaded image is far from the shaded reference.
+      rs.shading.enabled = false;
+      EXPECT_GT(Rmse(ref, Render(c, cam, rs).img), 5.0) << "view " << view;
+    }
+  }
+}
+
 // Shortened steps are chosen per block from the data and the transfer function alone: the
 // octree on and off, every leaf level and any thread count give bit-identical images, in both
 // orders; back to front equals front to back up to rounding.

@@ -46,6 +46,20 @@ struct Scene
   /// Per cell (cells only): r, g, b, opacity per unit distance, not premultiplied. When set, it
   /// replaces values and tf (packed RGBA voxels).
   std::vector<std::array<double, 4>> colors;
+  /// Phong shading of point data, as ov::Shading documents it: normal -grad/|grad| with the
+  /// gradient by central differences of the trilinear field one voxel apart along each axis
+  /// (one-sided where the box ends), lights given towards the light (normalised here), colour
+  /// c * (ambient + diffuse * sum(max(n.l, 0) * light)) + specular * sum(max(n.h, 0)^power *
+  /// light) clamped to [0, 1], h the unit halfway vector of the light and the direction to the
+  /// eye (against the ray). A vanishing gradient lights the sample as if it faced each light.
+  struct Light
+  {
+    ov::Vec3 direction{ 0, 0, 1 };
+    std::array<double, 3> rgb{ 1, 1, 1 };
+  };
+  bool shade = false;
+  double ambient = 0.1, diffuse = 0.7, specular = 0.2, specularPower = 10;
+  std::vector<Light> lights;
 };
 
 inline std::array<double, 4> EvaluateTF(const Scene& s, double v)
@@ -166,6 +180,67 @@ inline std::array<double, 4> Classify(const Scene& s, const ov::Vec3& p)
   return s.colors[std::size_t((c[2] * s.dims[1] + c[1]) * s.dims[0] + c[0])];
 }
 
+/// The gradient (scalar units per world unit) at world position p, see Scene::shade.
+inline ov::Vec3 Gradient(const Scene& s, const ov::Vec3& p)
+{
+  ov::Vec3 g{ 0, 0, 0 };
+  for (int a = 0; a < 3; ++a)
+  {
+    const double lo = s.origin[a], hi = s.origin[a] + double(s.dims[a] - 1) * s.spacing[a];
+    ov::Vec3 pa = p, pb = p;
+    pa[a] = std::max(p[a] - s.spacing[a], lo);
+    pb[a] = std::min(p[a] + s.spacing[a], hi);
+    if (pb[a] > pa[a])
+    {
+      g[a] = (Sample(s, pb) - Sample(s, pa)) / (pb[a] - pa[a]);
+    }
+  }
+  return g;
+}
+
+/// Shades colour rgb at world position p seen along the unit ray direction dir (Scene::shade).
+inline void Shade(const Scene& s, const ov::Vec3& p, const ov::Vec3& dir, double rgb[3])
+{
+  const ov::Vec3 g = Gradient(s, p);
+  const double mag = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+  const bool flat = !(mag > 0);
+  const ov::Vec3 n{ flat ? 0 : -g[0] / mag, flat ? 0 : -g[1] / mag, flat ? 0 : -g[2] / mag };
+  double dif[3] = { 0, 0, 0 }, spe[3] = { 0, 0, 0 };
+  for (const Scene::Light& L : s.lights)
+  {
+    const ov::Vec3& d = L.direction;
+    const double dl = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (!(dl > 0))
+    {
+      continue;
+    }
+    const ov::Vec3 l{ d[0] / dl, d[1] / dl, d[2] / dl };
+    const double nl = flat ? 1.0 : n[0] * l[0] + n[1] * l[1] + n[2] * l[2];
+    if (nl <= 0)
+    {
+      continue;
+    }
+    double sp = 0;
+    if (!flat && s.specular > 0)
+    {
+      const ov::Vec3 h{ l[0] - dir[0], l[1] - dir[1], l[2] - dir[2] };
+      const double hl = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+      const double nh = hl > 0 ? (n[0] * h[0] + n[1] * h[1] + n[2] * h[2]) / hl : 0.0;
+      sp = nh > 0 ? std::pow(nh, s.specularPower) : 0.0;
+    }
+    for (int c = 0; c < 3; ++c)
+    {
+      dif[c] += nl * L.rgb[c];
+      spe[c] += sp * L.rgb[c];
+    }
+  }
+  for (int c = 0; c < 3; ++c)
+  {
+    const double v = rgb[c] * (s.ambient + s.diffuse * dif[c]) + s.specular * spe[c];
+    rgb[c] = v > 0 ? (v < 1 ? v : 1) : 0;
+  }
+}
+
 /// Rows [y0, y1) of the image of Render() into img (4 * width * height doubles).
 inline void RenderRows(const Scene& s, const ov::Mat4& viewProj, int width, int height, double d,
   int y0, int y1, std::vector<double>& img)
@@ -269,16 +344,22 @@ inline void RenderRows(const Scene& s, const ov::Mat4& viewProj, int width, int 
           return;
         }
         const double t = 0.5 * (ta + tb);
-        const auto m = Classify(s, { n[0] + t * dir[0], n[1] + t * dir[1], n[2] + t * dir[2] });
+        const ov::Vec3 p{ n[0] + t * dir[0], n[1] + t * dir[1], n[2] + t * dir[2] };
+        const auto m = Classify(s, p);
         const double a = m[3] >= 1 ? 1 : (m[3] <= 0 ? 0 : m[3]);
         if (a <= 0)
         {
           return;
         }
         const double stepAlpha = a >= 1 ? 1.0 : -std::expm1(std::log1p(-a) * h / s.unitDistance);
+        double rgb[3] = { m[0], m[1], m[2] };
+        if (s.shade && s.colors.empty() && !s.cells)
+        {
+          Shade(s, p, dir, rgb);
+        }
         for (int c = 0; c < 3; ++c)
         {
-          C[c] += T * stepAlpha * m[c];
+          C[c] += T * stepAlpha * rgb[c];
         }
         T *= 1 - stepAlpha;
       };
