@@ -4,19 +4,23 @@
 //                        [--scenes blobs,shell,dense,voxels] [--type float32|uint8|uint16]
 //                        [--sample-distance D] [--edits E] [--precision auto|reference]
 //                        [--leaf L] [--shade 0|1] [--pieces P] [--compare 0|1]
-//                        [--termination A]
+//                        [--termination A] [--adaptive 0|1] [--sharp 0|1]
 // --shade 1: Phong shading with one light; --pieces P: the volume cut into P slabs along x with
 // one ghost layer (as MPI ranks hold it), each rendered on the whole volume's sample grid
 // (PieceBox, SampleAnchor) one after another and blended in visibility order (times and samples
 // are the pieces' sums); --compare 1: also the RMSE and largest difference (/255, premultiplied
 // RGBA) of the last frame against the double reference path on the whole volume; --termination:
-// the early-termination opacity (default 0.99; 1 makes pieces blend to the whole exactly).
+// the early-termination opacity (default 0.99; 1 makes pieces blend to the whole exactly);
+// --adaptive 1: the mapper's shortened steps (a StepField of the whole volume; pieces, which
+// ignore it, keep fixed steps); --sharp 1: the shell through a sharp transfer function (opacity
+// 0 to 0.6 over a fifth of the values, as ShortenedSteps' sharp shell), where steps shorten.
 #include "ovBenchmarkScenes.h"
 
 #include "ovFastPath.h"
 #include "ovOctree.h"
 #include "ovParallel.h"
 #include "ovRenderer.h"
+#include "ovStepField.h"
 
 #include <algorithm>
 #include <chrono>
@@ -141,7 +145,7 @@ int main(int argc, char** argv)
 {
   std::int64_t n = 256;
   int image = 512, frames = 5, threads = 0, edits = 20000, leaf = -1, shade = 0, pieces = 0,
-      compare = 0;
+      compare = 0, adaptive = 0, sharp = 0;
   double sampleDistance = 1.0, termination = 0.99;
   std::string scenes = "blobs,shell,dense,voxels", typeName = "float32", precision = "auto";
   for (int i = 1; i + 1 < argc; i += 2)
@@ -175,6 +179,10 @@ int main(int argc, char** argv)
       compare = std::atoi(v.c_str());
     else if (k == "--termination")
       termination = std::atof(v.c_str());
+    else if (k == "--adaptive")
+      adaptive = std::atoi(v.c_str());
+    else if (k == "--sharp")
+      sharp = std::atoi(v.c_str());
     else
     {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
@@ -185,9 +193,10 @@ int main(int argc, char** argv)
   const int cores = ov::ResolveThreadCount(threads);
   std::printf("Kernel benchmark: %lld^3 %s point scalars (rgba voxels: packed uint32 cells), "
               "%dx%d image, perspective orbit, sample distance %g voxel, %d threads, median of %d "
-              "frames, SIMD target %s%s, %d pieces\n\n",
+              "frames, SIMD target %s%s%s, %d pieces\n\n",
     static_cast<long long>(n), ov::VoxelTypeName(type), image, image, sampleDistance, cores, frames,
-    ov::FastPathTarget(), shade ? ", shaded" : "", std::max(pieces, 1));
+    ov::FastPathTarget(), shade ? ", shaded" : "", adaptive ? ", shortened steps" : "",
+    std::max(pieces, 1));
   std::printf(
     "| scene | non-empty cells | ms/frame | CPU ms/frame | Mrays/s | Msamples/s | ns/sample/core "
     "| octree build ms | build ns/voxel | TF re-derive ms | re-derive / frame "
@@ -206,6 +215,14 @@ int main(int argc, char** argv)
       : which == 1                     ? ovbench::Shell(n, type)
       : which == 2                     ? ovbench::Dense(n, type)
                                        : ovbench::Voxels(n);
+    if (sharp && which == 1)
+    {
+      s.tf = ovbench::ScaledNodes(
+        { { 0, 0.1, 0.2, 0.9, 0 }, { 0.3, 0.2, 0.5, 1.0, 0 }, { 0.4, 1.0, 0.8, 0.2, 0.3 },
+          { 0.5, 1.0, 0.2, 0.1, 0.6 }, { 1, 1.0, 0.2, 0.1, 0.6 } },
+        type, 1024);
+      s.name = "shell, sharp transfer function";
+    }
     const ov::TransferFunction* tf = s.packed ? nullptr : &s.tf;
     ov::Octree tree;
     std::vector<double> build;
@@ -270,6 +287,11 @@ int main(int argc, char** argv)
     {
       rs.shading.enabled = true;
       rs.shading.lights.push_back({ { 0.4, 0.6, 1.0 }, { 1.f, 1.f, 1.f }, 1.f });
+    }
+    ov::StepField field;
+    if (adaptive && !s.packed && field.Build(s.vol.view))
+    {
+      rs.adaptiveSteps = &field;
     }
     std::vector<Piece> parts;
     if (pieces > 0)

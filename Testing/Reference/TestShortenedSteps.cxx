@@ -229,6 +229,97 @@ TEST(ShortenedSteps, ShadedSharpShellMeetsBoundAndNeverRaisesTheError)
   }
 }
 
+// MPI pieces (slabs on x with one ghost layer, PieceBox on the whole's sample grid) keep fixed
+// steps even with a step field built for the piece (RenderSettings::adaptiveSteps: a piece's
+// 8^3 blocks are not the whole's, and a block straddling a face has data on both sides), so 2
+// and 4 pieces composite to the whole's fixed-step image, not to its shortened one, and their
+// error against the float64 reference stays the fixed steps' (measured 2.73 vs 0.24/255 for the
+// whole with shortened steps). Shortened steps for pieces (issue 13) must turn this test around.
+TEST(ShortenedSteps, PiecesKeepFixedStepsForNow)
+{
+  Case c = MakeCase("sharp shell", { 40, 36, 32 }, Shell(), SharpShellTF());
+  const ov::Volume& v = c.vol.view;
+  const auto bmin = v.BoundsMin(), bmax = v.BoundsMax();
+  const ov::Camera cam = ovtest::OrbitCamera(v, 35.0, 25.0, 48, 48, true);
+  const auto ref = ovref::Render(c.ref, cam.viewProjection, cam.width, cam.height, 1.0 / 32);
+  ov::RenderSettings rs = Defaults(c, false);
+  rs.earlyTerminationOpacity = 1.0; // pieces blend to the whole exactly
+  rs.sampleAnchor.enabled = true;
+  rs.sampleAnchor.bounds = { bmin[0], bmax[0], bmin[1], bmax[1], bmin[2], bmax[2] };
+  const Result fixed = Render(c, cam, rs);
+  ov::RenderSettings ra = Defaults(c, true);
+  ra.earlyTerminationOpacity = 1.0;
+  const Result shortened = Render(c, cam, ra);
+  const double ef = Rmse(ref, fixed.img), es = Rmse(ref, shortened.img);
+  EXPECT_LT(es, 0.5);
+  EXPECT_GT(ef, 4 * es);
+  const bool hiInFront = [&]
+  {
+    // +x slabs in front when the eye lies beyond the volume's +x face's side of its centre.
+    ov::Mat4 inv;
+    EXPECT_TRUE(ov::Invert(cam.viewProjection, inv));
+    ov::Vec3 n, f;
+    EXPECT_TRUE(ov::TransformPoint(inv, { 0, 0, -1 }, 1, n));
+    EXPECT_TRUE(ov::TransformPoint(inv, { 0, 0, 1 }, 1, f));
+    return f[0] < n[0];
+  }();
+  const std::int64_t nx = v.dims[0];
+  for (int count : { 2, 4 })
+  {
+    std::vector<ov::Image> parts;
+    std::vector<ovtest::OwnedVolume> keep;
+    for (int p = 0; p < count; ++p)
+    {
+      const std::int64_t i0 = (nx - 1) * p / count, i1 = (nx - 1) * (p + 1) / count;
+      const std::int64_t g0 = std::max<std::int64_t>(i0 - 1, 0), g1 = std::min(i1 + 1, nx - 1);
+      const ovtest::OwnedVolume piece =
+        ovtest::MakeVolume({ g1 - g0 + 1, v.dims[1], v.dims[2] }, v.type, v.centering,
+          [&](std::int64_t i, std::int64_t j, std::int64_t k) { return Shell()(i + g0, j, k); },
+          v.spacing, { v.origin[0] + double(g0) * v.spacing[0], v.origin[1], v.origin[2] });
+      ov::StepField field;
+      ASSERT_TRUE(field.Build(piece.view));
+      ov::RenderSettings rp = rs;
+      rp.adaptiveSteps = &field;
+      rp.piece.enabled = true;
+      rp.piece.bounds = { v.origin[0] + double(i0) * v.spacing[0],
+        v.origin[0] + double(i1) * v.spacing[0], bmin[1], bmax[1], bmin[2], bmax[2] };
+      ov::Octree tree;
+      ASSERT_TRUE(tree.Build(piece.view, &c.tf));
+      ov::Image img;
+      const ov::FrameStats st = ov::Render(piece.view, tree, &c.tf, cam, rp, img);
+      ASSERT_EQ(st.error, "");
+      EXPECT_TRUE(st.fastPath) << "piece " << p << " of " << count;
+      parts.push_back(img);
+    }
+    ov::Image blended = parts[hiInFront ? count - 1 : 0];
+    for (int q = 1; q < count; ++q)
+    {
+      const ov::Image& back = parts[std::size_t(hiInFront ? count - 1 - q : q)];
+      for (std::size_t i = 0; i < blended.rgba.size(); i += 4)
+      {
+        const float t = 1.f - blended.rgba[i + 3];
+        for (int ch = 0; ch < 4; ++ch)
+        {
+          blended.rgba[i + ch] += t * back.rgba[i + ch];
+        }
+      }
+    }
+    float worstFixed = 0, worstShortened = 0;
+    for (std::size_t i = 0; i < blended.rgba.size(); ++i)
+    {
+      worstFixed = std::max(worstFixed, std::fabs(blended.rgba[i] - fixed.img.rgba[i]));
+      worstShortened = std::max(worstShortened, std::fabs(blended.rgba[i] - shortened.img.rgba[i]));
+    }
+    const double ep = Rmse(ref, blended);
+    std::printf("%d pieces: RMSE %.3f (whole: fixed %.3f, shortened %.3f); largest difference "
+                "to the whole fixed %.2g, shortened %.3f /255\n",
+      count, ep, ef, es, double(worstFixed), 255.0 * double(worstShortened));
+    EXPECT_LT(worstFixed, 3e-5f) << count << " pieces: fixed steps, the whole's image";
+    EXPECT_GT(255.0 * double(worstShortened), 1.0) << count << " pieces";
+    EXPECT_NEAR(ep, ef, 0.01) << count << " pieces";
+  }
+}
+
 // Shortened steps are chosen per block from the data and the transfer function alone: the
 // octree on and off, every leaf level and any thread count give bit-identical images, in both
 // orders; back to front equals front to back up to rounding.
