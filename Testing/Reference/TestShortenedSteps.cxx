@@ -132,10 +132,10 @@ double Rmse(const std::vector<double>& ref, const ov::Image& img)
 
 } // namespace
 
-// The defaults on the sharp-TF shell meet 0.5/255 RMSE (measured 0.23 with shortened steps,
-// 0.88 at fixed one-voxel steps); shortened steps never raise the error over fixed nominal
-// steps (by more than 0.01/255 of rounding), at nominal steps of 1 and 2 voxels, and take extra
-// samples only where the transfer function is steep (the dense field's smooth ramp: none).
+// The defaults on the sharp-TF shell meet 0.5/255 RMSE (measured 0.24 and 0.26 with shortened
+// steps, 2.73 and 2.74 at fixed one-voxel steps); shortened steps never raise the error over fixed
+// nominal steps (by more than 0.01/255 of rounding), at nominal steps of 1 and 2 voxels, and take
+// extra samples only where the transfer function is steep (the dense field's smooth ramp: none).
 TEST(ShortenedSteps, DefaultsMeetBoundOnSharpShellAndNeverRaiseTheError)
 {
   for (const Case& c : Cases())
