@@ -177,7 +177,13 @@ try:
 
         def configure(d):
             GetColorTransferFunction("RTData")
-            tf2d = GetTransferFunction2D("RTData")
+            # The y axis first: in the GUI, a change of ColorArray2Name gives the display another
+            # (fresh) 2-D function proxy, as choosing the second array in the panel does.
+            d.UseTransfer2D = 1
+            d.UseGradientForTransfer2D = 1 if by_gradient else 0
+            if not by_gradient:
+                d.ColorArray2Name = ["POINTS", "other"]
+            tf2d = d.TransferFunction2D or GetTransferFunction2D("RTData")
             if by_gradient:
                 # The table spans the scalar range x [0, 1/4 of it] (VTK's GPU mapper's axes).
                 ymax = 0.25 * (hi - lo)
@@ -194,10 +200,6 @@ try:
                               130, ylo, hi - 130, mid - ylo, 0.2, 0.6, 1.0, 0.04]
             tf2d.OutputDimensions = [64, 64]
             d.TransferFunction2D = tf2d
-            d.UseTransfer2D = 1
-            d.UseGradientForTransfer2D = 1 if by_gradient else 0
-            if not by_gradient:
-                d.ColorArray2Name = ["POINTS", "other"]
         parity(arrays, ("POINTS", "RTData"), configure, MAX_RMSE_2D[case])
         # The 2-D function is what is drawn: the 1-D functions give another picture.
         shot2d = ovtest.read_png(os.path.join(out, "%s_Octree_Volume.png" % case))
