@@ -9,6 +9,7 @@
 #include "ovWalker.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <type_traits>
@@ -201,12 +202,19 @@ void CoverBlocks(Frame& f, const Octree& tree, const TileGrid& g)
 
 // Calls fn(b, k, empty) for every block b (in slab k) of the step field, in parallel over slabs:
 // empty by the octree when `treeOk` (its level of the field's blocks), else by the block's value
-// range under the frame's transfer function.
+// range under the frame's transfer function. False (fn's results are then to be dropped) if a
+// block whose figures are needed, non-empty by the octree or any block without it, is not computed
+// (a lazy field, StepField::Ensure, not ensured for this octree): its steps stay fixed.
 template <typename Fn>
-void ForEachStepBlock(
+bool ForEachStepBlock(
   const Frame& f, const StepField& field, const Octree& octree, bool treeOk, Fn&& fn)
 {
+  if (!treeOk && !field.IsComplete())
+  {
+    return false;
+  }
   const auto& dims = field.BlockDims();
+  std::atomic<bool> missing{ false };
   ParallelFor(dims[2], f.Settings.numberOfThreads,
     [&](std::int64_t k)
     {
@@ -217,10 +225,16 @@ void ForEachStepBlock(
           const std::size_t b = field.Index(i, j, k);
           const bool empty = treeOk ? octree.Count(StepField::Level, i, j, k) == 0
                                     : !f.TF->MayBeVisible(field.Min(b), field.Max(b));
+          if (!empty && !field.Has(b))
+          {
+            missing = true;
+            continue;
+          }
           fn(b, k, empty);
         }
       }
     });
+  return !missing;
 }
 
 // Adaptive steps (ovSegmentWalk.h): the step of every block of the step field for this frame's
@@ -240,17 +254,20 @@ void PrepareAdaptiveSteps(Frame& f, const Octree& octree, double minSpacing)
     return;
   }
   const auto& dims = field->BlockDims();
-  f.StepLevel = level;
-  f.BlockDims = dims;
-  f.BlockShift.assign(std::size_t(dims[0] * dims[1] * dims[2]), Frame::EmptyBlock);
+  std::vector<signed char> shift(std::size_t(dims[0] * dims[1] * dims[2]), Frame::EmptyBlock);
   const PreIntegration& pi = f.TF->PreIntegrated();
   const double h = f.Settings.sampleDistance;
-  ForEachStepBlock(f, *field, octree, treeOk,
-    [&](std::size_t b, std::int64_t, bool empty)
-    {
-      f.BlockShift[b] =
-        empty ? Frame::EmptyBlock : static_cast<signed char>(field->ShiftFor(b, pi, h, minSpacing));
-    });
+  if (ForEachStepBlock(f, *field, octree, treeOk,
+        [&](std::size_t b, std::int64_t, bool empty)
+        {
+          shift[b] = empty ? Frame::EmptyBlock
+                           : static_cast<signed char>(field->ShiftFor(b, pi, h, minSpacing));
+        }))
+  {
+    f.StepLevel = level;
+    f.BlockDims = dims;
+    f.BlockShift = std::move(shift);
+  }
 }
 
 // Shortened steps of point sampling (ovFastPath.cxx): per block of the step field the number
@@ -274,15 +291,18 @@ void PrepareFineSteps(Frame& f, const Octree& octree, double minSpacing)
   const double h = f.Settings.sampleDistance;
   bool any = false;
   std::vector<unsigned char> anyRow(std::size_t(dims[2]), 0);
-  ForEachStepBlock(f, *field, octree, treeOk,
-    [&](std::size_t b, std::int64_t k, bool empty)
-    {
-      if (!empty)
-      {
-        fine[b] = 1 << -field->FineShiftFor(b, pi, h, minSpacing);
-        anyRow[std::size_t(k)] |= fine[b] > 1 ? 1 : 0;
-      }
-    });
+  if (!ForEachStepBlock(f, *field, octree, treeOk,
+        [&](std::size_t b, std::int64_t k, bool empty)
+        {
+          if (!empty)
+          {
+            fine[b] = 1 << -field->FineShiftFor(b, pi, h, minSpacing);
+            anyRow[std::size_t(k)] |= fine[b] > 1 ? 1 : 0;
+          }
+        }))
+  {
+    return;
+  }
   for (unsigned char r : anyRow)
   {
     any = any || r != 0;

@@ -5,6 +5,7 @@
 #include "ovVoxels.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <type_traits>
@@ -36,6 +37,8 @@ void StepField::Clear()
   this->Hi.clear();
   this->Curv.clear();
   this->Slp.clear();
+  this->Done.clear();
+  this->Missing = 0;
   this->Blocks = { 0, 0, 0 };
   this->Cells = { 0, 0, 0 };
 }
@@ -48,6 +51,18 @@ bool StepField::Matches(const Volume& volume) const
 
 //------------------------------------------------------------------------------
 bool StepField::Build(const Volume& volume, int threads)
+{
+  if (!this->Allocate(volume))
+  {
+    return false;
+  }
+  this->Compute(volume, { 0, this->Blocks[0] - 1, 0, this->Blocks[1] - 1, 0, this->Blocks[2] - 1 },
+    threads, nullptr);
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool StepField::Allocate(const Volume& volume)
 {
   this->Clear();
   if (volume.centering != Centering::Point || IsPackedRGBA(volume.type) ||
@@ -67,9 +82,20 @@ bool StepField::Build(const Volume& volume, int threads)
   this->Hi.assign(count, -std::numeric_limits<float>::infinity());
   this->Curv.assign(count, 0.f);
   this->Slp.assign(count, 0.f);
-  this->Compute(
-    volume, { 0, this->Blocks[0] - 1, 0, this->Blocks[1] - 1, 0, this->Blocks[2] - 1 }, threads);
+  this->Done.assign(count, 0);
+  this->Missing = std::int64_t(count);
   return true;
+}
+
+//------------------------------------------------------------------------------
+std::int64_t StepField::Ensure(const Volume& volume, const Need& needed, int threads)
+{
+  if (!this->Matches(volume) || this->Missing == 0)
+  {
+    return 0;
+  }
+  return this->Compute(volume,
+    { 0, this->Blocks[0] - 1, 0, this->Blocks[1] - 1, 0, this->Blocks[2] - 1 }, threads, &needed);
 }
 
 //------------------------------------------------------------------------------
@@ -88,185 +114,251 @@ void StepField::Update(const Volume& volume, const std::array<std::int64_t, 6>& 
     blocks[2 * a] = std::clamp((box[2 * a] - 2) / B, std::int64_t(0), this->Blocks[a] - 1);
     blocks[2 * a + 1] = std::clamp((box[2 * a + 1] + 1) / B, std::int64_t(0), this->Blocks[a] - 1);
   }
-  this->Compute(volume, blocks, threads);
+  this->Compute(volume, blocks, threads, nullptr);
 }
 
 //------------------------------------------------------------------------------
-void StepField::Compute(
-  const Volume& volume, const std::array<std::int64_t, 6>& blocks, int threads)
+std::int64_t StepField::Compute(
+  const Volume& volume, const std::array<std::int64_t, 6>& blocks, int threads, const Need* needed)
 {
-  const std::int64_t B = std::int64_t(1) << Level;
+  std::atomic<std::int64_t> computed{ 0 };
   DispatchVoxels(volume,
     [&](const auto& vox)
     {
-      const auto& n = vox.Dims();
       const std::int64_t bi0 = blocks[0], bi1 = blocks[1], bj0 = blocks[2], bj1 = blocks[3];
-      const std::int64_t wi = bi1 - bi0 + 1, wj = bj1 - bj0 + 1;
       // One slab of blocks per task: its points k in [B bk, B bk + B] update only its blocks.
       ParallelFor(blocks[5] - blocks[4] + 1, threads,
         [&](std::int64_t slab)
         {
           const std::int64_t bk = blocks[4] + slab;
-          const std::int64_t k0 = bk * B, k1 = std::min(k0 + B, n[2] - 1);
-          std::vector<double> lo(std::size_t(wi * wj), std::numeric_limits<double>::infinity());
-          std::vector<double> hi(lo.size(), -std::numeric_limits<double>::infinity());
-          std::vector<double> curv(lo.size(), 0.0);
-          std::vector<double> slope(lo.size(), 0.0);
-          // The point row's figures, term by term over the whole row (each loop free of
-          // per-point branches), then reduced per block: v, its curvature c (second differences
-          // along each axis, twists across each pair, forward cell) and slope g (first
-          // differences to the forward neighbours). NaN fails every comparison: it widens
-          // nothing, as before.
-          const std::int64_t iBegin = bi0 * B, iEnd = std::min(bi1 * B + B, n[0] - 1);
-          const std::int64_t xLast = n[0] - 1; // points i < xLast have a forward neighbour
-          // Integers of up to 16 bits in single precision: their differences (at most four
-          // terms) are exact in float, so the figures equal double's, at twice the vector width.
-          using T = typename std::decay_t<decltype(vox)>::Stored;
-          using R = std::conditional_t<std::is_integral_v<T> && sizeof(T) <= 2, float, double>;
-          const std::size_t points = static_cast<std::size_t>(n[0]);
-          std::vector<R> rv(points), rc(points), rg(points);
-          auto raise = [](auto& m, auto x) { m = x > m ? x : m; };
-          auto d = [](T x)
+          std::int64_t count = 0;
+          if (!needed)
           {
-            if constexpr (std::is_arithmetic_v<T>)
+            for (std::int64_t bj = bj0; bj <= bj1; ++bj)
             {
-              return R(x);
-            }
-            else
-            {
-              return R(AsDouble(x));
-            }
-          };
-          for (std::int64_t k = k0; k <= k1; ++k)
-          {
-            for (std::int64_t j = bj0 * B; j <= std::min(bj1 * B + B, n[1] - 1); ++j)
-            {
-              // The blocks this point row belongs to along y (two where j is on a boundary).
-              const std::int64_t bjA = std::min(j / B, this->Blocks[1] - 1);
-              const std::int64_t bjB = (j % B == 0 && j > 0) ? j / B - 1 : bjA;
-              // This row and its neighbours (a pointer, or a view for multi-component data;
-              // a neighbour beyond the box is the row itself and not read).
-              const bool hasYm = j > 0, hasYp = j + 1 < n[1], hasZm = k > 0, hasZp = k + 1 < n[2];
-              const auto r0 = vox.Row(j, k);
-              const auto ym = vox.Row(hasYm ? j - 1 : j, k);
-              const auto yp = vox.Row(hasYp ? j + 1 : j, k);
-              const auto zm = vox.Row(j, hasZm ? k - 1 : k);
-              const auto zp = vox.Row(j, hasZp ? k + 1 : k);
-              const auto yzp = vox.Row(hasYp ? j + 1 : j, hasZp ? k + 1 : k);
-              // Values from the point before the box (backward terms) to the one after it
-              // (forward terms: i + 1 <= iEnd + 1 <= xLast).
-              const std::int64_t fEnd = std::min(iEnd, xLast - 1);
-              R* const v = rv.data();
-              R* const c = rc.data();
-              R* const g = rg.data();
-              for (std::int64_t i = std::max<std::int64_t>(iBegin - 1, 0);
-                   i <= std::min(iEnd + 1, xLast); ++i)
-              {
-                v[i] = d(r0[i]);
-              }
-              for (std::int64_t i = iBegin; i <= iEnd; ++i)
-              {
-                c[i] = 0;
-                g[i] = 0;
-              }
-              for (std::int64_t i = std::max<std::int64_t>(iBegin, 1); i <= fEnd; ++i)
-              {
-                raise(c[i], std::fabs(v[i + 1] - 2 * v[i] + v[i - 1]));
-              }
-              if (hasYm && hasYp)
-              {
-                for (std::int64_t i = iBegin; i <= iEnd; ++i)
-                {
-                  raise(c[i], std::fabs(d(yp[i]) - 2 * v[i] + d(ym[i])));
-                }
-              }
-              if (hasZm && hasZp)
-              {
-                for (std::int64_t i = iBegin; i <= iEnd; ++i)
-                {
-                  raise(c[i], std::fabs(d(zp[i]) - 2 * v[i] + d(zm[i])));
-                }
-              }
-              if (hasYp)
-              {
-                for (std::int64_t i = iBegin; i <= fEnd; ++i)
-                {
-                  raise(c[i], std::fabs(d(yp[i + 1]) - v[i + 1] - d(yp[i]) + v[i]));
-                }
-              }
-              if (hasYp && hasZp)
-              {
-                for (std::int64_t i = iBegin; i <= iEnd; ++i)
-                {
-                  raise(c[i], std::fabs(d(yzp[i]) - d(yp[i]) - d(zp[i]) + v[i]));
-                }
-              }
-              if (hasZp)
-              {
-                for (std::int64_t i = iBegin; i <= fEnd; ++i)
-                {
-                  raise(c[i], std::fabs(d(zp[i + 1]) - v[i + 1] - d(zp[i]) + v[i]));
-                }
-              }
-              for (std::int64_t i = iBegin; i <= fEnd; ++i)
-              {
-                raise(g[i], std::fabs(v[i + 1] - v[i]));
-              }
-              if (hasYp)
-              {
-                for (std::int64_t i = iBegin; i <= iEnd; ++i)
-                {
-                  raise(g[i], std::fabs(d(yp[i]) - v[i]));
-                }
-              }
-              if (hasZp)
-              {
-                for (std::int64_t i = iBegin; i <= iEnd; ++i)
-                {
-                  raise(g[i], std::fabs(d(zp[i]) - v[i]));
-                }
-              }
-              // Block bi holds points [bi B, bi B + B] (a boundary point belongs to both its
-              // blocks), the last block up to the last point.
               for (std::int64_t bi = bi0; bi <= bi1; ++bi)
               {
-                double bl = std::numeric_limits<double>::infinity(), bh = -bl, bc = 0, bg = 0;
-                for (std::int64_t i = bi * B; i <= std::min(bi * B + B, xLast); ++i)
-                {
-                  bl = v[i] < bl ? v[i] : bl;
-                  bh = v[i] > bh ? v[i] : bh;
-                  raise(bc, double(c[i]));
-                  raise(bg, double(g[i]));
-                }
-                for (std::int64_t bj : { bjA, bjB })
-                {
-                  if (bj < bj0 || bj > bj1)
-                  {
-                    continue;
-                  }
-                  const std::size_t b = std::size_t((bj - bj0) * wi + (bi - bi0));
-                  lo[b] = bl < lo[b] ? bl : lo[b];
-                  hi[b] = bh > hi[b] ? bh : hi[b];
-                  raise(curv[b], bc);
-                  raise(slope[b], bg);
-                }
+                count += this->Done[this->Index(bi, bj, bk)] ? 0 : 1;
               }
             }
+            this->ComputeBox(vox, bk, bi0, bi1, bj0, bj1);
+            computed += count;
+            return;
           }
+          // Lazy: the blocks wanted (asked for, not computed yet), the whole slab in one box
+          // where all of it is wanted, else each row's runs of wanted blocks (a run's figures
+          // equal the whole box's: the row passes read the same points).
+          const std::int64_t wi = bi1 - bi0 + 1, wj = bj1 - bj0 + 1;
+          std::vector<unsigned char> want(std::size_t(wi * wj));
           for (std::int64_t bj = bj0; bj <= bj1; ++bj)
           {
             for (std::int64_t bi = bi0; bi <= bi1; ++bi)
             {
-              const std::size_t src = std::size_t((bj - bj0) * wi + (bi - bi0));
-              const std::size_t dst = this->Index(bi, bj, bk);
-              this->Lo[dst] = Down(lo[src]);
-              this->Hi[dst] = Up(hi[src]);
-              this->Curv[dst] = Up(curv[src]);
-              this->Slp[dst] = Up(slope[src]);
+              const bool w = !this->Done[this->Index(bi, bj, bk)] && (*needed)(bi, bj, bk);
+              want[std::size_t((bj - bj0) * wi + (bi - bi0))] = w ? 1 : 0;
+              count += w ? 1 : 0;
             }
           }
+          if (count == wi * wj)
+          {
+            this->ComputeBox(vox, bk, bi0, bi1, bj0, bj1);
+          }
+          else
+          {
+            for (std::int64_t bj = bj0; bj <= bj1; ++bj)
+            {
+              const unsigned char* w = want.data() + (bj - bj0) * wi;
+              for (std::int64_t a = 0; a < wi;)
+              {
+                if (!w[a])
+                {
+                  ++a;
+                  continue;
+                }
+                std::int64_t e = a;
+                while (e + 1 < wi && w[e + 1])
+                {
+                  ++e;
+                }
+                this->ComputeBox(vox, bk, bi0 + a, bi0 + e, bj, bj);
+                a = e + 1;
+              }
+            }
+          }
+          computed += count;
         });
     });
+  this->Missing -= computed.load();
+  return computed.load();
+}
+
+//------------------------------------------------------------------------------
+template <typename Vox>
+void StepField::ComputeBox(const Vox& vox, std::int64_t bk, std::int64_t bi0, std::int64_t bi1,
+  std::int64_t bj0, std::int64_t bj1)
+{
+  const std::int64_t B = std::int64_t(1) << Level;
+  const auto& n = vox.Dims();
+  const std::int64_t wi = bi1 - bi0 + 1, wj = bj1 - bj0 + 1;
+  const std::int64_t k0 = bk * B, k1 = std::min(k0 + B, n[2] - 1);
+  std::vector<double> lo(std::size_t(wi * wj), std::numeric_limits<double>::infinity());
+  std::vector<double> hi(lo.size(), -std::numeric_limits<double>::infinity());
+  std::vector<double> curv(lo.size(), 0.0);
+  std::vector<double> slope(lo.size(), 0.0);
+  // The point row's figures, term by term over the whole row (each loop free of
+  // per-point branches), then reduced per block: v, its curvature c (second differences
+  // along each axis, twists across each pair, forward cell) and slope g (first
+  // differences to the forward neighbours). NaN fails every comparison: it widens
+  // nothing, as before.
+  const std::int64_t iBegin = bi0 * B, iEnd = std::min(bi1 * B + B, n[0] - 1);
+  const std::int64_t xLast = n[0] - 1; // points i < xLast have a forward neighbour
+  // Integers of up to 16 bits in single precision: their differences (at most four
+  // terms) are exact in float, so the figures equal double's, at twice the vector width.
+  using T = typename std::decay_t<decltype(vox)>::Stored;
+  using R = std::conditional_t<std::is_integral_v<T> && sizeof(T) <= 2, float, double>;
+  const std::size_t points = static_cast<std::size_t>(n[0]);
+  std::vector<R> rv(points), rc(points), rg(points);
+  auto raise = [](auto& m, auto x) { m = x > m ? x : m; };
+  auto d = [](T x)
+  {
+    if constexpr (std::is_arithmetic_v<T>)
+    {
+      return R(x);
+    }
+    else
+    {
+      return R(AsDouble(x));
+    }
+  };
+  for (std::int64_t k = k0; k <= k1; ++k)
+  {
+    for (std::int64_t j = bj0 * B; j <= std::min(bj1 * B + B, n[1] - 1); ++j)
+    {
+      // The blocks this point row belongs to along y (two where j is on a boundary).
+      const std::int64_t bjA = std::min(j / B, this->Blocks[1] - 1);
+      const std::int64_t bjB = (j % B == 0 && j > 0) ? j / B - 1 : bjA;
+      // This row and its neighbours (a pointer, or a view for multi-component data;
+      // a neighbour beyond the box is the row itself and not read).
+      const bool hasYm = j > 0, hasYp = j + 1 < n[1], hasZm = k > 0, hasZp = k + 1 < n[2];
+      const auto r0 = vox.Row(j, k);
+      const auto ym = vox.Row(hasYm ? j - 1 : j, k);
+      const auto yp = vox.Row(hasYp ? j + 1 : j, k);
+      const auto zm = vox.Row(j, hasZm ? k - 1 : k);
+      const auto zp = vox.Row(j, hasZp ? k + 1 : k);
+      const auto yzp = vox.Row(hasYp ? j + 1 : j, hasZp ? k + 1 : k);
+      // Values from the point before the box (backward terms) to the one after it
+      // (forward terms: i + 1 <= iEnd + 1 <= xLast).
+      const std::int64_t fEnd = std::min(iEnd, xLast - 1);
+      R* const v = rv.data();
+      R* const c = rc.data();
+      R* const g = rg.data();
+      for (std::int64_t i = std::max<std::int64_t>(iBegin - 1, 0); i <= std::min(iEnd + 1, xLast);
+           ++i)
+      {
+        v[i] = d(r0[i]);
+      }
+      for (std::int64_t i = iBegin; i <= iEnd; ++i)
+      {
+        c[i] = 0;
+        g[i] = 0;
+      }
+      for (std::int64_t i = std::max<std::int64_t>(iBegin, 1); i <= fEnd; ++i)
+      {
+        raise(c[i], std::fabs(v[i + 1] - 2 * v[i] + v[i - 1]));
+      }
+      if (hasYm && hasYp)
+      {
+        for (std::int64_t i = iBegin; i <= iEnd; ++i)
+        {
+          raise(c[i], std::fabs(d(yp[i]) - 2 * v[i] + d(ym[i])));
+        }
+      }
+      if (hasZm && hasZp)
+      {
+        for (std::int64_t i = iBegin; i <= iEnd; ++i)
+        {
+          raise(c[i], std::fabs(d(zp[i]) - 2 * v[i] + d(zm[i])));
+        }
+      }
+      if (hasYp)
+      {
+        for (std::int64_t i = iBegin; i <= fEnd; ++i)
+        {
+          raise(c[i], std::fabs(d(yp[i + 1]) - v[i + 1] - d(yp[i]) + v[i]));
+        }
+      }
+      if (hasYp && hasZp)
+      {
+        for (std::int64_t i = iBegin; i <= iEnd; ++i)
+        {
+          raise(c[i], std::fabs(d(yzp[i]) - d(yp[i]) - d(zp[i]) + v[i]));
+        }
+      }
+      if (hasZp)
+      {
+        for (std::int64_t i = iBegin; i <= fEnd; ++i)
+        {
+          raise(c[i], std::fabs(d(zp[i + 1]) - v[i + 1] - d(zp[i]) + v[i]));
+        }
+      }
+      for (std::int64_t i = iBegin; i <= fEnd; ++i)
+      {
+        raise(g[i], std::fabs(v[i + 1] - v[i]));
+      }
+      if (hasYp)
+      {
+        for (std::int64_t i = iBegin; i <= iEnd; ++i)
+        {
+          raise(g[i], std::fabs(d(yp[i]) - v[i]));
+        }
+      }
+      if (hasZp)
+      {
+        for (std::int64_t i = iBegin; i <= iEnd; ++i)
+        {
+          raise(g[i], std::fabs(d(zp[i]) - v[i]));
+        }
+      }
+      // Block bi holds points [bi B, bi B + B] (a boundary point belongs to both its
+      // blocks), the last block up to the last point.
+      for (std::int64_t bi = bi0; bi <= bi1; ++bi)
+      {
+        double bl = std::numeric_limits<double>::infinity(), bh = -bl, bc = 0, bg = 0;
+        for (std::int64_t i = bi * B; i <= std::min(bi * B + B, xLast); ++i)
+        {
+          bl = v[i] < bl ? v[i] : bl;
+          bh = v[i] > bh ? v[i] : bh;
+          raise(bc, double(c[i]));
+          raise(bg, double(g[i]));
+        }
+        for (std::int64_t bj : { bjA, bjB })
+        {
+          if (bj < bj0 || bj > bj1)
+          {
+            continue;
+          }
+          const std::size_t b = std::size_t((bj - bj0) * wi + (bi - bi0));
+          lo[b] = bl < lo[b] ? bl : lo[b];
+          hi[b] = bh > hi[b] ? bh : hi[b];
+          raise(curv[b], bc);
+          raise(slope[b], bg);
+        }
+      }
+    }
+  }
+  for (std::int64_t bj = bj0; bj <= bj1; ++bj)
+  {
+    for (std::int64_t bi = bi0; bi <= bi1; ++bi)
+    {
+      const std::size_t src = std::size_t((bj - bj0) * wi + (bi - bi0));
+      const std::size_t dst = this->Index(bi, bj, bk);
+      this->Lo[dst] = Down(lo[src]);
+      this->Hi[dst] = Up(hi[src]);
+      this->Curv[dst] = Up(curv[src]);
+      this->Slp[dst] = Up(slope[src]);
+      this->Done[dst] = 1;
+    }
+  }
 }
 
 //------------------------------------------------------------------------------

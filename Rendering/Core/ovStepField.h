@@ -38,6 +38,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace ov
@@ -72,8 +73,23 @@ public:
   /// Computes the figures of a point-data volume (parallel, `threads` 0 = all); false (and not
   /// built) for cell data or packed voxels, which need no steps.
   bool Build(const Volume& volume, int threads = 0);
-  /// Recomputes the blocks that voxels in `box` (i0, i1, j0, j1, k0, k1, point indices,
-  /// inclusive) take part in, after those voxels changed. O(box + blocks around it).
+  /// Lazy figures: Allocate() sizes the field for `volume` (false, as Build, where no steps are
+  /// needed) without computing a block; Ensure() then computes every block that `needed(i, j, k)`
+  /// (block coordinates; called in parallel, so thread-safe) asks for and that is not computed
+  /// yet, and returns how many it computed. A computed block's figures equal Build()'s bit for
+  /// bit (the row passes of a sub-box read the same points), whatever the threads or the order
+  /// of the calls. The mapper asks for the blocks its octree marks non-empty (the only ones a
+  /// ray takes a step figure from) after each build, re-derivation or voxel edit.
+  bool Allocate(const Volume& volume);
+  std::int64_t Ensure(const Volume& volume,
+    const std::function<bool(std::int64_t, std::int64_t, std::int64_t)>& needed, int threads = 0);
+  /// Whether block b's figures are computed; every block after Build().
+  bool Has(std::size_t b) const { return this->Done[b] != 0; }
+  /// Whether every block's figures are computed.
+  bool IsComplete() const { return this->IsBuilt() && this->Missing == 0; }
+  /// Recomputes (computes, for a lazy field) the blocks that voxels in `box` (i0, i1, j0, j1, k0,
+  /// k1, point indices, inclusive) take part in, after those voxels changed. O(box + blocks around
+  /// it).
   void Update(const Volume& volume, const std::array<std::int64_t, 6>& box, int threads = 0);
   void Clear();
   bool IsBuilt() const { return !this->Lo.empty(); }
@@ -103,12 +119,21 @@ public:
     std::size_t b, const PreIntegration& pi, double nominal, double minSpacing) const;
 
 private:
-  void Compute(const Volume& volume, const std::array<std::int64_t, 6>& blocks, int threads);
+  using Need = std::function<bool(std::int64_t, std::int64_t, std::int64_t)>;
+  // The blocks of `blocks` (bi0, bi1, bj0, bj1, bk0, bk1), all of them without `needed`, else
+  // those it asks for that are not computed yet; returns how many it computed.
+  std::int64_t Compute(const Volume& volume, const std::array<std::int64_t, 6>& blocks, int threads,
+    const Need* needed);
+  template <typename Vox>
+  void ComputeBox(const Vox& vox, std::int64_t bk, std::int64_t bi0, std::int64_t bi1,
+    std::int64_t bj0, std::int64_t bj1);
 
   std::array<std::int64_t, 3> Blocks{ 0, 0, 0 };
   std::array<std::int64_t, 3> Cells{ 0, 0, 0 };
   // Stored in float, widened outwards so that the range still holds every value.
   std::vector<float> Lo, Hi, Curv, Slp;
+  std::vector<unsigned char> Done; // per block: figures computed
+  std::int64_t Missing = 0;        // blocks not computed
 };
 
 } // namespace ov

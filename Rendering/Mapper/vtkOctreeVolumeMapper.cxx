@@ -1044,8 +1044,10 @@ bool vtkOctreeVolumeMapper::UpdateOctree()
   vtkInternals& in = *this->Internals;
   const bool packed = in.Frame.Packed;
   const ov::TransferFunction* tf = packed ? nullptr : &in.TF;
+  bool changed = false; // the octree or the step field: blocks may need their figures
   if (!in.OctreeValid)
   {
+    changed = true;
     this->UpdateProgress(0.0);
     const std::string built = BuildOctree(in.Octree, in.Volume, tf, this->NumberOfThreads,
       [this](double fraction) { this->UpdateProgress(fraction); });
@@ -1064,13 +1066,19 @@ bool vtkOctreeVolumeMapper::UpdateOctree()
     }
     this->UpdateProgress(1.0);
   }
-  else if (!in.PendingEdits.empty() && !this->ApplyVoxelEdits())
+  else if (!in.PendingEdits.empty())
   {
-    return this->UpdateOctree(); // too many edits: rebuilt instead
+    if (!this->ApplyVoxelEdits())
+    {
+      return this->UpdateOctree(); // too many edits: rebuilt instead
+    }
+    changed = true;
   }
   if (!packed && this->AdaptiveSteps && !in.Steps.Matches(in.Volume))
   {
-    in.Steps.Build(in.Volume, this->NumberOfThreads); // point data only (false for cells)
+    // Sized only (point data only: false for cells); the figures come lazily below.
+    in.Steps.Allocate(in.Volume);
+    changed = true;
   }
   if (!packed && !in.TF.SameVisibility(in.OctreeTF))
   {
@@ -1079,6 +1087,24 @@ bool vtkOctreeVolumeMapper::UpdateOctree()
     in.Octree.Reclassify(in.Volume, in.TF, this->NumberOfThreads);
     ++this->NumberOfOctreeReclassifications;
     in.OctreeTF = in.TF;
+    changed = true;
+  }
+  if (changed && in.Steps.IsBuilt() && !in.Steps.IsComplete())
+  {
+    // The adaptive-step figures of the blocks the octree marks non-empty now, the only ones a
+    // ray takes a step from (ovRenderer.cxx, PrepareAdaptiveSteps): blocks that are empty under
+    // this transfer function are computed when an edit makes them non-empty (bit-identical to
+    // computing all at once, StepField::Ensure). Without the octree's level of the blocks
+    // (tiny volumes) every block.
+    const ov::Octree& tree = in.Octree;
+    const int level = ov::StepField::Level;
+    const bool treeOk = tree.IsBuilt() && tree.NumberOfLevels() > level &&
+      tree.Dimensions(level) == in.Steps.BlockDims();
+    in.Steps.Ensure(
+      in.Volume,
+      [&tree, treeOk, level](std::int64_t i, std::int64_t j, std::int64_t k)
+      { return !treeOk || tree.Count(level, i, j, k) != 0; },
+      this->NumberOfThreads);
   }
   return true;
 }

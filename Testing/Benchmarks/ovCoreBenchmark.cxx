@@ -17,6 +17,7 @@
 #include "ovOctree.h"
 #include "ovParallel.h"
 #include "ovRenderer.h"
+#include "ovStepField.h"
 
 #include <algorithm>
 #include <chrono>
@@ -191,10 +192,10 @@ int main(int argc, char** argv)
   std::printf(
     "| scene | non-empty cells | ms/frame | CPU ms/frame | Mrays/s | Msamples/s | ns/sample/core "
     "| octree build ms | build ns/voxel | TF re-derive ms | re-derive / frame "
-    "| voxel update ns | octree memory |%s\n",
+    "| voxel update ns | octree memory | step figures ms: all / lazy (share of blocks) |%s\n",
     compare ? " RMSE vs reference /255 | max /255 |" : "");
   std::printf(
-    "|---|---|---|---|---|---|---|---|---|---|---|---|---|%s\n", compare ? "---|---|" : "");
+    "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|%s\n", compare ? "---|---|" : "");
   const char* names[] = { "blobs", "shell", "dense", "voxels" };
   for (int which = 0; which < 4; ++which)
   {
@@ -217,6 +218,40 @@ int main(int argc, char** argv)
       build.push_back(Ms(t0, Clock::now()));
     }
     const double voxels = double(s.vol.view.NumberOfValues());
+    // The adaptive-step figures: all blocks (StepField::Build), and lazily those the octree marks
+    // non-empty (Allocate + Ensure, as the mapper's first frame).
+    char stepText[96] = "n/a";
+    {
+      std::vector<double> all, lazy;
+      double share = 0;
+      bool ok = true;
+      for (int r = 0; r < 3 && ok; ++r)
+      {
+        ov::StepField field;
+        auto t0 = Clock::now();
+        ok = field.Build(s.vol.view, threads);
+        all.push_back(Ms(t0, Clock::now()));
+        ov::StepField part;
+        t0 = Clock::now();
+        ok = ok && part.Allocate(s.vol.view);
+        const int level = ov::StepField::Level;
+        const std::int64_t got = ok
+          ? part.Ensure(
+              s.vol.view,
+              [&tree, level](std::int64_t i, std::int64_t j, std::int64_t k)
+              { return tree.Count(level, i, j, k) != 0; },
+              threads)
+          : 0;
+        lazy.push_back(Ms(t0, Clock::now()));
+        const auto& b = part.BlockDims();
+        share = ok ? double(got) / double(b[0] * b[1] * b[2]) : 0;
+      }
+      if (ok)
+      {
+        std::snprintf(stepText, sizeof(stepText), "%.1f / %.1f (%.1f %%)", Median(all),
+          Median(lazy), 100.0 * share);
+      }
+    }
     double rederive = 0, revisited = 0, read = 0;
     if (!s.packed)
     {
@@ -356,12 +391,12 @@ int main(int argc, char** argv)
     }
     std::printf(
       "| %s%s | %.2f %% | %.1f | %.1f | %.2f | %.1f | %.1f | %.1f | %.2f | %s | %s | %.0f | %.2f "
-      "%% of 4-byte voxels |%s\n",
+      "%% of 4-byte voxels | %s |%s\n",
       s.name.c_str(), stats.fastPath ? "" : " (reference path)",
       100.0 * double(tree.NumberOfNonEmptyCells()) / voxels, ms, cpuMs,
       double(stats.raysCast) / (ms * 1e3), double(stats.samples) / (ms * 1e3), nsPerSample,
       Median(build), Median(build) * 1e6 / voxels, rederiveText, ratioText, updateNs,
-      100.0 * double(tree.MemoryBytes()) / (4.0 * voxels), compareText);
+      100.0 * double(tree.MemoryBytes()) / (4.0 * voxels), stepText, compareText);
     std::fflush(stdout);
   }
   return 0;

@@ -379,9 +379,12 @@ def case_caching():
     check(np.array_equal(edited, fresh), "kept octree: the picture differs from a fresh mapper's")
     # Opacity that becomes non-zero where it was zero: re-derived, not rebuilt.
     prop.GetScalarOpacity().AddPoint(80, 0.2)
-    rw.Render()
+    rederived, _ = capture(rw)
     check(m.GetNumberOfOctreeBuilds() == 1 and m.GetNumberOfOctreeReclassifications() == 1,
           "transfer-function change re-derives, does not rebuild")
+    # Blocks that became non-empty get their adaptive-step figures then (computed lazily).
+    fresh = fresh_frame(data, prop, ren.GetActiveCamera())
+    check(np.array_equal(rederived, fresh), "re-derived octree: the picture differs from a fresh mapper's")
     data.GetPointData().GetScalars().Modified()
     rw.Render()
     check(m.GetNumberOfOctreeBuilds() == 2, "data change rebuilds")

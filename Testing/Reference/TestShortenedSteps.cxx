@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <string>
 
 namespace
@@ -251,4 +252,189 @@ TEST(ShortenedSteps, SlopeFigureFollowsVoxelEdits)
     changed = changed || fresh.Slope(q) >= 0.9f; // the shell alone: under 0.61
   }
   EXPECT_TRUE(changed) << "the edit must raise some block's slope";
+}
+
+namespace
+{
+
+void ExpectSameFigures(
+  const ov::StepField& a, const ov::StepField& b, std::size_t q, const std::string& what)
+{
+  EXPECT_EQ(a.Min(q), b.Min(q)) << what << " block " << q;
+  EXPECT_EQ(a.Max(q), b.Max(q)) << what << " block " << q;
+  EXPECT_EQ(a.Curvature(q), b.Curvature(q)) << what << " block " << q;
+  EXPECT_EQ(a.Slope(q), b.Slope(q)) << what << " block " << q;
+}
+
+} // namespace
+
+// Lazy figures (StepField::Allocate + Ensure, what the mapper does): every block computed
+// equals the eager Build's bit for bit, for any subset of blocks asked for, in any order of
+// calls and at any thread count (types whose figures are computed in float and in double, NaN
+// points, sizes that are not multiples of the blocks); blocks not asked for stay uncomputed;
+// an update of a lazy field computes its box's blocks as a fresh Build does.
+TEST(StepField, LazyFiguresEqualEagerOnes)
+{
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (auto type :
+    { ov::VoxelType::UInt8, ov::VoxelType::Int16, ov::VoxelType::Float32, ov::VoxelType::Float64 })
+  {
+    for (std::array<std::int64_t, 3> d :
+      { std::array<std::int64_t, 3>{ 37, 29, 26 }, std::array<std::int64_t, 3>{ 33, 17, 41 } })
+    {
+      const bool real = type == ov::VoxelType::Float32 || type == ov::VoxelType::Float64;
+      auto fn = [d, real, nan](std::int64_t i, std::int64_t j, std::int64_t k)
+      {
+        if (real && (i * 7 + j * 13 + k * 3) % 97 == 0)
+        {
+          return nan;
+        }
+        const double r =
+          std::sqrt(double((i - 15) * (i - 15) + (j - 9) * (j - 9) + (k - 12) * (k - 12)));
+        return 100.0 * std::exp(-(r - 8) * (r - 8) / 6.0) + double((i * 31 + j * 17 + k * 5) % 7) +
+          (real ? 0.001 * double(d[0]) : 0.0);
+      };
+      ovtest::OwnedVolume vol = ovtest::MakeVolume(d, type, ov::Centering::Point, fn);
+      const std::string what = std::string(ov::VoxelTypeName(type)) + " " + std::to_string(d[0]);
+      ov::StepField eager;
+      ASSERT_TRUE(eager.Build(vol.view, 1));
+      ASSERT_TRUE(eager.IsComplete());
+      const auto& b = eager.BlockDims();
+      const std::size_t count = std::size_t(b[0] * b[1] * b[2]);
+      for (int threads : { 1, 2, 3 })
+      {
+        ov::StepField lazy;
+        ASSERT_TRUE(lazy.Allocate(vol.view));
+        EXPECT_TRUE(lazy.IsBuilt());
+        EXPECT_FALSE(lazy.IsComplete());
+        // A scattered subset (runs of every length along x, whole and partial slabs), then a
+        // second one overlapping it, then everything.
+        auto first = [](std::int64_t i, std::int64_t j, std::int64_t k)
+        { return k == 1 || (i * 5 + j * 3 + k) % 4 == 0 || (i + j) % 5 < 2; };
+        auto second = [](std::int64_t i, std::int64_t j, std::int64_t k)
+        { return (i + 2 * j + 3 * k) % 3 == 0; };
+        std::int64_t asked = 0;
+        for (std::int64_t k = 0; k < b[2]; ++k)
+          for (std::int64_t j = 0; j < b[1]; ++j)
+            for (std::int64_t i = 0; i < b[0]; ++i)
+              asked += first(i, j, k) ? 1 : 0;
+        ASSERT_GT(asked, 0);
+        ASSERT_LT(asked, std::int64_t(count));
+        EXPECT_EQ(lazy.Ensure(vol.view, first, threads), asked) << what;
+        EXPECT_EQ(lazy.Ensure(vol.view, first, threads), 0) << what << ": nothing twice";
+        for (std::int64_t k = 0; k < b[2]; ++k)
+          for (std::int64_t j = 0; j < b[1]; ++j)
+            for (std::int64_t i = 0; i < b[0]; ++i)
+            {
+              const std::size_t q = lazy.Index(i, j, k);
+              EXPECT_EQ(lazy.Has(q), first(i, j, k)) << what << " block " << q;
+              if (lazy.Has(q))
+              {
+                ExpectSameFigures(lazy, eager, q, what + " first");
+              }
+            }
+        lazy.Ensure(vol.view, second, threads);
+        EXPECT_FALSE(lazy.IsComplete());
+        lazy.Ensure(
+          vol.view, [](std::int64_t, std::int64_t, std::int64_t) { return true; }, threads);
+        ASSERT_TRUE(lazy.IsComplete()) << what;
+        for (std::size_t q = 0; q < count; ++q)
+        {
+          ExpectSameFigures(lazy, eager, q, what + " all");
+        }
+      }
+      // An edit on a lazy field with few blocks computed: the box's blocks as a fresh Build.
+      ov::StepField lazy;
+      ASSERT_TRUE(lazy.Allocate(vol.view));
+      lazy.Ensure(vol.view, [](std::int64_t i, std::int64_t, std::int64_t) { return i == 0; });
+      for (std::int64_t k = 9; k <= 14; ++k)
+        for (std::int64_t j = 3; j <= 8; ++j)
+          for (std::int64_t i = 5; i <= 12; ++i)
+            vol.Set(i, j, k, double((i * j + k) % 11) * 3);
+      lazy.Update(vol.view, { 5, 12, 3, 8, 9, 14 }, 2);
+      ov::StepField fresh;
+      ASSERT_TRUE(fresh.Build(vol.view));
+      bool edited = false;
+      for (std::size_t q = 0; q < count; ++q)
+      {
+        if (lazy.Has(q))
+        {
+          ExpectSameFigures(lazy, fresh, q, what + " edited");
+          edited = edited || fresh.Slope(q) != eager.Slope(q);
+        }
+      }
+      EXPECT_TRUE(edited) << what << ": the edit must change a computed block";
+    }
+  }
+}
+
+// Through the renderer: a field whose figures are ensured only for the blocks the octree marks
+// non-empty renders exactly as the eager one (shortened and pre-integrated adaptive steps,
+// octree on and off), with fewer blocks computed; after a transfer-function edit that makes
+// more blocks non-empty, ensuring again gives the eager images again. A field missing a needed
+// block renders with fixed steps, never with a wrong figure.
+TEST(StepField, LazyFieldRendersAsEagerOne)
+{
+  auto cases = Cases();
+  for (const Case* cp : { &cases[0], &cases[3] })
+  {
+    const Case& c = *cp;
+    ov::Octree tree;
+    ASSERT_TRUE(tree.Build(c.vol.view, &c.tf));
+    ov::StepField lazy;
+    ASSERT_TRUE(lazy.Allocate(c.vol.view));
+    auto nonEmpty = [&tree](std::int64_t i, std::int64_t j, std::int64_t k)
+    { return tree.Count(ov::StepField::Level, i, j, k) != 0; };
+    const std::int64_t computed = lazy.Ensure(c.vol.view, nonEmpty, 2);
+    const auto& b = lazy.BlockDims();
+    EXPECT_GT(computed, 0) << c.name;
+    EXPECT_LT(computed, b[0] * b[1] * b[2]) << c.name << ": some blocks must stay uncomputed";
+    const ov::Camera cam = ovtest::OrbitCamera(c.vol.view, 35.0, 25.0, 40, 36, true);
+    auto renderWith =
+      [&](const ov::StepField* field, const ov::TransferFunction& tf, bool pre, bool octree)
+    {
+      ov::RenderSettings rs = Defaults(c, true);
+      rs.adaptiveSteps = field;
+      rs.preIntegration = pre;
+      rs.useOctree = octree;
+      ov::Image img;
+      const ov::FrameStats st = ov::Render(c.vol.view, tree, &tf, cam, rs, img);
+      EXPECT_EQ(st.error, "");
+      return img.rgba;
+    };
+    for (bool pre : { false, true })
+    {
+      for (bool octree : { true, false })
+      {
+        EXPECT_EQ(renderWith(&lazy, c.tf, pre, octree), renderWith(&c.field, c.tf, pre, octree))
+          << c.name << " pre " << pre << " octree " << octree;
+      }
+    }
+    // An edit: a steep opacity ramp from lower values on, more blocks non-empty.
+    const std::vector<ovref::Node> nodes{ { 0, 0.1, 0.2, 0.9, 0 }, { 0.1, 0.2, 0.5, 1.0, 0 },
+      { 0.2, 1.0, 0.8, 0.2, 0.3 }, { 0.3, 1.0, 0.2, 0.1, 0.6 }, { 1, 1.0, 0.2, 0.1, 0.6 } };
+    std::vector<ov::TransferFunction::Node> tn(nodes.begin(), nodes.end());
+    const ov::TransferFunction edited = ov::TransferFunction::FromNodes(tn, 4096, 1.0);
+    tree.Reclassify(c.vol.view, edited);
+    std::int64_t needed = 0, missing = 0;
+    for (std::int64_t k = 0; k < b[2]; ++k)
+      for (std::int64_t j = 0; j < b[1]; ++j)
+        for (std::int64_t i = 0; i < b[0]; ++i)
+        {
+          needed += nonEmpty(i, j, k) ? 1 : 0;
+          missing += nonEmpty(i, j, k) && !lazy.Has(lazy.Index(i, j, k)) ? 1 : 0;
+        }
+    ASSERT_GT(missing, 0) << c.name << ": the edit must need new blocks";
+    const auto fixed = renderWith(nullptr, edited, false, true);
+    EXPECT_EQ(renderWith(&lazy, edited, false, true), fixed)
+      << c.name << ": a missing figure falls back to fixed steps";
+    EXPECT_EQ(lazy.Ensure(c.vol.view, nonEmpty, 1), missing) << c.name;
+    for (bool pre : { false, true })
+    {
+      EXPECT_EQ(renderWith(&lazy, edited, pre, true), renderWith(&c.field, edited, pre, true))
+        << c.name << " edited, pre " << pre;
+    }
+    EXPECT_NE(renderWith(&lazy, edited, false, true), fixed)
+      << c.name << ": the edited scene must take shortened steps somewhere";
+  }
 }
