@@ -50,6 +50,22 @@ bool IsProjection(int blendMode)
   return blendMode == vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND ||
     blendMode == vtkVolumeMapper::MINIMUM_INTENSITY_BLEND;
 }
+
+// The kernel's view of a gathered layer (RGBA and depth interleaved, l.floats per pixel).
+ov::ImageLayer KernelView(const vtkOctreeVolumeCompositor::Layer& l)
+{
+  ov::ImageLayer v;
+  v.x0 = l.x0;
+  v.y0 = l.y0;
+  v.width = l.width;
+  v.height = l.height;
+  v.rgba = l.pixels;
+  v.rgbaStride = std::size_t(l.floats);
+  v.depth = l.pixels + 4;
+  v.depthStride = std::size_t(l.floats);
+  v.order = l.rank;
+  return v;
+}
 } // namespace
 
 //------------------------------------------------------------------------------
@@ -473,17 +489,7 @@ void vtkOctreeVolumeCompositor::CompositeLayers(const std::vector<Layer>& layers
   views.reserve(layers.size());
   for (const Layer& l : layers)
   {
-    ov::ImageLayer v;
-    v.x0 = l.x0;
-    v.y0 = l.y0;
-    v.width = l.width;
-    v.height = l.height;
-    v.rgba = l.pixels;
-    v.rgbaStride = std::size_t(l.floats);
-    v.depth = l.pixels + 4;
-    v.depthStride = std::size_t(l.floats);
-    v.order = l.rank;
-    views.push_back(v);
+    views.push_back(KernelView(l));
   }
   ov::CompositeLayers(views, width, height, terminationOpacity, false, 0, rgba, nullptr);
 }
@@ -520,17 +526,7 @@ void vtkOctreeVolumeCompositor::SelectExtremes(
     {
       values.back()[i] = DecodeValue(l.pixels + i * IntensityLayerFloats + 5);
     }
-    ov::ImageLayer v;
-    v.x0 = l.x0;
-    v.y0 = l.y0;
-    v.width = l.width;
-    v.height = l.height;
-    v.rgba = l.pixels;
-    v.rgbaStride = IntensityLayerFloats;
-    v.depth = l.pixels + 4;
-    v.depthStride = IntensityLayerFloats;
-    v.order = l.rank;
-    views.push_back(v);
+    views.push_back(KernelView(l));
   }
   for (std::size_t k = 0; k < views.size(); ++k)
   {
