@@ -986,14 +986,31 @@ bool vtkOctreeVolumeMapper::UpdateTransfer2D()
   // Both axes as VTK's GPU mapper lays its textures: x over the scalar's finite range; y over
   // the second array's finite range, or the gradient magnitude (per average spacing) over
   // [0, 0.25 x scalar range].
+  // (Or over the whole dataset's ranges, where this input is a piece of it.)
   double range[2];
-  f.Scalars->GetFiniteRange(range, v.scalarComponent);
+  const double* setX = this->Transfer2DXRange;
+  const double* setY = this->Transfer2DYRange;
+  if (setX[0] <= setX[1])
+  {
+    std::copy(setX, setX + 2, range);
+  }
+  else
+  {
+    f.Scalars->GetFiniteRange(range, v.scalarComponent);
+  }
   t.xMin = range[0];
   t.xMax = range[1];
   if (yArray)
   {
     double yr[2];
-    yArray->GetFiniteRange(yr, component);
+    if (setY[0] <= setY[1])
+    {
+      std::copy(setY, setY + 2, yr);
+    }
+    else
+    {
+      yArray->GetFiniteRange(yr, component);
+    }
     t.yAxis = ov::Transfer2D::YAxis::Array;
     t.yArray = yView;
     t.yComponent = component;
@@ -1917,6 +1934,24 @@ std::vector<std::pair<unsigned int, vtkImageData*>> ImageLeaves(
   return leaves;
 }
 
+// Widens [range[0], range[1]] (empty: minimum above maximum) by the array's finite range.
+void UniteFiniteRange(vtkDataArray* array, int component, double range[2])
+{
+  if (!array || component >= array->GetNumberOfComponents() || array->GetNumberOfTuples() == 0)
+  {
+    return;
+  }
+  double r[2];
+  array->GetFiniteRange(r, component);
+  if (!(r[0] <= r[1]))
+  {
+    return; // no finite value
+  }
+  const bool empty = !(range[0] <= range[1]);
+  range[0] = empty ? r[0] : std::min(range[0], r[0]);
+  range[1] = empty ? r[1] : std::max(range[1], r[1]);
+}
+
 // An image's box in its data coordinates (origin + spacing x extent, before the direction matrix).
 std::array<double, 6> DataBox(vtkImageData* image)
 {
@@ -2077,6 +2112,39 @@ double* vtkOctreeVolumeMapper::GetBounds()
 }
 
 //------------------------------------------------------------------------------
+void vtkOctreeVolumeMapper::GetTransfer2DRanges(vtkDataObject* input, const char* scalars,
+  const char* yArray, int yComponent, double x[2], double y[2])
+{
+  x[0] = y[0] = 0.0;
+  x[1] = y[1] = -1.0;
+  std::vector<vtkImageData*> images;
+  if (vtkImageData* image = vtkImageData::SafeDownCast(input))
+  {
+    images.push_back(image);
+  }
+  else if (vtkDataObjectTree* tree = vtkDataObjectTree::SafeDownCast(input))
+  {
+    for (const auto& leaf : ImageLeaves(tree, nullptr))
+    {
+      images.push_back(leaf.second);
+    }
+  }
+  for (vtkImageData* image : images)
+  {
+    vtkPointData* pd = image->GetPointData();
+    vtkDataArray* s = scalars && *scalars ? pd->GetArray(scalars) : pd->GetScalars();
+    if (s && s->GetNumberOfComponents() == 1)
+    {
+      UniteFiniteRange(s, 0, x);
+    }
+    if (yArray && *yArray)
+    {
+      UniteFiniteRange(pd->GetArray(yArray), std::max(yComponent, 0), y);
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
 void vtkOctreeVolumeMapper::RenderLeaves(vtkRenderer* ren, vtkVolume* vol, vtkDataObjectTree* tree)
 {
   vtkInternals& in = *this->Internals;
@@ -2178,6 +2246,28 @@ void vtkOctreeVolumeMapper::RenderLeaves(vtkRenderer* ren, vtkVolume* vol, vtkDa
   }
   in.GhostedLeaves.swap(ghosted);
 
+  // The 2-D transfer function's axes span the whole input's ranges (unless given), so that the
+  // leaves read the table as the unsplit volume would.
+  double xRange[2], yRange[2];
+  std::copy(this->Transfer2DXRange, this->Transfer2DXRange + 2, xRange);
+  std::copy(this->Transfer2DYRange, this->Transfer2DYRange + 2, yRange);
+  if (f.Property->GetTransferFunctionMode() == vtkVolumeProperty::TF_2D &&
+    (!(xRange[0] <= xRange[1]) || !(yRange[0] <= yRange[1])))
+  {
+    double x[2], y[2];
+    vtkOctreeVolumeMapper::GetTransfer2DRanges(tree,
+      this->ArrayAccessMode == VTK_GET_ARRAY_BY_NAME ? this->ArrayName : nullptr,
+      this->Transfer2DYAxisArray, this->Transfer2DYAxisComponent, x, y);
+    if (!(xRange[0] <= xRange[1]))
+    {
+      std::copy(x, x + 2, xRange);
+    }
+    if (!(yRange[0] <= yRange[1]))
+    {
+      std::copy(y, y + 2, yRange);
+    }
+  }
+
   // Each leaf's mapper prepares its frame (volume view, tables, octree, settings) without casting.
   std::map<unsigned int, vtkSmartPointer<vtkOctreeVolumeMapper>> kept;
   std::vector<vtkOctreeVolumeMapper*> prepared;
@@ -2218,6 +2308,8 @@ void vtkOctreeVolumeMapper::RenderLeaves(vtkRenderer* ren, vtkVolume* vol, vtkDa
     m->SetVectorComponent(this->VectorComponent);
     m->SetTransfer2DYAxisArray(this->Transfer2DYAxisArray);
     m->SetTransfer2DYAxisComponent(this->Transfer2DYAxisComponent);
+    m->SetTransfer2DXRange(xRange);
+    m->SetTransfer2DYRange(yRange);
     m->SetNumberOfImageParts(this->NumberOfImageParts);
     m->SetImagePart(this->ImagePart);
     m->SetBlendMode(this->BlendMode);
@@ -2440,6 +2532,10 @@ void vtkOctreeVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Transfer2DYAxisArray: "
      << (this->Transfer2DYAxisArray ? this->Transfer2DYAxisArray : "(none)") << "\n";
   os << indent << "Transfer2DYAxisComponent: " << this->Transfer2DYAxisComponent << "\n";
+  os << indent << "Transfer2DXRange: " << this->Transfer2DXRange[0] << ", "
+     << this->Transfer2DXRange[1] << "\n";
+  os << indent << "Transfer2DYRange: " << this->Transfer2DYRange[0] << ", "
+     << this->Transfer2DYRange[1] << "\n";
   os << indent << "LastNumberOfLeaves: " << this->LastNumberOfLeaves << "\n";
   os << indent << "CompositingMode: "
      << (this->CompositingMode == FrontToBack

@@ -291,6 +291,23 @@ public:
 
   ///@{
   /**
+   * The data ranges the 2-D transfer function's axes span: x over Transfer2DXRange (the
+   * scalar), y over Transfer2DYRange (the Transfer2DYAxisArray's component; the gradient axis
+   * spans [0, 0.25 x the x range's width] per average spacing). Unset (minimum above maximum,
+   * the default (0, -1)): the input's own finite range, as vtkGPUVolumeRayCastMapper lays its
+   * table. A piece of a larger dataset (MPI, or a composite input's leaves) sets the whole
+   * dataset's ranges, so that every piece reads the table alike (vtkOctreeVolumeRepresentation
+   * gathers them across ranks; for composite input this mapper takes the union of its leaves'
+   * ranges when unset).
+   */
+  vtkSetVector2Macro(Transfer2DXRange, double);
+  vtkGetVector2Macro(Transfer2DXRange, double);
+  vtkSetVector2Macro(Transfer2DYRange, double);
+  vtkGetVector2Macro(Transfer2DYRange, double);
+  ///@}
+
+  ///@{
+  /**
    * Box (xmin, xmax, ymin, ymax, zmin, zmax, in the image's data coordinates) from whose ray
    * entry the samples of point data are laid. Default (0, -1, 0, -1, 0, -1): the input's own box.
    * When the input is one piece of a larger dataset (an MPI rank's share), set the whole
@@ -500,6 +517,17 @@ public:
    */
   vtkIdType CountNonEmptyCells(vtkImageData* image, vtkVolumeProperty* property);
 
+  /**
+   * The finite ranges the 2-D transfer function's axes span over `input` (an image, or the union
+   * over a composite dataset's image leaves): x of the point array `scalars` (nullptr: the
+   * active point scalars; arrays of one component only, as the 2-D function reads), y of
+   * component `yComponent` of the point array `yArray` (nullptr: none). A range stays (0, -1)
+   * where no leaf has the array. For Transfer2DXRange / Transfer2DYRange of the pieces of a
+   * larger dataset, combined across the pieces' holders.
+   */
+  static void GetTransfer2DRanges(vtkDataObject* input, const char* scalars, const char* yArray,
+    int yComponent, double x[2], double y[2]);
+
 #ifndef __VTK_WRAP__
   /**
    * The message Render() would report for `image` with the array `arrayName` of the given
@@ -532,6 +560,8 @@ protected:
   int VectorComponent = 0;
   char* Transfer2DYAxisArray = nullptr;
   int Transfer2DYAxisComponent = 0;
+  double Transfer2DXRange[2] = { 0, -1 };
+  double Transfer2DYRange[2] = { 0, -1 };
   double SampleGridBounds[6] = { 0, -1, 0, -1, 0, -1 };
   int NumberOfImageParts = 1;
   int ImagePart = 0;

@@ -481,10 +481,53 @@ int vtkOctreeVolumeRepresentation::RequestData(
     return 0;
   }
   this->KeepGhostLayers(keep);
-  this->GatherLeafBounds(inputVector[0]->GetNumberOfInformationObjects() == 1
-      ? vtkDataObject::GetData(inputVector[0], 0)
-      : nullptr);
+  vtkDataObject* data = inputVector[0]->GetNumberOfInformationObjects() == 1
+    ? vtkDataObject::GetData(inputVector[0], 0)
+    : nullptr;
+  this->GatherLeafBounds(data);
+  this->GatherTransfer2DRanges(data);
   return 1;
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::GatherTransfer2DRanges(vtkDataObject* input)
+{
+  // UseTransfer2D is the same on every rank: the reduction is collective.
+  double* r = this->Transfer2DRanges;
+  r[0] = r[2] = 0.0;
+  r[1] = r[3] = -1.0;
+  if (!this->UseTransfer2D)
+  {
+    return;
+  }
+  int association;
+  const char* name = ChosenArray(this->GetInputArrayInformation(0), association);
+  const bool secondArray = !this->UseGradientForTransfer2D && !this->ColorArray2Name.empty();
+  double x[2], y[2];
+  vtkOctreeVolumeMapper::GetTransfer2DRanges(input,
+    association == vtkDataObject::FIELD_ASSOCIATION_POINTS ? name : nullptr,
+    secondArray ? this->ColorArray2Name.c_str() : nullptr, std::max(this->ColorArray2Component, 0),
+    x, y);
+  // As minima and maxima (an unknown range: +max, -max), reduced over the ranks.
+  double lo[2] = { x[0] <= x[1] ? x[0] : VTK_DOUBLE_MAX, y[0] <= y[1] ? y[0] : VTK_DOUBLE_MAX };
+  double hi[2] = { x[0] <= x[1] ? x[1] : -VTK_DOUBLE_MAX, y[0] <= y[1] ? y[1] : -VTK_DOUBLE_MAX };
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  if (controller && controller->GetNumberOfProcesses() > 1)
+  {
+    double allLo[2], allHi[2];
+    controller->AllReduce(lo, allLo, 2, vtkCommunicator::MIN_OP);
+    controller->AllReduce(hi, allHi, 2, vtkCommunicator::MAX_OP);
+    std::copy(allLo, allLo + 2, lo);
+    std::copy(allHi, allHi + 2, hi);
+  }
+  for (int a = 0; a < 2; ++a)
+  {
+    if (lo[a] <= hi[a])
+    {
+      r[2 * a] = lo[a];
+      r[2 * a + 1] = hi[a];
+    }
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -689,6 +732,11 @@ void vtkOctreeVolumeRepresentation::UpdateMapperParameters()
     secondArray ? this->ColorArray2Name.c_str() : nullptr);
   this->OctreeMapper->SetTransfer2DYAxisComponent(
     secondArray ? std::max(this->ColorArray2Component, 0) : 0);
+  // Its axes span the whole dataset's ranges (gathered over the ranks), on every rank alike.
+  const double unset[2] = { 0, -1 };
+  this->OctreeMapper->SetTransfer2DXRange(this->UseTransfer2D ? this->Transfer2DRanges : unset);
+  this->OctreeMapper->SetTransfer2DYRange(
+    this->UseTransfer2D && secondArray ? this->Transfer2DRanges + 2 : unset);
 
   // Vectors: what ParaView's "Volume" gives vtkSmartVolumeMapper, the colour map's vector
   // mode and component (MAGNITUDE, COMPONENT) with independent components; dependent

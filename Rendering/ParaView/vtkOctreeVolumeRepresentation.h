@@ -152,6 +152,12 @@ protected:
   /// LeafBounds, so that all ranks sample on one grid. Collective over the ranks.
   void GatherLeafBounds(vtkDataObject* input);
   double LeafBounds[6] = { 0, -1, 0, -1, 0, -1 };
+  /// With the 2-D transfer function: the ranges of its scalar and second array over every
+  /// rank's data (image or image leaves), into Transfer2DRanges (x min, max, y min, max; a
+  /// minimum above its maximum where unknown), so that every piece reads the table as one rank
+  /// would. Collective over the ranks.
+  void GatherTransfer2DRanges(vtkDataObject* input);
+  double Transfer2DRanges[4] = { 0, -1, 0, -1 };
   /// This rank's group from each group's number of (consecutive) ranks.
   void SetLayout(int rank, const std::vector<int>& members);
   /// Automatic mode, after the probe pass: gathers every rank's cost and extent, picks a layout.

@@ -1,4 +1,5 @@
-"""Maximum and minimum intensity projection of "Octree Volume" under pvbatch on N ranks.
+"""Maximum and minimum intensity projection, and the 2-D transfer function, of "Octree Volume"
+under pvbatch on N ranks.
 
 Usage: mpirun -np N pvbatch TestIntensityParallel.py <plugin.so> <out dir> <tag>
 Writes <out>/<tag>_<scene>.png and <out>/<tag>_frames.json (per scene: whether the frame was
@@ -7,7 +8,9 @@ wavelet's maximum and minimum projections whose opacity functions are zero at th
 the range (so a piece's own extreme says nothing about the whole ray's), the maximum with an
 opaque sphere cutting into the volume, the maximum of cell data, and the maximum with
 replication groups of 2 ranks; then the maximum with ExactParallelCompositing off, which IceT
-blends (the one frame allowed to depend on the rank count). The blend modes are set past the property's domain, as ParaView
+blends (the one frame allowed to depend on the rank count); then a 2-D transfer function over
+the scalar and its gradient magnitude, and over the scalar and a second point array (a
+Calculator's, computed per piece), whose axes must span the whole data's ranges on every rank. The blend modes are set past the property's domain, as ParaView
 5.11 offers only Composite, Isosurface and Slice in its panel.
 Any failure exits non-zero at once (an uncaught exception would hang the MPI job).
 """
@@ -81,6 +84,53 @@ try:
         frames[name] = {"exact": bool(compositor.GetLastFrameExact()),
                         "reason": compositor.GetLastFallbackReason(),
                         "members": rep.GetGroupMembers(),
+                        "received_kib": compositor.GetLastBytesReceived() / 1024.0,
+                        "exchange_ms": 1000 * compositor.GetLastExchangeTime()}
+        print("%s %s: %.1f %% visible, %s" % (tag, name, 100 * ovtest.visible(
+            ovtest.read_png(path)), frames[name]))
+    # The 2-D transfer function (RTData x its gradient magnitude, RTData x a second array): the
+    # table's axes span the whole data's ranges on every rank (each piece's own ranges would
+    # stretch the table differently per piece).
+    other = Calculator(Input=wavelet, ResultArrayName="other", Function="coordsX + 0.5*coordsZ")
+    do = show(other, "POINTS")
+    lo, hi = 37.0, 277.0  # RTData's range on this extent, rounded outwards
+    for name, by_gradient in (("tf2d_gradient", True), ("tf2d_array", False)):
+        for other_display in (d, dc, do):
+            other_display.Visibility = 1 if other_display is do else 0
+        sd.Visibility = 0
+        do.GetProperty("BlendMode").SetElement(0, 0)
+        do.UseTransfer2D = 1
+        do.UseGradientForTransfer2D = 1 if by_gradient else 0
+        if not by_gradient:
+            do.ColorArray2Name = ["POINTS", "other"]
+            # Another colour array and back, with the 2-D function on: the table's x axis
+            # follows (the representation gathers the chosen array's range again).
+            ColorBy(do, ("POINTS", "other"))
+            Render(v)
+            ColorBy(do, ("POINTS", "RTData"))
+        tf2d = do.TransferFunction2D or GetTransferFunction2D("RTData")
+        if by_gradient:
+            ymax = 0.25 * (hi - lo)
+            tf2d.Range = [lo, hi, 0.0, ymax]
+            tf2d.Boxes = [140, 0.15 * ymax, hi - 140, 0.85 * ymax, 1.0, 0.55, 0.1, 0.08,
+                          190, 0.0, hi - 190, 0.15 * ymax, 0.2, 0.4, 1.0, 0.04]
+        else:
+            tf2d.Range = [lo, hi, -32.0, 32.0]
+            tf2d.Boxes = [120, 0.0, hi - 120, 32.0, 1.0, 0.5, 0.2, 0.12,
+                          120, -32.0, hi - 120, 32.0, 0.2, 0.6, 1.0, 0.05]
+        tf2d.OutputDimensions = [64, 64]
+        do.TransferFunction2D = tf2d
+        do.UpdateVTKObjects()
+        ovtest.frame(v, 35, 25)
+        Render(v)
+        path = os.path.join(out, "%s_%s.png" % (tag, name))
+        SaveScreenshot(path, v)
+        compositor = do.GetClientSideObject().GetActiveRepresentation().GetCompositor()
+        frames[name] = {"exact": bool(compositor.GetLastFrameExact()),
+                        "reason": compositor.GetLastFallbackReason(),
+                        "members": 1,
+                        "x_range": list(do.GetClientSideObject().GetActiveRepresentation()
+                                        .GetOctreeMapper().GetTransfer2DXRange()),
                         "received_kib": compositor.GetLastBytesReceived() / 1024.0,
                         "exchange_ms": 1000 * compositor.GetLastExchangeTime()}
         print("%s %s: %.1f %% visible, %s" % (tag, name, 100 * ovtest.visible(

@@ -1,4 +1,5 @@
-"""Compares the images TestIntensityParallel.py rendered on 1 and on N ranks: every pixel within
+"""Compares the images TestIntensityParallel.py rendered on 1 and on N ranks (projections and
+2-D transfer functions): every pixel within
 1/255 of the one-rank image (measured: identical), something visible, the frames on several ranks
 composited across ranks (not left to IceT's blend), no OpenGL error and no warning that the
 projections are drawn per rank; and the one frame left to IceT on purpose (ExactParallelCompositing
@@ -17,7 +18,7 @@ import ovtest  # noqa: E402
 from ovtest import check, finish  # noqa: E402
 
 out, counts = sys.argv[1], [int(n) for n in sys.argv[2:]]
-scenes = ("max", "min", "max_sphere", "max_cells", "min_groups")
+scenes = ("max", "min", "max_sphere", "max_cells", "min_groups", "tf2d_gradient", "tf2d_array")
 for n in counts:
     with open(os.path.join(out, "np%d_frames.json" % n)) as f:
         frames = json.load(f)
@@ -52,6 +53,12 @@ for n in counts:
         if n > 1:
             check(frame["exact"], "%s, %d ranks: not combined across ranks (%s)"
                   % (scene, n, frame["reason"]))
+        if scene.startswith("tf2d"):
+            # The table's x axis spans RTData's whole range on every rank count (not a piece's,
+            # nor the other colour array's chosen before).
+            lo, hi = frame["x_range"]
+            check(lo < 40 and hi > 270, "%s, %d ranks: the 2-D function's x axis spans [%g, %g]"
+                  % (scene, n, lo, hi))
         if scene == "min_groups" and n == 4:
             check(frame["members"] == 2, "min_groups, 4 ranks: %d members, not 2"
                   % frame["members"])

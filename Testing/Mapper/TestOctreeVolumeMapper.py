@@ -964,7 +964,8 @@ def case_transfer2d():
         check(np.array_equal(back, again), name + ": TF_1D after TF_2D differs from a fresh 1-D")
         check(rmse(back, ours) > 3.0, name + ": the 2-D picture looks like the 1-D one")
         # The volume cut into two blocks (a vtkMultiBlockDataSet sharing the middle plane) draws
-        # like the whole: the leaves take the whole dataset's step for the table's opacities.
+        # like the whole: the leaves take the whole dataset's step for the table's opacities and
+        # lay the table over the whole's ranges.
         prop.SetTransferFunctionModeTo2D()
         from vtkmodules.vtkImagingCore import vtkExtractVOI
         from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet
@@ -985,7 +986,9 @@ def case_transfer2d():
         parts, _ = capture(rw3)
         e = rmse(parts, ours)
         print("2-D transfer function, y = %s: two blocks against the whole RMSE %.2f" % (name, e))
-        check(e < 1.5, "%s: two blocks differ from the whole (RMSE %.2f)" % (name, e))
+        # (Measured 0.21 / 0.01: the leaves' table spans their ranges' union; each leaf's own
+        # range gave 0.56 / 0.72.)
+        check(e < 0.5, "%s: two blocks differ from the whole (RMSE %.2f)" % (name, e))
 
 
 # Measured against the GPU mapper (Mesa llvmpipe): 3.74 (gradient) and 1.25 (second array).
