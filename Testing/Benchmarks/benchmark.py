@@ -38,6 +38,8 @@ p.add_argument("--labels", default="", help="only rows whose label contains one 
                "comma-separated strings, and no extras (to add rows to an earlier run)")
 p.add_argument("--exclude", default="", help="leave out rows whose label contains one of these "
                "comma-separated strings")
+p.add_argument("--extras-only", default="", help="no matrix: only these comma-separated "
+               "extras (threads, large, kernel, coverage), e.g. large for 512^3 into 1024^2")
 p.add_argument("--report", default="", help="write results.md and plots from this results.json "
                "without measuring")
 p.add_argument("--views", type=int, default=0, help="compare in only the first N views "
@@ -650,7 +652,15 @@ if a.report:
     configs[-1]["n"] = max(r["size"][0] for r in rows if r["scene"] != "mri")
     configs[-1]["image"] = max(r["image"] for r in rows)
 
-if not a.report:
+extras_only = set(filter(None, a.extras_only.split(",")))
+
+
+def want(extra):
+    """Whether this run measures the extra `extra` (threads, large, kernel, coverage)."""
+    return not a.report and not a.labels and (not extras_only or extra in extras_only)
+
+
+if not a.report and not extras_only:
     for cfg in configs:
         n, size = cfg["n"], cfg["image"]
         makers = [dense, blobs, shell, voxels, lambda n_: mri(), labels, dense_inside]
@@ -752,7 +762,7 @@ if a.labels:
     extras = dict(threads=[], large=[], kernel="", coverage=[])
 if not a.report and not a.labels:
     extras["threads"] = []
-    for make in (blobs, dense):
+    for make in (blobs, dense) if want("threads") else ():
         scene = make(big["n"])
         if only and scene.name not in only:
             continue
@@ -765,7 +775,7 @@ if not a.report and not a.labels:
             log("threads %d %s: median %.1f ms" % (t, scene.name, row["median_ms"]))
 
     extras["large"] = []
-    if not a.quick and not a.skip_large:
+    if not a.quick and not a.skip_large and want("large"):
         for make in (blobs, dense):
             scene = make(512)
             if only and scene.name not in only:
@@ -783,7 +793,8 @@ if not a.report and not a.labels:
     kb = [os.path.join(a.bin_dir, "ovCoreBenchmark")] + (
         ["--size", "48", "--image", "64", "--frames", "1"] if a.quick
         else ["--size", "256", "--image", "512", "--frames", "3"])
-    extras["kernel"] = subprocess.run(kb, check=True, capture_output=True, text=True).stdout
+    extras["kernel"] = subprocess.run(kb, check=True, capture_output=True,
+                                      text=True).stdout if want("kernel") else ""
     log(extras["kernel"])
 
 
@@ -833,7 +844,7 @@ def coverage_check():
 
 
 if not a.report and not a.labels:
-    extras["coverage"] = coverage_check()
+    extras["coverage"] = coverage_check() if want("coverage") else []
 speedups(rows)
 
 
