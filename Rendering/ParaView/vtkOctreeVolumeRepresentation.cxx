@@ -38,6 +38,22 @@ namespace
 using SDDP = vtkStreamingDemandDrivenPipeline;
 using Layout = vtkOctreeVolumeReplicationLayout;
 
+// lo[i] and hi[i] become the minimum and maximum over every rank's (collective where there are
+// several ranks).
+void ReduceOverRanks(double* lo, double* hi, int n)
+{
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  if (!controller || controller->GetNumberOfProcesses() <= 1)
+  {
+    return;
+  }
+  std::vector<double> all(static_cast<std::size_t>(n));
+  controller->AllReduce(lo, all.data(), n, vtkCommunicator::MIN_OP);
+  std::copy(all.begin(), all.end(), lo);
+  controller->AllReduce(hi, all.data(), n, vtkCommunicator::MAX_OP);
+  std::copy(all.begin(), all.end(), hi);
+}
+
 // The colour array chosen for the representation (name, association), if any.
 const char* ChosenArray(vtkInformation* info, int& association)
 {
@@ -511,15 +527,7 @@ void vtkOctreeVolumeRepresentation::GatherTransfer2DRanges(vtkDataObject* input)
   // As minima and maxima (an unknown range: +max, -max), reduced over the ranks.
   double lo[2] = { x[0] <= x[1] ? x[0] : VTK_DOUBLE_MAX, y[0] <= y[1] ? y[0] : VTK_DOUBLE_MAX };
   double hi[2] = { x[0] <= x[1] ? x[1] : -VTK_DOUBLE_MAX, y[0] <= y[1] ? y[1] : -VTK_DOUBLE_MAX };
-  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
-  if (controller && controller->GetNumberOfProcesses() > 1)
-  {
-    double allLo[2], allHi[2];
-    controller->AllReduce(lo, allLo, 2, vtkCommunicator::MIN_OP);
-    controller->AllReduce(hi, allHi, 2, vtkCommunicator::MAX_OP);
-    std::copy(allLo, allLo + 2, lo);
-    std::copy(allHi, allHi + 2, hi);
-  }
+  ReduceOverRanks(lo, hi, 2);
   for (int a = 0; a < 2; ++a)
   {
     if (lo[a] <= hi[a])
@@ -552,14 +560,9 @@ void vtkOctreeVolumeRepresentation::GatherLeafBounds(vtkDataObject* input)
   }
   // Every rank has composite input or none has (the pipeline's data type): the reductions are
   // collective.
-  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
-  if (tree && controller && controller->GetNumberOfProcesses() > 1)
+  if (tree)
   {
-    double allLo[3], allHi[3];
-    controller->AllReduce(lo, allLo, 3, vtkCommunicator::MIN_OP);
-    controller->AllReduce(hi, allHi, 3, vtkCommunicator::MAX_OP);
-    std::copy(allLo, allLo + 3, lo);
-    std::copy(allHi, allHi + 3, hi);
+    ReduceOverRanks(lo, hi, 3);
   }
   for (int a = 0; a < 3; ++a)
   {
