@@ -70,11 +70,11 @@ void ProjectedRect(const Frame& f, int& x0, int& y0, int& x1, int& y1)
  * the eye (its projection is not its corners' hull) or when most blocks are non-empty (nothing
  * to gain).
  */
-void CoverBlocks(Frame& f, const Octree& tree, const TileGrid& g)
+bool CoverBlocks(Frame& f, const Octree& tree, const TileGrid& g, Image& image)
 {
   if (!f.Tree || !tree.IsBuilt() || g.count == 0)
   {
-    return;
+    return false;
   }
   int level = std::min(2, tree.NumberOfLevels() - 1);
   auto blocks = [&](int L)
@@ -100,11 +100,18 @@ void CoverBlocks(Frame& f, const Octree& tree, const TileGrid& g)
   }
   if (double(nonEmpty) > 0.5 * blocks(level))
   {
-    return;
+    return false;
   }
-  const std::size_t pixels = std::size_t(f.Width) * std::size_t(f.Height);
-  std::vector<std::uint8_t> covered(pixels, 0);
-  std::vector<float> zn(pixels, HUGE_VALF), zf(pixels, -HUGE_VALF);
+  // First every non-empty block's rectangle and depth range (serial: a few thousand blocks),
+  // then the pixels and tiles in bands of rows, in parallel (each band owns its rows; minimum
+  // and maximum do not depend on the order, so the result is the same for any thread count).
+  struct Rect
+  {
+    int x0, y0, x1, y1;
+    float zNear, zFar;
+  };
+  std::vector<Rect> rects;
+  rects.reserve(std::size_t(nonEmpty));
   const Volume& vol = *f.Vol;
   const std::int64_t size = std::int64_t(1) << level;
   for (std::int64_t z = 0; z < d[2]; ++z)
@@ -139,7 +146,7 @@ void CoverBlocks(Frame& f, const Octree& tree, const TileGrid& g)
           }
           if (!(clip[3] > 0) || !std::isfinite(clip[3]))
           {
-            return; // the block reaches behind the eye: cast everything
+            return false; // the block reaches behind the eye: cast everything
           }
           const double sx = (clip[0] / clip[3] * 0.5 + 0.5) * f.Width;
           const double sy = (clip[1] / clip[3] * 0.5 + 0.5) * f.Height;
@@ -152,52 +159,85 @@ void CoverBlocks(Frame& f, const Octree& tree, const TileGrid& g)
         }
         if (!std::isfinite(minX + maxX + minY + maxY + minZ + maxZ))
         {
-          return;
+          return false;
         }
         // Depth is monotone along a ray and linear in the box's eye-space z, so the ray meets
         // the block between the corners' smallest and largest z/w; rounded outwards to float.
-        const float zNear = std::nextafter(float(minZ), -HUGE_VALF);
-        const float zFar = std::nextafter(float(maxZ), HUGE_VALF);
         // Pixel p's ray passes through the pixel centre p + 1/2.
-        const int px0 = int(std::clamp(std::floor(minX) - 1, 0.0, double(f.Width)));
-        const int py0 = int(std::clamp(std::floor(minY) - 1, 0.0, double(f.Height)));
-        const int px1 = int(std::clamp(std::ceil(maxX) + 1, 0.0, double(f.Width)));
-        const int py1 = int(std::clamp(std::ceil(maxY) + 1, 0.0, double(f.Height)));
-        for (int py = py0; py < py1; ++py)
+        Rect r;
+        r.zNear = std::nextafter(float(minZ), -HUGE_VALF);
+        r.zFar = std::nextafter(float(maxZ), HUGE_VALF);
+        r.x0 = int(std::clamp(std::floor(minX) - 1, 0.0, double(f.Width)));
+        r.y0 = int(std::clamp(std::floor(minY) - 1, 0.0, double(f.Height)));
+        r.x1 = int(std::clamp(std::ceil(maxX) + 1, 0.0, double(f.Width)));
+        r.y1 = int(std::clamp(std::ceil(maxY) + 1, 0.0, double(f.Height)));
+        if (r.x0 < r.x1 && r.y0 < r.y1)
         {
-          for (int px = px0; px < px1; ++px)
+          rects.push_back(r);
+        }
+      }
+    }
+  }
+  const std::size_t pixels = std::size_t(f.Width) * std::size_t(f.Height);
+  std::vector<std::uint8_t> covered(pixels);
+  std::vector<float> zn(pixels), zf(pixels);
+  std::vector<std::uint8_t> tiles(static_cast<std::size_t>(g.count), 0);
+  // Bands of rows on the tile grid's rows (band i starts where tile row i - 1 of the grid
+  // would), so that each tile's flag is written by the band that holds it. Each band also clears
+  // its rows of the image: one parallel pass before the rays.
+  const int ts = g.tileSize;
+  const int first = ((g.y0 % ts) + ts) % ts; // the first band edge inside the image
+  const int bands = first == 0 ? (f.Height + ts - 1) / ts : 1 + (f.Height - first + ts - 1) / ts;
+  const std::size_t width = std::size_t(f.Width);
+  ParallelFor(bands, f.Settings.numberOfThreads,
+    [&](std::int64_t i)
+    {
+      const int start = first == 0 ? int(i) * ts : first + (int(i) - 1) * ts;
+      const int ya = std::max(start, 0), yb = std::min(start + ts, f.Height);
+      const std::size_t q0 = std::size_t(ya) * width, q1 = std::size_t(yb) * width;
+      std::fill(image.rgba.begin() + 4 * q0, image.rgba.begin() + 4 * q1, 0.f);
+      std::fill(image.depth.begin() + q0, image.depth.begin() + q1, 1.f);
+      std::fill(covered.begin() + q0, covered.begin() + q1, std::uint8_t(0));
+      std::fill(zn.begin() + q0, zn.begin() + q1, HUGE_VALF);
+      std::fill(zf.begin() + q0, zf.begin() + q1, -HUGE_VALF);
+      for (const Rect& r : rects)
+      {
+        const int y0 = std::max(r.y0, ya), y1 = std::min(r.y1, yb);
+        for (int py = y0; py < y1; ++py)
+        {
+          const std::size_t row = std::size_t(py) * width;
+          for (int px = r.x0; px < r.x1; ++px)
           {
-            const std::size_t q = std::size_t(py) * f.Width + px;
+            const std::size_t q = row + px;
             covered[q] = 1;
-            zn[q] = std::min(zn[q], zNear);
-            zf[q] = std::max(zf[q], zFar);
+            zn[q] = std::min(zn[q], r.zNear);
+            zf[q] = std::max(zf[q], r.zFar);
           }
         }
       }
-    }
-  }
-  std::vector<std::uint8_t> tiles(static_cast<std::size_t>(g.count), 0);
-  for (std::int64_t t = 0; t < g.count; ++t)
-  {
-    const int tx = int(t % g.tilesX), ty = int(t / g.tilesX);
-    const int xa = std::max(g.x0 + tx * g.tileSize, 0), ya = std::max(g.y0 + ty * g.tileSize, 0);
-    const int xb = std::min(xa + g.tileSize, g.x1), yb = std::min(ya + g.tileSize, g.y1);
-    for (int py = ya; py < yb && !tiles[std::size_t(t)]; ++py)
-    {
-      for (int px = xa; px < xb; ++px)
+      // The tile row of the grid that starts at this band's first row, if any.
+      const int ty = (start - g.y0) / ts;
+      if (start < g.y0 || (start - g.y0) % ts != 0 || ty >= g.count / std::max(g.tilesX, 1))
       {
-        if (covered[std::size_t(py) * f.Width + px])
+        return;
+      }
+      for (int tx = 0; tx < g.tilesX; ++tx)
+      {
+        const std::int64_t t = std::int64_t(ty) * g.tilesX + tx;
+        const int xa = std::max(g.x0 + tx * ts, 0), ta = std::max(g.y0 + ty * ts, 0);
+        const int xb = std::min(xa + ts, g.x1), tb = std::min(ta + ts, g.y1);
+        for (int py = ta; py < tb && xa < xb && !tiles[std::size_t(t)]; ++py)
         {
-          tiles[std::size_t(t)] = 1;
-          break;
+          const std::uint8_t* row = covered.data() + std::size_t(py) * width;
+          tiles[std::size_t(t)] = std::find(row + xa, row + xb, std::uint8_t(1)) != row + xb;
         }
       }
-    }
-  }
+    });
   f.Covered = std::move(covered);
   f.TileCovered = std::move(tiles);
   f.CoverNear = std::move(zn);
   f.CoverFar = std::move(zf);
+  return true;
 }
 
 // Calls fn(b, k, empty) for every block b (in slab k) of the step field, in parallel over slabs:
@@ -630,12 +670,50 @@ void Image::Resize(int w, int h)
   this->value.clear();
 }
 
+namespace
+{
+
+// Image::Resize in two parts: the size (vectors keep their memory), then the clearing spread
+// over the frame's threads (serial, the 20 bytes per pixel held two threads back on the sparse
+// scene; CoverBlocks clears the image in its own pass instead).
+void SizeImage(Image& image, int w, int h)
+{
+  image.width = std::max(w, 0);
+  image.height = std::max(h, 0);
+  const std::size_t n = std::size_t(image.width) * std::size_t(image.height);
+  image.rgba.resize(4 * n);
+  image.depth.resize(n);
+  image.value.clear();
+}
+
+void ClearImage(Image& image, int threads)
+{
+  const std::size_t width = std::size_t(image.width);
+  constexpr int rows = 32;
+  ParallelFor((image.height + rows - 1) / rows, threads,
+    [&](std::int64_t i)
+    {
+      const std::size_t y0 = std::size_t(i) * rows;
+      const std::size_t y1 = std::min(y0 + rows, std::size_t(image.height));
+      std::fill(image.rgba.begin() + 4 * y0 * width, image.rgba.begin() + 4 * y1 * width, 0.f);
+      std::fill(image.depth.begin() + y0 * width, image.depth.begin() + y1 * width, 1.f);
+    });
+}
+
+} // namespace
+
 //------------------------------------------------------------------------------
 FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunction* tf,
   const Camera& camera, const RenderSettings& settings, Image& image)
 {
   FrameStats stats;
-  image.Resize(camera.width, camera.height);
+  // Cleared at once on the early returns, else in the frame's first parallel pass.
+  SizeImage(image, camera.width, camera.height);
+  auto fail = [&]()
+  {
+    ClearImage(image, 1);
+    return stats;
+  };
   if (IsIntensityMode(settings.mode))
   {
     image.value.assign(image.depth.size(), std::numeric_limits<double>::quiet_NaN());
@@ -643,7 +721,7 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
   if (camera.width <= 0 || camera.height <= 0)
   {
     stats.error = "empty viewport";
-    return stats;
+    return fail();
   }
   stats.error = volume.Validate();
   if (stats.error.empty() && !IsPackedRGBA(volume.type))
@@ -684,7 +762,7 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
   }
   if (!stats.error.empty())
   {
-    return stats;
+    return fail();
   }
 
   f.Vol = &volume;
@@ -836,7 +914,10 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
   const std::int64_t tiles = std::int64_t(std::max(tilesX, 0)) * std::max(tilesY, 0);
   std::vector<FrameStats> tileStats(static_cast<std::size_t>(tiles));
   const TileGrid grid{ x0, y0, x1, y1, ts, tilesX, tiles };
-  CoverBlocks(f, octree, grid);
+  if (!CoverBlocks(f, octree, grid, image))
+  {
+    ClearImage(image, f.Settings.numberOfThreads);
+  }
   DispatchVoxels(volume,
     [&](const auto& voxels)
     {
