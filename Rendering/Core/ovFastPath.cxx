@@ -26,6 +26,7 @@
 #define HWY_TARGET_INCLUDE "ovFastPath.cxx"
 #include <hwy/foreach_target.h> // IWYU pragma: keep
 
+#include <hwy/cache_control.h>
 #include <hwy/contrib/math/math-inl.h>
 #include <hwy/highway.h>
 
@@ -40,6 +41,10 @@ namespace hn = hwy::HWY_NAMESPACE;
 
 // The compositors' blending rules, compiled for this target (see ovCompositors.h).
 #include "ovBlend.inl"
+
+// The per-sample lambdas are inlined into the sample loop: called, their vectors travel through
+// memory (measured: the classification was an out-of-line call).
+#define OV_INLINE_LAMBDA __attribute__((always_inline))
 
 using DF = hn::ScalableTag<float>;
 using DI = hn::RebindToSigned<DF>;
@@ -295,7 +300,7 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
   // Trilinear value of every lane at cells ci with weights w; the nearest corner's value (as
   // PointField's nearest interpolation: the corner on the side of each weight >= 1/2) if
   // `nearest`.
-  auto interpolate = [&](const VI ci[3], const VF w[3], bool nearest)
+  auto interpolate = [&](const VI ci[3], const VF w[3], bool nearest) OV_INLINE_LAMBDA
   {
     const VI off =
       hn::Add(hn::Add(ci[0], hn::Mul(ci[1], hn::Set(di, sy))), hn::Mul(ci[2], hn::Set(di, sz)));
@@ -427,7 +432,7 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
   // Value, colour and opacity at distance t of every lane (opacities from the table at offset
   // aOff, unlit; lit: from the opacity per unit distance over a step of `length`); the lanes'
   // blocks of the step field when `block` is given.
-  auto classify = [&](VF t, VI aOff, VF length, VF rgb[3], VF& a, VI* block)
+  auto classify = [&](VF t, VI aOff, VF length, VF rgb[3], VF& a, VI* block) OV_INLINE_LAMBDA
   {
     VI ci[3];
     VF w[3], p[3];
@@ -453,7 +458,7 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
     const VI i = hn::Min(hn::ConvertTo(di, x), hn::Set(di, tb.LastPair));
     const VI i2 = hn::ShiftLeft<1>(i);
     const VF u = hn::Sub(x, hn::ConvertTo(df, i));
-    auto entry = [&](const float* table, VI at)
+    auto entry = [&](const float* table, VI at) OV_INLINE_LAMBDA
     {
       VF e0, e1;
       GatherPairs64(table, at, e0, e1);
@@ -491,7 +496,7 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
   };
 
   // Blends a sample of the lanes in `mask` (their sample index vk), with early termination.
-  auto blend = [&](VF rgb[3], VF a, decltype(hn::Eq(vLast, vLast)) mask, VI vk)
+  auto blend = [&](VF rgb[3], VF a, decltype(hn::Eq(vLast, vLast)) mask, VI vk) OV_INLINE_LAMBDA
   {
     const auto fActive = hn::RebindMask(df, mask);
     auto contributes = hn::And(fActive, hn::Gt(a, hn::Zero(df)));
@@ -549,6 +554,36 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
     }
   };
 
+  // Latency hiding: the voxel rows that the packet's corner lanes (their cells span the
+  // packet's footprint) read kAhead samples on are requested now, so the misses of a volume
+  // beyond the caches overlap the samples between (gathers are not followed by the hardware
+  // prefetchers). Reads nothing, changes no value.
+  constexpr int kAhead = 4;
+  const auto* voxelBytes = reinterpret_cast<const char*>(vox.Base());
+  auto prefetch = [&](std::int32_t k) OV_INLINE_LAMBDA
+  {
+    const VF t = hn::MulAdd(
+      hn::Add(vBase, hn::ConvertTo(df, hn::Set(di, rev ? k - kAhead : k + kAhead))), vH, vAnchor);
+    VI ci[3];
+    for (int q = 0; q < 3; ++q)
+    {
+      ci[q] = hn::Min(hn::Max(hn::ConvertTo(di, hn::MulAdd(t, vD[q], vO[q])), hn::Zero(di)),
+        hn::Set(di, std::int32_t(cells[q] - 1)));
+    }
+    const VI off =
+      hn::Add(hn::Add(ci[0], hn::Mul(ci[1], hn::Set(di, sy))), hn::Mul(ci[2], hn::Set(di, sz)));
+    alignas(64) std::int32_t at[kLanes];
+    hn::Store(off, di, at);
+    for (const int l : { 0, kLanes - 1 })
+    {
+      const char* p = voxelBytes + std::ptrdiff_t(at[l]) * std::ptrdiff_t(sizeof(T));
+      hwy::Prefetch(p);
+      hwy::Prefetch(p + std::ptrdiff_t(sy) * std::ptrdiff_t(sizeof(T)));
+      hwy::Prefetch(p + std::ptrdiff_t(sz) * std::ptrdiff_t(sizeof(T)));
+      hwy::Prefetch(p + std::ptrdiff_t(sy + sz) * std::ptrdiff_t(sizeof(T)));
+    }
+  };
+
   // The shared sample index: the lowest (highest, reversed) next sample of any live lane.
   auto start = [&]()
   {
@@ -571,6 +606,7 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
     {
       // Positions A + (J0 + k -+ 1/2) H, cells, weights, corners, trilinear value.
       const VF t = hn::MulAdd(hn::Add(vBase, hn::ConvertTo(df, vk)), vH, vAnchor);
+      prefetch(k);
       VF rgb[3], a;
       VI block = hn::Zero(di);
       classify(t, hn::Zero(di), vH, rgb, a, fine ? &block : nullptr);
