@@ -562,6 +562,46 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
     }
     return k;
   };
+  // Lengthened steps (Frame::FineSteps -2, -4): the steps of a ray are grouped by its own
+  // sample index, in quads [4q, 4q + 4) and their pairs; a group whose whole steps' samples all
+  // lie in blocks that allow it merges into one sample at its centre, of the group's length
+  // (opacities from the tables of 2 h and 4 h). The choice depends on the ray and the blocks
+  // only (not on the octree's runs or the thread); the first of the group's samples a lane meets
+  // in its runs takes the merged sample, the others none. Every lane's group is the same at a
+  // sample index k (the packet's lanes step together), so the merged samples of the packet fall
+  // on the same k and the samples in between cost nothing.
+  std::int32_t group = std::numeric_limits<std::int32_t>::min(); // quad of `member`, `merge`
+  VI member[4];                                                  // FineSteps of each sample
+  auto merge4 = hn::Lt(vLast, hn::Zero(di));                     // none
+  decltype(merge4) merge2[2] = { merge4, merge4 }, done4 = merge4, done2[2] = { merge4, merge4 };
+  auto groupSteps = [&](std::int32_t q)
+  {
+    for (int j = 0; j < 4; ++j)
+    {
+      const VI kj = hn::Set(di, q + j);
+      const VF tj = hn::MulAdd(hn::Add(vBase, hn::ConvertTo(df, kj)), vH, vAnchor);
+      VI ci[3];
+      for (int a = 0; a < 3; ++a)
+      {
+        // As classify() finds the sample's cell.
+        ci[a] =
+          hn::Min(hn::Max(hn::ConvertTo(di, hn::Floor(hn::MulAdd(tj, vD[a], vO[a]))), hn::Zero(di)),
+            hn::Set(di, std::int32_t(cells[a] - 1)));
+      }
+      const VI b = hn::Add(hn::ShiftRightSame(ci[0], fineLevel),
+        hn::Mul(hn::Add(hn::ShiftRightSame(ci[1], fineLevel),
+                  hn::Mul(hn::ShiftRightSame(ci[2], fineLevel), hn::Set(di, fby))),
+          hn::Set(di, fbx)));
+      // Whole steps only (not the partial first and last ones).
+      const auto whole = hn::And(hn::Gt(kj, hn::Zero(di)), hn::Lt(kj, vLast));
+      member[j] = hn::IfThenElse(whole, hn::GatherIndex(di, fine, b), hn::Set(di, 1));
+    }
+    auto allows = [&](int j, int n) { return hn::Lt(member[j], hn::Set(di, 1 - n)); };
+    merge4 = hn::And(hn::And(allows(0, 4), allows(1, 4)), hn::And(allows(2, 4), allows(3, 4)));
+    merge2[0] = hn::AndNot(merge4, hn::And(allows(0, 2), allows(1, 2)));
+    merge2[1] = hn::AndNot(merge4, hn::And(allows(2, 2), allows(3, 2)));
+    done4 = done2[0] = done2[1] = hn::Lt(vLast, hn::Zero(di));
+  };
   std::int32_t k = start();
   while (true)
   {
@@ -571,56 +611,98 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
     {
       // Positions A + (J0 + k -+ 1/2) H, cells, weights, corners, trilinear value.
       const VF t = hn::MulAdd(hn::Add(vBase, hn::ConvertTo(df, vk)), vH, vAnchor);
-      VF rgb[3], a;
-      VI block = hn::Zero(di);
-      classify(t, hn::Zero(di), vH, rgb, a, fine ? &block : nullptr);
-      if (!firstHit)
+      VF rgb[3] = { hn::Zero(df), hn::Zero(df), hn::Zero(df) }, a = hn::Zero(df);
+      VI nSub = hn::Set(di, 1);
+      // Lanes of a merged group: `merged` take no sample of their own at k, `lead` the group's.
+      auto merged = hn::Lt(vk, hn::Zero(di)), lead = merged; // none
+      VF tAt = t, len = vH;
+      VI aOff = hn::Zero(di), vkAt = vk;
+      if (fine)
       {
-        // Partial steps from the reference classifier.
-        for (const bool end : { false, true })
+        const std::int32_t q = k & ~3;
+        if (q != group)
         {
-          const auto at =
-            hn::RebindMask(df, hn::And(active, end ? hn::Eq(vk, vLast) : hn::Eq(vk, hn::Zero(di))));
-          if (!hn::AllFalse(df, at))
+          groupSteps(q);
+          group = q;
+        }
+        const int j = k - q;
+        nSub = hn::Max(member[j], hn::Set(di, 1));
+        const auto& m2 = merge2[j >> 1];
+        auto& d2 = done2[j >> 1];
+        const auto in4 = hn::And(active, merge4), in2 = hn::And(active, m2);
+        merged = hn::Or(in4, in2);
+        const auto lead4 = hn::AndNot(done4, in4), lead2 = hn::AndNot(d2, in2);
+        lead = hn::Or(lead4, lead2);
+        done4 = hn::Or(done4, lead4);
+        d2 = hn::Or(d2, lead2);
+        if (!hn::AllFalse(di, lead))
+        {
+          // Centres q + 3/2 (quad) and q + 2 (j / 2) + 1/2 (pair) of the group's steps, their
+          // lengths 4 h and 2 h; the group's first step is its depth.
+          const std::int32_t p = q + 2 * (j >> 1);
+          const VF c4 = hn::Add(vBase, hn::Set(df, float(q) + 1.5f));
+          const VF c2 = hn::Add(vBase, hn::Set(df, float(p) + 0.5f));
+          const auto f4 = hn::RebindMask(df, lead4), f2 = hn::RebindMask(df, lead2);
+          tAt = hn::IfThenElse(
+            f4, hn::MulAdd(c4, vH, vAnchor), hn::IfThenElse(f2, hn::MulAdd(c2, vH, vAnchor), t));
+          len = hn::IfThenElse(
+            f4, hn::Mul(vH, hn::Set(df, 4.f)), hn::IfThenElse(f2, hn::Add(vH, vH), vH));
+          aOff = hn::IfThenElse(
+            lead4, hn::Set(di, 4 * pairs), hn::IfThenElse(lead2, hn::Set(di, 3 * pairs), aOff));
+          vkAt = hn::IfThenElse(lead4, hn::Set(di, q), hn::IfThenElse(lead2, hn::Set(di, p), vk));
+        }
+      }
+      // Lanes that sample at k (their own sample, or a merged group's).
+      const auto sampled = hn::Or(hn::AndNot(merged, active), lead);
+      if (!hn::AllFalse(di, sampled))
+      {
+        classify(tAt, aOff, len, rgb, a, nullptr);
+        if (!firstHit)
+        {
+          // Partial steps from the reference classifier (never in a merged group).
+          for (const bool end : { false, true })
           {
-            alignas(64) float pr[4][kLanes] = {};
-            for (int l = 0; l < kLanes; ++l)
+            const auto at = hn::RebindMask(
+              df, hn::And(active, end ? hn::Eq(vk, vLast) : hn::Eq(vk, hn::Zero(di))));
+            if (!hn::AllFalse(df, at))
             {
-              if (live[l] && k >= lo[l] && k < hi[l] && k == (end ? last[l] : 0))
+              alignas(64) float pr[4][kLanes] = {};
+              for (int l = 0; l < kLanes; ++l)
               {
-                float rgba[4] = { 0, 0, 0, 0 };
-                lane[l].Partial(f, vox, k, rgba);
-                for (int q = 0; q < 4; ++q)
+                if (live[l] && k >= lo[l] && k < hi[l] && k == (end ? last[l] : 0))
                 {
-                  pr[q][l] = rgba[q];
+                  float rgba[4] = { 0, 0, 0, 0 };
+                  lane[l].Partial(f, vox, k, rgba);
+                  for (int q = 0; q < 4; ++q)
+                  {
+                    pr[q][l] = rgba[q];
+                  }
                 }
               }
+              for (int q = 0; q < 3; ++q)
+              {
+                rgb[q] = hn::IfThenElse(at, hn::Load(df, pr[q]), rgb[q]);
+              }
+              a = hn::IfThenElse(at, hn::Load(df, pr[3]), a);
             }
-            for (int q = 0; q < 3; ++q)
-            {
-              rgb[q] = hn::IfThenElse(at, hn::Load(df, pr[q]), rgb[q]);
-            }
-            a = hn::IfThenElse(at, hn::Load(df, pr[3]), a);
           }
         }
       }
       // Lanes whose sample lies in a block of shortened steps take n samples of h / n centred
       // in their nominal step instead (whole steps only: partial steps stay single).
       auto sub = hn::And(active, hn::Lt(vk, hn::Zero(di))); // none
-      VI nSub = hn::Set(di, 1);
       if (fine)
       {
-        nSub = hn::IfThenElse(active, hn::GatherIndex(di, fine, block), nSub);
         sub = hn::AndNot(hn::Or(hn::Eq(vk, hn::Zero(di)), hn::Eq(vk, vLast)),
-          hn::And(active, hn::Gt(nSub, hn::Set(di, 1))));
+          hn::AndNot(merged, hn::And(active, hn::Gt(nSub, hn::Set(di, 1)))));
       }
-      const auto single = hn::AndNot(sub, active);
+      const auto single = hn::AndNot(sub, sampled);
       st.samples += hn::CountTrue(di, single);
-      blend(rgb, a, single, vk);
+      blend(rgb, a, single, vkAt);
       if (!hn::AllFalse(di, sub))
       {
         const VF invN = hn::Div(hn::Set(df, 1.f), hn::ConvertTo(df, nSub));
-        const VI aOff =
+        const VI aSub =
           hn::IfThenElse(hn::Eq(nSub, hn::Set(di, 2)), hn::Set(di, pairs), hn::Set(di, 2 * pairs));
         for (int jj = 0; jj < 4; ++jj)
         {
@@ -633,7 +715,7 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
           st.samples += hn::CountTrue(di, m);
           // The centre of part j of the nominal step [t - h/2, t + h/2].
           const VF frac = hn::MulSub(hn::Set(df, float(j) + 0.5f), invN, hn::Set(df, 0.5f));
-          classify(hn::MulAdd(frac, vH, t), aOff, hn::Mul(vH, invN), rgb, a, nullptr);
+          classify(hn::MulAdd(frac, vH, t), aSub, hn::Mul(vH, invN), rgb, a, nullptr);
           blend(rgb, a, m, vk);
         }
       }
@@ -911,10 +993,11 @@ bool FastPathApplies(Frame& f, const Octree& tree)
   t.PairsPerStep = std::int32_t(2 * m);
   if (!f.FineSteps.empty())
   {
-    // Opacities of steps of h / 2 and h / 4 (the colours are the same), after those of h.
-    for (const int div : { 2, 4 })
+    // Opacities of steps of h / 2, h / 4, 2 h and 4 h (the colours are the same), after those
+    // of h.
+    for (const double scale : { 0.5, 0.25, 2.0, 4.0 })
     {
-      const StepTable sub = f.TF->Steps(f.Settings.sampleDistance / div);
+      const StepTable sub = f.TF->Steps(f.Settings.sampleDistance * scale);
       for (std::size_t i = 0; i < m; ++i)
       {
         const std::size_t j = std::min(i + 1, m - 1);

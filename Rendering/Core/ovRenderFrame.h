@@ -34,7 +34,7 @@ namespace ov
 struct FastTables
 {
   std::vector<float> R, G, B, A, O;
-  // A holds the pairs for steps of h, then (with Frame::FineSteps) of h / 2 and h / 4.
+  // A holds the pairs for steps of h, then (with Frame::FineSteps) of h / 2, h / 4, 2 h, 4 h.
   std::int32_t PairsPerStep = 0;
   float Min = 0, Scale = 0, Last = 0;
   int LastPair = 0;
@@ -106,7 +106,9 @@ struct Frame
   std::vector<signed char> BlockShift;
   // Shortened steps of point sampling on the SIMD path (ovFastPath.cxx): per block of
   // 2^StepLevel cells the number of samples (1, 2 or 4) a nominal step takes there, each a
-  // step of sampleDistance / that number; 1 in empty blocks. Empty: every step nominal.
+  // step of sampleDistance / that number; lengthened steps: -2 or -4 where 2 or 4 consecutive
+  // whole steps whose samples all lie in such blocks merge into one sample of 2 or 4 steps'
+  // length; 1 in empty blocks. Empty: every step nominal.
   std::vector<std::int32_t> FineSteps;
   std::array<std::int64_t, 3> BlockDims{ 0, 0, 0 };
   int StepLevel = 0;

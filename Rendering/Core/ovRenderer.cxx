@@ -270,10 +270,11 @@ void PrepareAdaptiveSteps(Frame& f, const Octree& octree, double minSpacing)
   }
 }
 
-// Shortened steps of point sampling (ovFastPath.cxx): per block of the step field the number
-// of samples a nominal step takes there, from the data and the transfer function alone; 1 where
-// the block is empty (by the octree whenever it is built, UseOctree on or off alike), so that
-// samples the octree skips stay single samples in a transparent block either way.
+// Shortened and lengthened steps of point sampling (ovFastPath.cxx): per block of the step field
+// the number of samples a nominal step takes there (1, 2, 4), or minus the number of nominal
+// steps that may merge into one there (-2, -4), from the data and the transfer function alone;
+// 1 where the block is empty (by the octree whenever it is built, UseOctree on or off alike), so
+// that samples the octree skips stay single samples in a transparent block either way.
 void PrepareFineSteps(Frame& f, const Octree& octree, double minSpacing)
 {
   const StepField* field = f.Settings.adaptiveSteps;
@@ -297,7 +298,13 @@ void PrepareFineSteps(Frame& f, const Octree& octree, double minSpacing)
           if (!empty)
           {
             fine[b] = 1 << -field->FineShiftFor(b, pi, h, minSpacing);
-            anyRow[std::size_t(k)] |= fine[b] > 1 ? 1 : 0;
+            if (fine[b] == 1)
+            {
+              // Lengthened steps: -2 or -4 where 2 or 4 nominal steps may merge into one.
+              const int coarse = field->CoarseShiftFor(b, pi, h, minSpacing);
+              fine[b] = coarse > 0 ? -(1 << coarse) : 1;
+            }
+            anyRow[std::size_t(k)] |= fine[b] != 1 ? 1 : 0;
           }
         }))
   {

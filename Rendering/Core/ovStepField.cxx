@@ -405,4 +405,22 @@ int StepField::FineShiftFor(
   return m;
 }
 
+//------------------------------------------------------------------------------
+int StepField::CoarseShiftFor(
+  std::size_t b, const PreIntegration& pi, double nominal, double minSpacing) const
+{
+  const double p = pi.Sensitivity(this->Lo[b], this->Hi[b]) * double(this->Slp[b]) * nominal *
+    nominal / minSpacing;
+  if (!(p >= 0))
+  {
+    return 0; // NaN figures: keep the nominal step
+  }
+  int m = 0;
+  while (m < MaxShift && p * std::ldexp(1.0, 2 * (m + 1)) <= CoarsePointTolerance())
+  {
+    ++m;
+  }
+  return m;
+}
+
 } // namespace ov

@@ -30,6 +30,11 @@
  *   p = Sensitivity(range) * slope * h^2 / spacing_min      (h the step in world units)
  * (the change of optical depth per step across one step) is over PointTolerance. The SIMD path
  * (ovFastPath.cxx) takes 2^-m samples of a nominal step's length / 2^-m in such blocks.
+ * CoarseShiftFor() lengthens them the other way, to the nominal step times 2^m with m in
+ * [0, MaxShift], while p * 4^m stays under CoarsePointTolerance: blocks whose values map to a
+ * constant piece of the transfer function (p = 0) or that the data crosses slowly; the SIMD path
+ * merges 2 or 4 consecutive whole steps whose samples all lie in such blocks into one sample at
+ * their centre.
  */
 #pragma once
 
@@ -69,6 +74,14 @@ public:
   /// (0.81x); 1: shell 0.66, MRI 0.33 (the fixed one-voxel steps' 0.68 and 0.58). Chosen 0.4:
   /// shell 0.27 (0.76x), MRI 0.20 (0.86x), with a margin to the 0.3 target on both.
   static constexpr double PointTolerance() { return 0.4; }
+  /// Point sampling: steps are lengthened to 2^m nominal steps while p * 4^m (the figure at the
+  /// step they would be) stays under CoarsePointTolerance. Measured (benchmark.py, 256^3 into
+  /// 512^2, one view): 0.05 merges 4 steps in nearly every block of the dense field (sample
+  /// distance 1: 9.1M samples instead of 33.7M at the same 0.259/255 RMSE) and none at sample
+  /// distance 1 on the blobs, shell and MRI, whose visible blocks have p of 0.03-5; 0.2 cut the
+  /// blobs' samples at distance 1 by 9 % for 0.067 -> 0.075 and the MRI's at 0.5 by 11 % for
+  /// 0.170 -> 0.172. Chosen 0.05: no error change measured on the benchmark.
+  static constexpr double CoarsePointTolerance() { return 0.05; }
 
   /// Computes the figures of a point-data volume (parallel, `threads` 0 = all); false (and not
   /// built) for cell data or packed voxels, which need no steps.
@@ -116,6 +129,13 @@ public:
   /// (world units), in [MinShift, 0]: shortened while the block's point-sampling figure is over
   /// PointTolerance (see the file comment). 0 for a block whose classification is constant.
   int FineShiftFor(
+    std::size_t b, const PreIntegration& pi, double nominal, double minSpacing) const;
+
+  /// log2 of the lengthened step of block b for point sampling, relative to the nominal step, in
+  /// [0, MaxShift]: the largest m with p * 4^m <= CoarsePointTolerance (p the point-sampling
+  /// figure, see the file comment); MaxShift where the classification is constant over the
+  /// block's values. 0 wherever FineShiftFor shortens.
+  int CoarseShiftFor(
     std::size_t b, const PreIntegration& pi, double nominal, double minSpacing) const;
 
 private:

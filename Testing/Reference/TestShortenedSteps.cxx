@@ -136,7 +136,8 @@ double Rmse(const std::vector<double>& ref, const ov::Image& img)
 // The defaults on the sharp-TF shell meet 0.5/255 RMSE (measured 0.24 and 0.26 with shortened
 // steps, 2.73 and 2.74 at fixed one-voxel steps); shortened steps never raise the error over fixed
 // nominal steps (by more than 0.01/255 of rounding), at nominal steps of 1 and 2 voxels, and take
-// extra samples only where the transfer function is steep (the dense field's smooth ramp: none).
+// extra samples only where the transfer function is steep (the dense field's smooth ramp: none;
+// there lengthened steps take 0.56-0.58x the samples for at most 0.05/255 more, see below).
 TEST(ShortenedSteps, DefaultsMeetBoundOnSharpShellAndNeverRaiseTheError)
 {
   for (const Case& c : Cases())
@@ -157,10 +158,12 @@ TEST(ShortenedSteps, DefaultsMeetBoundOnSharpShellAndNeverRaiseTheError)
         std::printf("%s view %d step %g: fixed RMSE %.3f (%llu samples), shortened %.3f (%llu)\n",
           c.name.c_str(), view, step, ef, static_cast<unsigned long long>(fixed.st.samples), es,
           static_cast<unsigned long long>(shortened.st.samples));
-        EXPECT_LE(es, ef + 0.01) << c.name << " view " << view << " step " << step;
+        // Lengthened steps (LengthenedStepsCutSamplesWithinBound) may cost up to 0.05/255.
+        EXPECT_LE(es, ef + (c.name == "dense" ? 0.05 : 0.01))
+          << c.name << " view " << view << " step " << step;
         if (c.name == "dense" && step == 1.0)
         {
-          EXPECT_EQ(shortened.st.samples, fixed.st.samples) << "smooth: nothing to shorten";
+          EXPECT_LT(shortened.st.samples, fixed.st.samples) << "smooth: lengthened, none shortened";
         }
         if (c.name == "sharp shell" && step == 1.0)
         {
@@ -169,6 +172,51 @@ TEST(ShortenedSteps, DefaultsMeetBoundOnSharpShellAndNeverRaiseTheError)
           EXPECT_GT(shortened.st.samples, fixed.st.samples);
         }
       }
+    }
+  }
+}
+
+// Lengthened steps (StepField::CoarseShiftFor): where the data crosses a block's values slowly
+// or they map to a constant piece of the transfer function, 2 or 4 nominal steps merge into one
+// sample. On the dense smooth field (a gentle ramp) and on a field whose values mostly lie on a
+// plateau of the transfer function, at nominal steps of 1 voxel, they cut the samples (asserted:
+// at most 0.7x and 0.8x; measured 0.58x, 0.56x and 0.74x, 0.71x in two views) and raise the
+// error against the float64 reference by at most 0.05/255 RMSE (measured: dense 0.007 -> 0.027
+// and 0.010 -> 0.034), on the plateau by at most 0.01 (constant extinction is exact at any step:
+// 0.017 -> 0.017), where fixed steps of 4 voxels err by 0.13-0.28, more than that bound.
+TEST(ShortenedSteps, LengthenedStepsCutSamplesWithinBound)
+{
+  const std::array<std::int64_t, 3> d{ 40, 36, 32 };
+  std::vector<Case> cs;
+  cs.push_back(MakeCase("dense", d, ovtest::SmoothField(d), Ramp(0.0, 0.06)));
+  // Opacity 0.08 and one colour over [0.35, 1]: a constant classification there.
+  cs.push_back(MakeCase("plateau", d, ovtest::SmoothField(d),
+    { { 0, 0.1, 0.2, 0.9, 0 }, { 0.35, 1.0, 0.6, 0.2, 0.08 }, { 1, 1.0, 0.6, 0.2, 0.08 } }));
+  const double bound = 0.05;
+  for (const Case& c : cs)
+  {
+    for (int view = 0; view < 2; ++view)
+    {
+      const ov::Camera cam =
+        ovtest::OrbitCamera(c.vol.view, 35.0 + 80 * view, 25.0 - 17 * view, 48, 48, view == 0);
+      const auto ref = ovref::Render(c.ref, cam.viewProjection, cam.width, cam.height, 1.0 / 32);
+      ov::RenderSettings rs = Defaults(c, false);
+      rs.earlyTerminationOpacity = 1.0;
+      const Result fixed = Render(c, cam, rs);
+      rs.sampleDistance = 4.0;
+      const double e4 = Rmse(ref, Render(c, cam, rs).img);
+      rs.sampleDistance = 1.0;
+      rs.adaptiveSteps = &c.field;
+      const Result adaptive = Render(c, cam, rs);
+      const double ef = Rmse(ref, fixed.img), ea = Rmse(ref, adaptive.img);
+      const double share = double(adaptive.st.samples) / double(fixed.st.samples);
+      std::printf("%s view %d: fixed RMSE %.3f (%llu samples), lengthened %.3f (%llu, %.2fx), "
+                  "fixed steps of 4: %.3f\n",
+        c.name.c_str(), view, ef, static_cast<unsigned long long>(fixed.st.samples), ea,
+        static_cast<unsigned long long>(adaptive.st.samples), share, e4);
+      EXPECT_LE(ea, ef + (c.name == "dense" ? bound : 0.01)) << c.name << " view " << view;
+      EXPECT_LE(share, c.name == "dense" ? 0.7 : 0.8) << c.name << " view " << view;
+      EXPECT_GT(e4, ef + bound) << c.name << ": the bound must be tighter than plain long steps";
     }
   }
 }
@@ -327,7 +375,7 @@ TEST(ShortenedSteps, PiecesKeepFixedStepsForNow)
 TEST(ShortenedSteps, DeterministicAndBothOrdersAgree)
 {
   auto cases = Cases();
-  for (const Case* cp : { &cases[0], &cases[3] })
+  for (const Case* cp : { &cases[0], &cases[2], &cases[3] })
   {
     const Case& c = *cp;
     for (int view = 0; view < 3; ++view)
