@@ -572,7 +572,7 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
   // on the same k and the samples in between cost nothing.
   std::int32_t group = std::numeric_limits<std::int32_t>::min(); // quad of `member`, `merge`
   VI member[4];                                                  // FineSteps of each sample
-  auto merge4 = hn::Lt(vLast, hn::Zero(di));                     // none
+  auto merge4 = hn::FirstN(di, 0);                               // none
   decltype(merge4) merge2[2] = { merge4, merge4 }, done4 = merge4, done2[2] = { merge4, merge4 };
   auto groupSteps = [&](std::int32_t q)
   {
@@ -600,7 +600,7 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
     merge4 = hn::And(hn::And(allows(0, 4), allows(1, 4)), hn::And(allows(2, 4), allows(3, 4)));
     merge2[0] = hn::AndNot(merge4, hn::And(allows(0, 2), allows(1, 2)));
     merge2[1] = hn::AndNot(merge4, hn::And(allows(2, 2), allows(3, 2)));
-    done4 = done2[0] = done2[1] = hn::Lt(vLast, hn::Zero(di));
+    done4 = done2[0] = done2[1] = hn::FirstN(di, 0);
   };
   std::int32_t k = start();
   while (true)
