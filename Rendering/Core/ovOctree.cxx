@@ -335,6 +335,27 @@ std::uint8_t Octree::ChildrenInside(std::int64_t bx, std::int64_t by, std::int64
 }
 
 //------------------------------------------------------------------------------
+bool Octree::CodeWindows(
+  const TransferFunction& tf, std::uint32_t (&start)[256], std::uint32_t (&end)[256]) const
+{
+  // A code pair's range [lo, hi] (DequantizeRange) takes lo from the low code and hi from the
+  // high one, and its window of entries i0 from lo and i1 from hi (VisibilityWindow).
+  for (int c = 0; c < 256; ++c)
+  {
+    double lo, hi;
+    this->DequantizeRange(std::uint8_t(c), std::uint8_t(c), lo, hi);
+    std::size_t i0, i1, j0, j1;
+    if (!tf.VisibilityWindow(lo, lo, i0, i1) || !tf.VisibilityWindow(hi, hi, j0, j1))
+    {
+      return false;
+    }
+    start[c] = std::uint32_t(i0);
+    end[c] = std::uint32_t(j1 + 1);
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
 std::vector<std::uint8_t> Octree::CodeVisibility(const TransferFunction* tf) const
 {
   std::vector<std::uint8_t> table;
@@ -343,13 +364,27 @@ std::vector<std::uint8_t> Octree::CodeVisibility(const TransferFunction* tf) con
     return table;
   }
   table.assign(std::size_t(1) << 16, 0);
+  std::uint32_t start[256], end[256];
+  const bool windows = !tf->HasComponents() && this->CodeWindows(*tf, start, end);
+  const std::vector<std::uint32_t>& prefix = tf->PositivePrefixCounts();
   for (int lo = 0; lo < 256; ++lo)
   {
     for (int hi = lo; hi < 256; ++hi)
     {
-      double a, b;
-      this->DequantizeRange(std::uint8_t(lo), std::uint8_t(hi), a, b);
-      table[std::size_t(lo * 256 + hi)] = std::uint8_t(tf->Visibility(a, b));
+      std::uint8_t v;
+      if (windows)
+      {
+        // TransferFunction::Visibility from the codes' windows.
+        const std::uint32_t positive = prefix[end[hi]] - prefix[start[lo]];
+        v = std::uint8_t(positive == 0 ? 0 : (positive == end[hi] - start[lo] ? 2 : 1));
+      }
+      else
+      {
+        double a, b;
+        this->DequantizeRange(std::uint8_t(lo), std::uint8_t(hi), a, b);
+        v = std::uint8_t(tf->Visibility(a, b));
+      }
+      table[std::size_t(lo * 256 + hi)] = v;
     }
   }
   return table; // lo > hi (no value): 0
@@ -496,6 +531,293 @@ bool Octree::ClassifyRow(const V& vox, bool point, const TransferFunction* tf, s
     this->Mask[b] = mask;
   }
   return noValue;
+}
+
+//------------------------------------------------------------------------------
+// Integer voxels of up to 16 bits. Everything the octree asks of a value range [lo, hi] splits
+// into a part that depends on lo alone and one that depends on hi alone: the window of table
+// entries that MayBeVisible and Visibility look at (TransferFunction::VisibilityWindow's i0 and
+// i1) and the two quantised range codes (QuantizeRange). Tables over the values hold both halves,
+// so a cell or block is judged with a few loads instead of floating-point work, with the same
+// answers. Values outside [Base, Base + Size) (voxels edited after the build) ask the function.
+struct Octree::ValueTables
+{
+  std::int64_t Base = 0, Size = 0;
+  const TransferFunction* TF = nullptr;
+  // Entries [Start[v], End[v]) for an interval that starts (Start) or ends (End) at Base + v,
+  // and the positive-entry prefix counts there.
+  std::vector<std::uint32_t> Start, End, PStart, PEnd;
+  std::vector<std::uint8_t> CodeLo,
+    CodeHi; // QuantizeRange's codes of a range starting/ending there
+
+  // Worth it where the volume has several values per table entry.
+  static bool Applies(const Volume& volume, double lo, double hi)
+  {
+    const double span = hi - lo + 1;
+    return span >= 1 && span <= 65536 && double(volume.NumberOfValues()) >= 8 * span;
+  }
+  bool Make(const Octree& tree, const TransferFunction& tf, bool codes)
+  {
+    this->TF = &tf;
+    this->Base = std::int64_t(tree.ValueMin);
+    this->Size = std::int64_t(tree.ValueMax) - this->Base + 1;
+    const std::size_t size = std::size_t(this->Size);
+    this->Start.resize(size);
+    this->End.resize(size);
+    this->PStart.resize(size);
+    this->PEnd.resize(size);
+    this->CodeLo.resize(codes ? size : 0);
+    this->CodeHi.resize(codes ? size : 0);
+    const std::vector<std::uint32_t>& prefix = tf.PositivePrefixCounts();
+    for (std::size_t v = 0; v < size; ++v)
+    {
+      const double value = double(this->Base + std::int64_t(v));
+      std::size_t i0, i1;
+      if (!tf.VisibilityWindow(value, value, i0, i1))
+      {
+        return false;
+      }
+      this->Start[v] = std::uint32_t(i0);
+      this->End[v] = std::uint32_t(i1 + 1);
+      this->PStart[v] = prefix[i0];
+      this->PEnd[v] = prefix[i1 + 1];
+      if (codes)
+      {
+        tree.QuantizeRange(value, value, this->CodeLo[v], this->CodeHi[v]);
+      }
+    }
+    return true;
+  }
+  bool In(std::int64_t v) const
+  {
+    return std::uint64_t(v - this->Base) < std::uint64_t(this->Size);
+  }
+  // TransferFunction::MayBeVisible(lo, hi) and Visibility(lo, hi), lo <= hi.
+  bool Visible(std::int64_t lo, std::int64_t hi) const
+  {
+    if (this->In(lo) && this->In(hi))
+    {
+      return this->PEnd[std::size_t(hi - this->Base)] > this->PStart[std::size_t(lo - this->Base)];
+    }
+    return this->TF->MayBeVisible(double(lo), double(hi));
+  }
+  int Visibility(std::int64_t lo, std::int64_t hi) const
+  {
+    if (this->In(lo) && this->In(hi))
+    {
+      const std::size_t l = std::size_t(lo - this->Base), h = std::size_t(hi - this->Base);
+      const std::uint32_t positive = this->PEnd[h] - this->PStart[l];
+      return positive == 0 ? 0 : (positive == this->End[h] - this->Start[l] ? 2 : 1);
+    }
+    return this->TF->Visibility(double(lo), double(hi));
+  }
+};
+
+//------------------------------------------------------------------------------
+template <typename V>
+void Octree::ClassifyRowInt(const V& vox, bool point, std::int64_t row, const ValueTables& t)
+{
+  using T = typename V::Stored;
+  // Copies, so that the loops below (stores of T) need not reload them: they vectorise.
+  const std::array<std::int64_t, 3> n = vox.Dims();
+  const std::array<std::int64_t, 3> cd = this->LevelDims[0];
+  const std::array<std::int64_t, 3> d1 = this->LevelDims[1];
+  const std::int64_t by = row % d1[1], bz = row / d1[1];
+  const std::int64_t ncx = cd[0], n0 = n[0];
+  // Value ranges of the cells of the (up to) four cell rows of this block row (q = cy + 2 cz),
+  // and their union over the rows, in the voxels' type.
+  thread_local std::vector<T> scratch;
+  scratch.resize(std::size_t(10 * ncx + 2 * n[0]));
+  T* const lo = scratch.data();
+  T* const hi = lo + 4 * ncx;
+  T* const unionLo = hi + 4 * ncx;
+  T* const unionHi = unionLo + ncx;
+  T* const colLo = unionHi + ncx;
+  T* const colHi = colLo + n[0];
+  bool present[4];
+  for (int q = 0; q < 4; ++q)
+  {
+    const std::int64_t cy = 2 * by + (q & 1), cz = 2 * bz + (q >> 1);
+    present[q] = cy < cd[1] && cz < cd[2]; // always for q = 0
+    if (!present[q])
+    {
+      continue;
+    }
+    T* const l = lo + q * ncx;
+    T* const h = hi + q * ncx;
+    if (point)
+    {
+      // A cell's range spans its eight corners: across the four point rows around the cell row,
+      // then across each pair of neighbouring columns.
+      const std::int64_t y1 = std::min(cy + 1, n[1] - 1), z1 = std::min(cz + 1, n[2] - 1);
+      const T* const r0 = vox.Row(cy, cz);
+      const T* const r1 = vox.Row(y1, cz);
+      const T* const r2 = vox.Row(cy, z1);
+      const T* const r3 = vox.Row(y1, z1);
+      for (std::int64_t x = 0; x < n0; ++x)
+      {
+        const T a = r0[x], b = r1[x], c = r2[x], d = r3[x];
+        colLo[x] = std::min(std::min(a, b), std::min(c, d));
+        colHi[x] = std::max(std::max(a, b), std::max(c, d));
+      }
+      const std::int64_t pairs = std::min(ncx, n0 - 1); // cells with a point on the right
+      for (std::int64_t x = 0; x < pairs; ++x)
+      {
+        l[x] = std::min(colLo[x], colLo[x + 1]);
+        h[x] = std::max(colHi[x], colHi[x + 1]);
+      }
+      for (std::int64_t x = pairs; x < ncx; ++x)
+      {
+        l[x] = colLo[x];
+        h[x] = colHi[x];
+      }
+    }
+    else
+    {
+      const T* const r = vox.Row(cy, cz);
+      std::copy(r, r + ncx, l);
+      std::copy(r, r + ncx, h);
+    }
+    if (q == 0)
+    {
+      std::copy(l, l + ncx, unionLo);
+      std::copy(h, h + ncx, unionHi);
+    }
+    else
+    {
+      for (std::int64_t x = 0; x < ncx; ++x)
+      {
+        unionLo[x] = std::min(l[x], unionLo[x]);
+        unionHi[x] = std::max(h[x], unionHi[x]);
+      }
+    }
+  }
+
+  // Every value lies in [Base, Base + Size): the build's value range. (Locals throughout: the
+  // byte stores below may alias anything, so members would be reloaded at every block.)
+  const std::int64_t base = t.Base;
+  const std::uint32_t* const start = t.Start.data();
+  const std::uint32_t* const end = t.End.data();
+  const std::uint32_t* const pStart = t.PStart.data();
+  const std::uint32_t* const pEnd = t.PEnd.data();
+  const std::uint8_t* const codeOfLo = t.CodeLo.data();
+  const std::uint8_t* const codeOfHi = t.CodeHi.data();
+  const std::size_t b0 = this->MaskIndex(0, by, bz);
+  std::uint8_t* const mask = this->Mask.data() + b0;
+  std::uint8_t* const codeLo = this->RangeLo.data() + b0;
+  std::uint8_t* const codeHi = this->RangeHi.data() + b0;
+  // The children inside the grid: all but in the last block of the row (x) and on the grid's
+  // far faces (y, z).
+  const std::uint8_t insideYZ = this->ChildrenInside(0, by, bz);
+  const std::int64_t blocks = d1[0];
+  const std::int64_t pairs = ncx / 2; // blocks with both x children
+  for (std::int64_t bx = 0; bx < blocks; ++bx)
+  {
+    const std::int64_t x0 = 2 * bx;
+    const bool two = bx < pairs;
+    const std::int64_t x1 = two ? x0 + 1 : x0;
+    const std::int64_t l = std::int64_t(std::min(unionLo[x0], unionLo[x1])) - base;
+    const std::int64_t h = std::int64_t(std::max(unionHi[x0], unionHi[x1])) - base;
+    codeLo[bx] = codeOfLo[l];
+    codeHi[bx] = codeOfHi[h];
+    // One test over the block's exact range decides all its cells where it is transparent or
+    // visible throughout; only blocks on the edge test each cell.
+    const std::uint32_t positive = pEnd[h] - pStart[l];
+    std::uint8_t m = 0;
+    if (positive == end[h] - start[l])
+    {
+      m = two ? insideYZ : std::uint8_t(insideYZ & 0x55u);
+    }
+    else if (positive > 0)
+    {
+      for (int q = 0; q < 4; ++q)
+      {
+        if (!present[q])
+        {
+          continue;
+        }
+        const T* const ql = lo + q * ncx + x0;
+        const T* const qh = hi + q * ncx + x0;
+        if (pEnd[std::int64_t(qh[0]) - base] > pStart[std::int64_t(ql[0]) - base])
+        {
+          m |= std::uint8_t(1u << (q << 1));
+        }
+        if (two && pEnd[std::int64_t(qh[1]) - base] > pStart[std::int64_t(ql[1]) - base])
+        {
+          m |= std::uint8_t(2u << (q << 1));
+        }
+      }
+    }
+    mask[bx] = m;
+  }
+}
+
+//------------------------------------------------------------------------------
+template <typename V>
+std::uint8_t Octree::ClassifyBlockInt(const V& vox, bool point, std::int64_t bx, std::int64_t by,
+  std::int64_t bz, const ValueTables& t) const
+{
+  using T = typename V::Stored;
+  const auto& n = vox.Dims();
+  // The points (or cell values) the block's cells read, indices clamped to the grid: a clamped
+  // cell outside the grid reads a subset of its neighbour's values, so the union over all eight
+  // is the block's range, and only the cells inside take a bit.
+  const int span = point ? 3 : 2;
+  std::int64_t xs[3], ys[3], zs[3];
+  for (int d = 0; d < span; ++d)
+  {
+    xs[d] = std::min(2 * bx + d, n[0] - 1);
+    ys[d] = std::min(2 * by + d, n[1] - 1);
+    zs[d] = std::min(2 * bz + d, n[2] - 1);
+  }
+  T p[3][3][3];
+  for (int dz = 0; dz < span; ++dz)
+  {
+    for (int dy = 0; dy < span; ++dy)
+    {
+      const T* const r = vox.Row(ys[dy], zs[dz]);
+      for (int dx = 0; dx < span; ++dx)
+      {
+        p[dz][dy][dx] = r[xs[dx]];
+      }
+    }
+  }
+  std::int64_t cellLo[8], cellHi[8];
+  std::int64_t blockLo = std::numeric_limits<std::int64_t>::max();
+  std::int64_t blockHi = std::numeric_limits<std::int64_t>::lowest();
+  for (int c = 0; c < 8; ++c)
+  {
+    const int cx = c & 1, cy = (c >> 1) & 1, cz = c >> 2;
+    T mn = p[cz][cy][cx], mx = mn;
+    if (point)
+    {
+      for (int k = 1; k < 8; ++k)
+      {
+        const T v = p[cz + (k >> 2)][cy + ((k >> 1) & 1)][cx + (k & 1)];
+        mn = v < mn ? v : mn;
+        mx = v > mx ? v : mx;
+      }
+    }
+    cellLo[c] = mn;
+    cellHi[c] = mx;
+    blockLo = std::min(blockLo, cellLo[c]);
+    blockHi = std::max(blockHi, cellHi[c]);
+  }
+  const std::uint8_t inside = this->ChildrenInside(bx, by, bz);
+  const int visibility = t.Visibility(blockLo, blockHi);
+  if (visibility != 1)
+  {
+    return visibility == 2 ? inside : std::uint8_t(0);
+  }
+  std::uint8_t mask = 0;
+  for (int c = 0; c < 8; ++c)
+  {
+    if (((inside >> c) & 1u) && t.Visible(cellLo[c], cellHi[c]))
+    {
+      mask |= std::uint8_t(1u << c);
+    }
+  }
+  return mask;
 }
 
 //------------------------------------------------------------------------------
@@ -741,7 +1063,16 @@ bool Octree::Build(const Volume& volume, const TransferFunction* tf, int threads
 
   const auto d1 = this->LevelDims[1];
   const bool point = volume.centering == Centering::Point;
-  const std::vector<std::uint8_t> codes = this->CodeVisibility(tf);
+  // Integers of up to 16 bits: per-value tables (ValueTables) instead of the code table.
+  ValueTables values;
+  const bool small = volume.components == 1 && volume.scalarComponent == 0 &&
+    (volume.type == VoxelType::UInt8 || volume.type == VoxelType::Int8 ||
+      volume.type == VoxelType::UInt16 || volume.type == VoxelType::Int16);
+  const bool byValue = !this->Packed && small && !tf->HasComponents() &&
+    ValueTables::Applies(volume, this->ValueMin, this->ValueMax) &&
+    values.Make(*this, *tf, /*codes=*/true);
+  const std::vector<std::uint8_t> codes =
+    byValue ? std::vector<std::uint8_t>() : this->CodeVisibility(tf);
   DispatchVoxels(volume,
     [&](const auto& vox)
     {
@@ -749,6 +1080,15 @@ bool Octree::Build(const Volume& volume, const TransferFunction* tf, int threads
       ChunkedParallelFor(d1[1] * d1[2], threads, progress, 0.3, 0.95,
         [&](std::int64_t row)
         {
+          if constexpr (std::is_integral_v<Stored> && sizeof(Stored) <= 2)
+          {
+            if (byValue)
+            {
+              this->ClassifyRowInt(vox, point, row, values);
+              this->RowNoValue[std::size_t(row)] = 0; // every integer is a value
+              return;
+            }
+          }
           if constexpr (std::is_arithmetic_v<Stored> && !IsPackedStorage<Stored>)
           {
             this->RowNoValue[std::size_t(row)] =
@@ -797,15 +1137,22 @@ void Octree::Reclassify(const Volume& volume, const TransferFunction& tf, int th
   // classification, as a prefix count; empty when that is unknown or the tables are not
   // comparable entry by entry (another range or size): then every cell is revisited.
   std::vector<std::uint32_t> changes;
+  // Whether the entries of positive opacity now are a subset (shrank) or a superset (grew) of
+  // those of the last classification: then a cell that was empty (visible) stays so.
+  bool shrank = false, grew = false;
   const std::vector<std::uint32_t>& now = tf.PositivePrefixCounts();
   if (!components && this->ClassifiedKnown && tf.RangeMin() == this->ClassifiedMin &&
     tf.RangeMax() == this->ClassifiedMax && now.size() == this->ClassifiedPrefix.size())
   {
     const std::vector<std::uint32_t>& was = this->ClassifiedPrefix;
     changes.assign(now.size(), 0);
+    shrank = grew = true;
     for (std::size_t i = 0; i + 1 < now.size(); ++i)
     {
-      changes[i + 1] = changes[i] + ((now[i + 1] - now[i]) != (was[i + 1] - was[i]) ? 1u : 0u);
+      const bool positiveNow = now[i + 1] != now[i], positiveWas = was[i + 1] != was[i];
+      changes[i + 1] = changes[i] + (positiveNow != positiveWas ? 1u : 0u);
+      shrank = shrank && (positiveWas || !positiveNow);
+      grew = grew && (positiveNow || !positiveWas);
     }
   }
   // A pair of range codes judged: bits 0-1 its visibility under tf (0 transparent, 1 mixed,
@@ -837,11 +1184,30 @@ void Octree::Reclassify(const Volume& volume, const TransferFunction& tf, int th
   if (!components && this->Mask.size() >= (std::size_t(1) << 16))
   {
     table.assign(std::size_t(1) << 16, 0);
-    for (int lo = 0; lo < 256; ++lo)
+    std::uint32_t start[256], end[256];
+    if (this->CodeWindows(tf, start, end))
     {
-      for (int hi = lo; hi < 256; ++hi)
+      // judge() from the codes' windows: the same answers at a few loads each.
+      for (int lo = 0; lo < 256; ++lo)
       {
-        table[std::size_t(lo * 256 + hi)] = std::uint8_t(judge(lo, hi));
+        for (int hi = lo; hi < 256; ++hi)
+        {
+          const std::uint32_t s = start[lo], e = end[hi];
+          const std::uint32_t positive = now[e] - now[s];
+          const bool changed = changes.empty() || changes[e] > changes[s];
+          table[std::size_t(lo * 256 + hi)] =
+            std::uint8_t((positive == 0 ? 0 : (positive == e - s ? 2 : 1)) | (changed ? 4 : 0));
+        }
+      }
+    }
+    else
+    {
+      for (int lo = 0; lo < 256; ++lo)
+      {
+        for (int hi = lo; hi < 256; ++hi)
+        {
+          table[std::size_t(lo * 256 + hi)] = std::uint8_t(judge(lo, hi));
+        }
       }
     }
   }
@@ -851,71 +1217,104 @@ void Octree::Reclassify(const Volume& volume, const TransferFunction& tf, int th
   const auto& d1 = this->LevelDims[1];
   const auto& dK = this->LevelDims[std::size_t(this->Coarse)];
   const int s = this->Coarse - 1;
+  const bool point = volume.centering == Centering::Point;
   // Per row of coarse cells: level-1 cells revisited, read, and whether a mask changed.
   std::vector<std::uint64_t> revisited(std::size_t(dK[1] * dK[2]), 0);
   std::vector<std::uint64_t> read(revisited.size(), 0);
   std::vector<std::uint8_t> recounted(revisited.size(), 0);
-  ParallelFor(dK[1] * dK[2], threads,
-    [&](std::int64_t row)
+  DispatchVoxels(volume,
+    [&](const auto& vox)
     {
-      const std::int64_t cy = row % dK[1], cz = row / dK[1];
-      const std::int64_t y1 = std::min((cy + 1) << s, d1[1]), z1 = std::min((cz + 1) << s, d1[2]);
-      std::uint64_t nRevisited = 0, nRead = 0;
-      for (std::int64_t cx = 0; cx < dK[0]; ++cx)
+      using Stored = typename std::decay_t<decltype(vox)>::Stored;
+      constexpr bool smallInteger = std::is_integral_v<Stored> && sizeof(Stored) <= 2;
+      // Integers of up to 16 bits: blocks read in their type and judged by value tables.
+      ValueTables values;
+      bool byValue = false;
+      if constexpr (smallInteger)
       {
-        const std::size_t c = LinearIndex(dK, cx, cy, cz);
-        const bool dirty = this->CoarseDirty[c] != 0;
-        if (!dirty && !(lookup(this->CoarseLo[c], this->CoarseHi[c]) & 4))
+        byValue = !components && ValueTables::Applies(volume, this->ValueMin, this->ValueMax) &&
+          values.Make(*this, tf, /*codes=*/false);
+      }
+      auto classify = [&](std::int64_t bx, std::int64_t by, std::int64_t bz) -> std::uint8_t
+      {
+        if constexpr (smallInteger)
         {
-          continue; // no cell inside can have changed
-        }
-        const std::int64_t x0 = cx << s, x1 = std::min((cx + 1) << s, d1[0]);
-        bool changed = false;
-        for (std::int64_t bz = cz << s; bz < z1; ++bz)
-        {
-          for (std::int64_t by = cy << s; by < y1; ++by)
+          if (byValue)
           {
-            // A block whose range is visible throughout holds only non-empty cells, unless one
-            // of them has no value at all (NaN only).
-            const bool full = !this->RowNoValue[std::size_t(bz * d1[1] + by)];
-            for (std::int64_t bx = x0; bx < x1; ++bx)
-            {
-              const std::size_t b = this->MaskIndex(bx, by, bz);
-              const int j = lookup(this->RangeLo[b], this->RangeHi[b]);
-              if (!dirty && !(j & 4))
-              {
-                continue;
-              }
-              ++nRevisited;
-              const int visibility = j & 3;
-              std::uint8_t mask;
-              if (visibility == 0)
-              {
-                mask = 0;
-              }
-              else if (full && visibility == 2)
-              {
-                mask = this->ChildrenInside(bx, by, bz);
-              }
-              else
-              {
-                ++nRead;
-                mask = this->ClassifyBlock(volume, &tf, bx, by, bz, /*storeRange=*/false);
-              }
-              changed = changed || mask != this->Mask[b];
-              this->Mask[b] = mask;
-            }
+            return this->ClassifyBlockInt(vox, point, bx, by, bz, values);
           }
         }
-        this->CoarseDirty[c] = 0;
-        if (changed)
+        return this->ClassifyBlock(volume, &tf, bx, by, bz, /*storeRange=*/false);
+      };
+      ParallelFor(dK[1] * dK[2], threads,
+        [&](std::int64_t row)
         {
-          this->RecountCoarse(cx, cy, cz);
-          recounted[std::size_t(row)] = 1;
-        }
-      }
-      revisited[std::size_t(row)] = nRevisited;
-      read[std::size_t(row)] = nRead;
+          const std::int64_t cy = row % dK[1], cz = row / dK[1];
+          const std::int64_t y1 = std::min((cy + 1) << s, d1[1]);
+          const std::int64_t z1 = std::min((cz + 1) << s, d1[2]);
+          std::uint64_t nRevisited = 0, nRead = 0;
+          for (std::int64_t cx = 0; cx < dK[0]; ++cx)
+          {
+            const std::size_t c = LinearIndex(dK, cx, cy, cz);
+            const bool dirty = this->CoarseDirty[c] != 0;
+            if (!dirty && !(lookup(this->CoarseLo[c], this->CoarseHi[c]) & 4))
+            {
+              continue; // no cell inside can have changed
+            }
+            const std::int64_t x0 = cx << s, x1 = std::min((cx + 1) << s, d1[0]);
+            bool changed = false;
+            for (std::int64_t bz = cz << s; bz < z1; ++bz)
+            {
+              for (std::int64_t by = cy << s; by < y1; ++by)
+              {
+                // A block whose range is visible throughout holds only non-empty cells, unless
+                // one of them has no value at all (NaN only).
+                const bool full = !this->RowNoValue[std::size_t(bz * d1[1] + by)];
+                for (std::int64_t bx = x0; bx < x1; ++bx)
+                {
+                  const std::size_t b = this->MaskIndex(bx, by, bz);
+                  const int j = lookup(this->RangeLo[b], this->RangeHi[b]);
+                  if (!dirty && !(j & 4))
+                  {
+                    continue;
+                  }
+                  ++nRevisited;
+                  const int visibility = j & 3;
+                  const std::uint8_t was = this->Mask[b];
+                  std::uint8_t mask;
+                  if (visibility == 0)
+                  {
+                    mask = 0;
+                  }
+                  else if (full && visibility == 2)
+                  {
+                    mask = this->ChildrenInside(bx, by, bz);
+                  }
+                  else if (!dirty &&
+                    ((shrank && was == 0) || (grew && was == this->ChildrenInside(bx, by, bz))))
+                  {
+                    continue; // empty (or all visible) before, and so now
+                  }
+                  else
+                  {
+                    ++nRead;
+                    mask = classify(bx, by, bz);
+                  }
+                  changed = changed || mask != was;
+                  this->Mask[b] = mask;
+                }
+              }
+            }
+            this->CoarseDirty[c] = 0;
+            if (changed)
+            {
+              this->RecountCoarse(cx, cy, cz);
+              recounted[std::size_t(row)] = 1;
+            }
+          }
+          revisited[std::size_t(row)] = nRevisited;
+          read[std::size_t(row)] = nRead;
+        });
     });
   for (std::size_t r = 0; r < revisited.size(); ++r)
   {

@@ -198,10 +198,25 @@ private:
   template <typename V>
   bool ClassifyRow(const V& vox, bool point, const TransferFunction* tf, std::int64_t row,
     const std::uint8_t* codeVisibility);
+  // Integer voxels of up to 16 bits: per-value tables of what the range codes and the visibility
+  // tests read for an interval that starts or ends at a value (ovOctree.cxx).
+  struct ValueTables;
+  // Build()'s path for such voxels: ClassifyRow's result from the volume's rows in the voxels'
+  // own type and table lookups (no conversion, no per-cell floating-point test).
+  template <typename V>
+  void ClassifyRowInt(const V& vox, bool point, std::int64_t row, const ValueTables& t);
+  // Reclassify()'s read of level-1 cell (bx, by, bz) of such voxels: ClassifyBlock's mask.
+  template <typename V>
+  std::uint8_t ClassifyBlockInt(const V& vox, bool point, std::int64_t bx, std::int64_t by,
+    std::int64_t bz, const ValueTables& t) const;
   // TransferFunction::Visibility of every pair of quantised range codes (lo * 256 + hi), so that
   // a block's range is judged with one load; empty when the volume has too few blocks to repay
   // the 2^15 tests.
   std::vector<std::uint8_t> CodeVisibility(const TransferFunction* tf) const;
+  // The window of table entries (TransferFunction::VisibilityWindow) of a range of quantised
+  // codes [lo, hi] is [start[lo], end[hi]); false where the function has no window.
+  bool CodeWindows(
+    const TransferFunction& tf, std::uint32_t (&start)[256], std::uint32_t (&end)[256]) const;
   // The children of level-1 cell (bx, by, bz) inside the grid, as mask bits.
   std::uint8_t ChildrenInside(std::int64_t bx, std::int64_t by, std::int64_t bz) const;
   void QuantizeRange(double lo, double hi, std::uint8_t& qlo, std::uint8_t& qhi) const;

@@ -167,6 +167,10 @@ std::int64_t StepField::Compute(
           {
             for (std::int64_t bj = bj0; bj <= bj1; ++bj)
             {
+              // Runs of wanted blocks, joined across gaps of up to MaxGap blocks (computed with
+              // their neighbours, not stored): short runs cost the row passes' set-up more than
+              // their points.
+              constexpr std::int64_t MaxGap = 3;
               const unsigned char* w = want.data() + (bj - bj0) * wi;
               for (std::int64_t a = 0; a < wi;)
               {
@@ -176,11 +180,11 @@ std::int64_t StepField::Compute(
                   continue;
                 }
                 std::int64_t e = a;
-                while (e + 1 < wi && w[e + 1])
+                for (std::int64_t next = a + 1; next < wi && next <= e + MaxGap + 1; ++next)
                 {
-                  ++e;
+                  e = w[next] ? next : e;
                 }
-                this->ComputeBox(vox, bk, bi0 + a, bi0 + e, bj, bj);
+                this->ComputeBox(vox, bk, bi0 + a, bi0 + e, bj, bj, w + a);
                 a = e + 1;
               }
             }
@@ -195,7 +199,7 @@ std::int64_t StepField::Compute(
 //------------------------------------------------------------------------------
 template <typename Vox>
 void StepField::ComputeBox(const Vox& vox, std::int64_t bk, std::int64_t bi0, std::int64_t bi1,
-  std::int64_t bj0, std::int64_t bj1)
+  std::int64_t bj0, std::int64_t bj1, const unsigned char* store)
 {
   const std::int64_t B = std::int64_t(1) << Level;
   const auto& n = vox.Dims();
@@ -213,12 +217,21 @@ void StepField::ComputeBox(const Vox& vox, std::int64_t bk, std::int64_t bi0, st
   const std::int64_t iBegin = bi0 * B, iEnd = std::min(bi1 * B + B, n[0] - 1);
   const std::int64_t xLast = n[0] - 1; // points i < xLast have a forward neighbour
   // Integers of up to 16 bits in single precision: their differences (at most four
-  // terms) are exact in float, so the figures equal double's, at twice the vector width.
+  // terms) are exact in float, so the figures equal double's, at twice the vector width; those
+  // of 8 bits in 16-bit integers (differences of at most 510), at twice the width again.
   using T = typename std::decay_t<decltype(vox)>::Stored;
-  using R = std::conditional_t<std::is_integral_v<T> && sizeof(T) <= 2, float, double>;
+  using R = std::conditional_t<std::is_integral_v<T> && sizeof(T) == 1, std::int16_t,
+    std::conditional_t<std::is_integral_v<T> && sizeof(T) == 2, float, double>>;
   const std::size_t points = static_cast<std::size_t>(n[0]);
-  std::vector<R> rv(points), rc(points), rg(points);
+  // Every entry read is written first for this row (v over the box and a point beyond it, c and
+  // g over the box): scratch kept per thread, not cleared.
+  thread_local std::vector<R> rv, rc, rg;
+  rv.resize(points);
+  rc.resize(points);
+  rg.resize(points);
   auto raise = [](auto& m, auto x) { m = x > m ? x : m; };
+  // |x| as std::fabs gives it wherever raise() can tell (NaN stays NaN, -0 loses to 0).
+  auto fabs = [](auto x) { return R(x < 0 ? -x : x); };
   auto d = [](T x)
   {
     if constexpr (std::is_arithmetic_v<T>)
@@ -264,73 +277,80 @@ void StepField::ComputeBox(const Vox& vox, std::int64_t bk, std::int64_t bi0, st
       }
       for (std::int64_t i = std::max<std::int64_t>(iBegin, 1); i <= fEnd; ++i)
       {
-        raise(c[i], std::fabs(v[i + 1] - 2 * v[i] + v[i - 1]));
+        raise(c[i], fabs(v[i + 1] - 2 * v[i] + v[i - 1]));
       }
       if (hasYm && hasYp)
       {
         for (std::int64_t i = iBegin; i <= iEnd; ++i)
         {
-          raise(c[i], std::fabs(d(yp[i]) - 2 * v[i] + d(ym[i])));
+          raise(c[i], fabs(d(yp[i]) - 2 * v[i] + d(ym[i])));
         }
       }
       if (hasZm && hasZp)
       {
         for (std::int64_t i = iBegin; i <= iEnd; ++i)
         {
-          raise(c[i], std::fabs(d(zp[i]) - 2 * v[i] + d(zm[i])));
+          raise(c[i], fabs(d(zp[i]) - 2 * v[i] + d(zm[i])));
         }
       }
       if (hasYp)
       {
         for (std::int64_t i = iBegin; i <= fEnd; ++i)
         {
-          raise(c[i], std::fabs(d(yp[i + 1]) - v[i + 1] - d(yp[i]) + v[i]));
+          raise(c[i], fabs(d(yp[i + 1]) - v[i + 1] - d(yp[i]) + v[i]));
         }
       }
       if (hasYp && hasZp)
       {
         for (std::int64_t i = iBegin; i <= iEnd; ++i)
         {
-          raise(c[i], std::fabs(d(yzp[i]) - d(yp[i]) - d(zp[i]) + v[i]));
+          raise(c[i], fabs(d(yzp[i]) - d(yp[i]) - d(zp[i]) + v[i]));
         }
       }
       if (hasZp)
       {
         for (std::int64_t i = iBegin; i <= fEnd; ++i)
         {
-          raise(c[i], std::fabs(d(zp[i + 1]) - v[i + 1] - d(zp[i]) + v[i]));
+          raise(c[i], fabs(d(zp[i + 1]) - v[i + 1] - d(zp[i]) + v[i]));
         }
       }
       for (std::int64_t i = iBegin; i <= fEnd; ++i)
       {
-        raise(g[i], std::fabs(v[i + 1] - v[i]));
+        raise(g[i], fabs(v[i + 1] - v[i]));
       }
       if (hasYp)
       {
         for (std::int64_t i = iBegin; i <= iEnd; ++i)
         {
-          raise(g[i], std::fabs(d(yp[i]) - v[i]));
+          raise(g[i], fabs(d(yp[i]) - v[i]));
         }
       }
       if (hasZp)
       {
         for (std::int64_t i = iBegin; i <= iEnd; ++i)
         {
-          raise(g[i], std::fabs(d(zp[i]) - v[i]));
+          raise(g[i], fabs(d(zp[i]) - v[i]));
         }
       }
       // Block bi holds points [bi B, bi B + B] (a boundary point belongs to both its
       // blocks), the last block up to the last point.
       for (std::int64_t bi = bi0; bi <= bi1; ++bi)
       {
-        double bl = std::numeric_limits<double>::infinity(), bh = -bl, bc = 0, bg = 0;
-        for (std::int64_t i = bi * B; i <= std::min(bi * B + B, xLast); ++i)
+        // In R (exact: every block has a point, and double(R) is monotonic).
+        R ml = std::numeric_limits<R>::has_infinity ? std::numeric_limits<R>::infinity()
+                                                    : std::numeric_limits<R>::max();
+        R mh = std::numeric_limits<R>::has_infinity ? -std::numeric_limits<R>::infinity()
+                                                    : std::numeric_limits<R>::lowest();
+        R mc = 0, mg = 0;
+        const std::int64_t iLast = std::min(bi * B + B, xLast);
+        for (std::int64_t i = bi * B; i <= iLast; ++i)
         {
-          bl = v[i] < bl ? v[i] : bl;
-          bh = v[i] > bh ? v[i] : bh;
-          raise(bc, double(c[i]));
-          raise(bg, double(g[i]));
+          ml = v[i] < ml ? v[i] : ml;
+          mh = v[i] > mh ? v[i] : mh;
+          raise(mc, c[i]);
+          raise(mg, g[i]);
         }
+        const double bl = double(ml), bh = double(mh), bc = double(mc), bg = double(mg);
         for (std::int64_t bj : { bjA, bjB })
         {
           if (bj < bj0 || bj > bj1)
@@ -351,6 +371,10 @@ void StepField::ComputeBox(const Vox& vox, std::int64_t bk, std::int64_t bi0, st
     for (std::int64_t bi = bi0; bi <= bi1; ++bi)
     {
       const std::size_t src = std::size_t((bj - bj0) * wi + (bi - bi0));
+      if (store && !store[src])
+      {
+        continue;
+      }
       const std::size_t dst = this->Index(bi, bj, bk);
       this->Lo[dst] = Down(lo[src]);
       this->Hi[dst] = Up(hi[src]);

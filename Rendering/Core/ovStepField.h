@@ -124,9 +124,11 @@ private:
   // those it asks for that are not computed yet; returns how many it computed.
   std::int64_t Compute(const Volume& volume, const std::array<std::int64_t, 6>& blocks, int threads,
     const Need* needed);
+  // The figures of blocks [bi0, bi1] x [bj0, bj1] of slab bk; with `store` (a flag per block
+  // of the box, row by row), only those flagged are stored and marked computed.
   template <typename Vox>
   void ComputeBox(const Vox& vox, std::int64_t bk, std::int64_t bi0, std::int64_t bi1,
-    std::int64_t bj0, std::int64_t bj1);
+    std::int64_t bj0, std::int64_t bj1, const unsigned char* store = nullptr);
 
   std::array<std::int64_t, 3> Blocks{ 0, 0, 0 };
   std::array<std::int64_t, 3> Cells{ 0, 0, 0 };

@@ -12,3 +12,8 @@ target_link_libraries(ovRenderScene PRIVATE OctreeVolumeCore PNG::PNG)
 add_executable(ovReferenceRender ovReferenceRender.cxx)
 target_include_directories(ovReferenceRender PRIVATE ../Reference)
 target_link_libraries(ovReferenceRender PRIVATE OctreeVolumeCore)
+
+# The mapper's octree stage (build, lazy step figures, opacity edits) on mapper_latency.py's scene.
+add_executable(ovLatencyBenchmark ovLatencyBenchmark.cxx)
+target_include_directories(ovLatencyBenchmark PRIVATE ../Core)
+target_link_libraries(ovLatencyBenchmark PRIVATE OctreeVolumeCore)

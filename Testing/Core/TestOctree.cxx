@@ -530,3 +530,83 @@ TEST(TransferFunction, AlwaysVisibleHoldsOnEverySubInterval)
   EXPECT_FALSE(tf.AlwaysVisible(0.9, 0.1)) << "empty interval";
   EXPECT_FALSE(tf.AlwaysVisible(std::nan(""), 1));
 }
+
+// Integer voxels of up to 16 bits take per-value tables (build and re-derivation): equal to the
+// brute force and to a rebuild for every type and centering, odd sizes, both threads counts,
+// with the table of range codes (>= 2^16 level-1 cells) and without, and with voxels edited to
+// values outside the range seen at the build (the tables then ask the function).
+TEST(Octree, IntegerVoxelsByValueTablesEqualBruteForce)
+{
+  std::mt19937 rng(41);
+  auto randomTF = [&](double lo, double hi)
+  {
+    std::vector<float> op(300), rgb(3 * 300, 1.f);
+    for (std::size_t i = 0; i < op.size();)
+    {
+      const std::size_t run = 1 + rng() % 50;
+      const float value = rng() % 2 ? 0.f : 0.2f;
+      for (std::size_t e = i; e < std::min(op.size(), i + run); ++e)
+      {
+        op[e] = value;
+      }
+      i += run;
+    }
+    ov::TransferFunction tf;
+    tf.SetTables(lo, hi, rgb, op);
+    return tf;
+  };
+  struct Case
+  {
+    std::array<std::int64_t, 3> dims;
+    ov::VoxelType type;
+    ov::Centering centering;
+    double lo, hi; // value range of the field
+  };
+  for (const Case& c : { Case{ { 41, 33, 29 }, ov::VoxelType::UInt8, ov::Centering::Point, 0, 255 },
+         Case{ { 84, 83, 82 }, ov::VoxelType::UInt8, ov::Centering::Point, 3, 250 },
+         Case{ { 37, 30, 21 }, ov::VoxelType::Int8, ov::Centering::Point, -120, 110 },
+         Case{ { 36, 25, 27 }, ov::VoxelType::Int8, ov::Centering::Cell, -128, 127 },
+         Case{ { 45, 31, 20 }, ov::VoxelType::UInt16, ov::Centering::Point, 100, 2000 },
+         Case{ { 40, 29, 33 }, ov::VoxelType::Int16, ov::Centering::Cell, -900, 700 },
+         Case{ { 1, 40, 60 }, ov::VoxelType::UInt8, ov::Centering::Point, 0, 200 } })
+  {
+    OwnedVolume vol = ovtest::MakeVolume(c.dims, c.type, c.centering,
+      [&](std::int64_t i, std::int64_t j, std::int64_t k)
+      {
+        const double f = ovtest::SmoothField(c.dims)(i, j, k);
+        return std::round(c.lo + (c.hi - c.lo) * std::clamp(f, 0.0, 1.0));
+      });
+    ov::TransferFunction tf = ovtest::RampTF(c.lo, c.hi, 0.5, 0.5);
+    for (int threads : { 1, 2 })
+    {
+      ov::Octree tree;
+      ASSERT_TRUE(tree.Build(vol.view, &tf, threads));
+      ExpectConsistent(tree, vol.view, &tf);
+    }
+    ov::Octree tree;
+    ASSERT_TRUE(tree.Build(vol.view, &tf, 2));
+    for (int edit = 0; edit < 8; ++edit)
+    {
+      if (edit == 5)
+      {
+        // Values beyond the build's range (as far as the type allows), updated in place.
+        const double far = c.type == ov::VoxelType::UInt8 ? 255
+          : c.type == ov::VoxelType::Int8                 ? -128
+                                                          : c.hi + 3000;
+        for (int e = 0; e < 20; ++e)
+        {
+          const std::int64_t i = rng() % c.dims[0], j = rng() % c.dims[1], k = rng() % c.dims[2];
+          vol.Set(i, j, k, e % 2 ? far : c.lo);
+          tree.UpdateVoxel(vol.view, &tf, i, j, k);
+        }
+      }
+      tf = edit % 3 == 0 ? ovtest::RampTF(c.lo, c.hi, 0.5 + 0.03 * edit, 0.5)
+                         : randomTF(c.lo - 10, c.hi + 10 * (edit % 2));
+      tree.Reclassify(vol.view, tf, 1 + edit % 2);
+      ov::Octree fresh;
+      ASSERT_TRUE(fresh.Build(vol.view, &tf));
+      ExpectSameTree(tree, fresh);
+      ExpectConsistent(tree, vol.view, &tf);
+    }
+  }
+}
