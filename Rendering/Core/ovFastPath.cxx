@@ -197,6 +197,11 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
   LaneRay<T> lane[kLanes];
   alignas(64) float base[kLanes], anchor[kLanes], o[3][kLanes], d[3][kLanes], eye[3][kLanes];
   alignas(64) std::int32_t lo[kLanes], hi[kLanes], last[kLanes], live[kLanes];
+  // Shortened steps: each lane's ray in double (grid coordinates) and the distance of its sample
+  // 0 (see fineBlocks), and whether its first / last step is partial (a piece's step at a shared
+  // face is whole, as in the whole volume, and is shortened like any other).
+  alignas(64) double oD[3][kLanes], dD[3][kLanes], tD[kLanes];
+  alignas(64) std::int32_t cutLo[kLanes], cutHi[kLanes];
   const double h = f.Settings.sampleDistance;
   bool anyLive = false;
   for (int l = 0; l < kLanes; ++l)
@@ -204,10 +209,13 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
     LaneRay<T>& L = lane[l];
     live[l] = 0;
     lo[l] = hi[l] = last[l] = -1;
+    cutLo[l] = cutHi[l] = 1;
     base[l] = anchor[l] = 0;
+    tD[l] = 0;
     for (int a = 0; a < 3; ++a)
     {
       o[a][l] = d[a][l] = eye[a][l] = 0;
+      oD[a][l] = dD[a][l] = 0;
     }
     if (!cast[l] || !MakeRay(f, px[l], py[l], L.Ray, L.NearP, L.Dir))
     {
@@ -224,10 +232,13 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
     }
     t0 = L.Stretches[0][0];
     t1 = L.Stretches[0][1];
+    const double s0 = t0, s1 = t1;
     if (!Compositor::MidpointGrid && !WholeStepsAtPieceFaces(f, L.Ray, t0, t1))
     {
       continue;
     }
+    cutLo[l] = s0 == L.Ray.pieceStart && t0 > L.Ray.freeStart ? 0 : 1;
+    cutHi[l] = s1 == L.Ray.pieceEnd && t1 < L.Ray.freeEnd ? 0 : 1;
     const SampleGrid& g = L.Grid.emplace(t0, t1, h, L.Ray.anchor, Compositor::MidpointGrid);
     if (g.Count <= 0 || double(g.Count) > 4194304.0)
     {
@@ -249,8 +260,11 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
     lo[l] = std::int32_t(L.Lo);
     hi[l] = std::int32_t(L.Hi);
     last[l] = std::int32_t(g.Count - 1);
+    tD[l] = g.A + (double(g.J0) + (Compositor::MidpointGrid ? 0.5 : -0.5)) * h;
     for (int a = 0; a < 3; ++a)
     {
+      oD[a][l] = L.Ray.o[a];
+      dD[a][l] = L.Ray.d[a];
       o[a][l] = float(L.Ray.o[a]);
       d[a][l] = float(L.Ray.d[a]);
       eye[a][l] = float(L.Ray.toEye[a]);
@@ -291,6 +305,39 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
   const int fineLevel = f.StepLevel;
   const std::int32_t fbx = std::int32_t(f.BlockDims[0]), fby = std::int32_t(f.BlockDims[1]);
   const std::int32_t pairs = tb.PairsPerStep;
+  const VI vCutLo = hn::Load(di, cutLo), vCutHi = hn::Load(di, cutHi);
+
+  // The step-field block of every lane's nominal sample vk, from its position in double (the
+  // same block, bar ties within ~1e-13 of a cell, wherever the ray starts: in the whole volume
+  // or in a piece of it, whose cell 0 is the whole's cell BlockOffset): the decision is
+  // discontinuous at block faces, so float positions (off by up to ~1e-5 of a cell between a
+  // piece and the whole) would split a few steps differently.
+  auto fineBlocks = [&](VI vk)
+  {
+    const hn::Half<DI> dhi;
+    VI block = hn::Zero(di);
+    VI ci[3];
+    VD kd[2] = { hn::PromoteTo(dd, hn::LowerHalf(dhi, vk)),
+      hn::PromoteTo(dd, hn::UpperHalf(dhi, vk)) };
+    for (int q = 0; q < 3; ++q)
+    {
+      hn::Vec<hn::Half<DI>> c[2];
+      for (int half = 0; half < 2; ++half)
+      {
+        const int h0 = half * kLanes / 2;
+        const VD t = hn::MulAdd(kd[half], hn::Set(dd, h), hn::Load(dd, tD + h0));
+        const VD p = hn::MulAdd(t, hn::Load(dd, dD[q] + h0), hn::Load(dd, oD[q] + h0));
+        const VD pc =
+          hn::Min(hn::Max(hn::Floor(p), hn::Zero(dd)), hn::Set(dd, double(cells[q] - 1)));
+        c[half] = hn::DemoteTo(dhi, pc);
+      }
+      ci[q] = hn::ShiftRightSame(
+        hn::Add(hn::Combine(di, c[1], c[0]), hn::Set(di, f.BlockOffset[q])), fineLevel);
+    }
+    block =
+      hn::Add(ci[0], hn::Mul(hn::Add(ci[1], hn::Mul(ci[2], hn::Set(di, fby))), hn::Set(di, fbx)));
+    return block;
+  };
 
   // Trilinear value of every lane at cells ci with weights w; the nearest corner's value (as
   // PointField's nearest interpolation: the corner on the side of each weight >= 1/2) if
@@ -425,9 +472,8 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
   const float invUnit = float(1.0 / f.UnitDistance);
 
   // Value, colour and opacity at distance t of every lane (opacities from the table at offset
-  // aOff, unlit; lit: from the opacity per unit distance over a step of `length`); the lanes'
-  // blocks of the step field when `block` is given.
-  auto classify = [&](VF t, VI aOff, VF length, VF rgb[3], VF& a, VI* block)
+  // aOff, unlit; lit: from the opacity per unit distance over a step of `length`).
+  auto classify = [&](VF t, VI aOff, VF length, VF rgb[3], VF& a)
   {
     VI ci[3];
     VF w[3], p[3];
@@ -438,13 +484,6 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
         hn::Set(di, std::int32_t(cells[q] - 1)));
       w[q] =
         hn::Min(hn::Max(hn::Sub(p[q], hn::ConvertTo(df, ci[q])), hn::Zero(df)), hn::Set(df, 1.f));
-    }
-    if (block)
-    {
-      *block = hn::Add(hn::ShiftRightSame(ci[0], fineLevel),
-        hn::Mul(hn::Add(hn::ShiftRightSame(ci[1], fineLevel),
-                  hn::Mul(hn::ShiftRightSame(ci[2], fineLevel), hn::Set(di, fby))),
-          hn::Set(di, fbx)));
     }
     const VF s = interpolate(ci, w, nearestValues);
     // Table position as StepTable::Lookup; NaN is transparent.
@@ -572,8 +611,7 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
       // Positions A + (J0 + k -+ 1/2) H, cells, weights, corners, trilinear value.
       const VF t = hn::MulAdd(hn::Add(vBase, hn::ConvertTo(df, vk)), vH, vAnchor);
       VF rgb[3], a;
-      VI block = hn::Zero(di);
-      classify(t, hn::Zero(di), vH, rgb, a, fine ? &block : nullptr);
+      classify(t, hn::Zero(di), vH, rgb, a);
       if (!firstHit)
       {
         // Partial steps from the reference classifier.
@@ -610,9 +648,10 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
       VI nSub = hn::Set(di, 1);
       if (fine)
       {
-        nSub = hn::IfThenElse(active, hn::GatherIndex(di, fine, block), nSub);
-        sub = hn::AndNot(hn::Or(hn::Eq(vk, hn::Zero(di)), hn::Eq(vk, vLast)),
-          hn::And(active, hn::Gt(nSub, hn::Set(di, 1))));
+        nSub = hn::IfThenElse(active, hn::GatherIndex(di, fine, fineBlocks(vk)), nSub);
+        const auto partial = hn::Or(hn::And(hn::Eq(vk, hn::Zero(di)), hn::Ne(vCutLo, hn::Zero(di))),
+          hn::And(hn::Eq(vk, vLast), hn::Ne(vCutHi, hn::Zero(di))));
+        sub = hn::AndNot(partial, hn::And(active, hn::Gt(nSub, hn::Set(di, 1))));
       }
       const auto single = hn::AndNot(sub, active);
       st.samples += hn::CountTrue(di, single);
@@ -633,7 +672,7 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
           st.samples += hn::CountTrue(di, m);
           // The centre of part j of the nominal step [t - h/2, t + h/2].
           const VF frac = hn::MulSub(hn::Set(df, float(j) + 0.5f), invN, hn::Set(df, 0.5f));
-          classify(hn::MulAdd(frac, vH, t), aOff, hn::Mul(vH, invN), rgb, a, nullptr);
+          classify(hn::MulAdd(frac, vH, t), aOff, hn::Mul(vH, invN), rgb, a);
           blend(rgb, a, m, vk);
         }
       }

@@ -110,6 +110,13 @@ struct Frame
   std::vector<std::int32_t> FineSteps;
   std::array<std::int64_t, 3> BlockDims{ 0, 0, 0 };
   int StepLevel = 0;
+  // A piece of a larger volume with shortened steps from the whole's figures (a step field of the
+  // whole's blocks, StepField::BuildPart): FineSteps covers the whole's blocks and the piece's
+  // cell 0 is the whole's cell BlockOffset. The piece's own octree does not align with those
+  // blocks, so its runs of samples are widened by FineWiden (world units, half a nominal step) on
+  // either side: a sample whose parts reach a non-empty cell is never skipped. 0 otherwise.
+  std::array<std::int32_t, 3> BlockOffset{ 0, 0, 0 };
+  double FineWiden = 0;
 };
 
 /// A ray in grid coordinates, clipped to the box and re-based to its entry point.

@@ -315,6 +315,73 @@ void PrepareFineSteps(Frame& f, const Octree& octree, double minSpacing)
   }
 }
 
+// Shortened steps of a piece of a larger volume (sampleAnchor, the whole's box): from a step
+// field of the whole's blocks whose figures are the whole's (StepField::BuildPart of every piece,
+// combined), so every piece takes the steps the whole volume takes. The piece's place in the whole
+// comes from the anchor box (whole cells = its size / spacing, offset = the piece's origin from
+// its corner, both integral). A block is empty where its value range is transparent (the whole's
+// octree decides alike: a block's value range is the union of its cells', and MayBeVisible of a
+// union of overlapping ranges is the union of theirs). False (fixed steps) if the field does
+// not fit.
+bool PreparePieceFineSteps(Frame& f, double minSpacing)
+{
+  const StepField* field = f.Settings.adaptiveSteps;
+  if (!field || !field->IsBuilt() || !f.Settings.sampleAnchor.enabled ||
+    f.Settings.mode == CompositingMode::FirstHit || !field->IsComplete())
+  {
+    return false;
+  }
+  std::array<std::int32_t, 3> offset{ 0, 0, 0 };
+  for (int a = 0; a < 3; ++a)
+  {
+    // GridAnchorLo/Hi: the whole's box in this piece's grid coordinates.
+    const double o = -f.GridAnchorLo[a], w = f.GridAnchorHi[a] - f.GridAnchorLo[a];
+    const double ro = std::round(o), rw = std::round(w);
+    if (std::fabs(o - ro) > 1e-6 || std::fabs(w - rw) > 1e-6 || ro < 0 ||
+      std::int64_t(rw) != field->CellDims()[a] || ro + double(f.CellDims[a]) > rw + 0.5)
+    {
+      return false;
+    }
+    offset[a] = std::int32_t(ro);
+  }
+  const auto& dims = field->BlockDims();
+  std::vector<std::int32_t> fine(std::size_t(dims[0] * dims[1] * dims[2]), 1);
+  const PreIntegration& pi = f.TF->PreIntegrated();
+  const double h = f.Settings.sampleDistance;
+  std::atomic<bool> any{ false };
+  ParallelFor(dims[2], f.Settings.numberOfThreads,
+    [&](std::int64_t k)
+    {
+      bool rowAny = false;
+      for (std::int64_t j = 0; j < dims[1]; ++j)
+      {
+        for (std::int64_t i = 0; i < dims[0]; ++i)
+        {
+          const std::size_t b = field->Index(i, j, k);
+          if (field->Has(b) && f.TF->MayBeVisible(field->Min(b), field->Max(b)))
+          {
+            fine[b] = 1 << -field->FineShiftFor(b, pi, h, minSpacing);
+            rowAny = rowAny || fine[b] > 1;
+          }
+        }
+      }
+      if (rowAny)
+      {
+        any = true;
+      }
+    });
+  if (!any)
+  {
+    return true;
+  }
+  f.StepLevel = StepField::Level;
+  f.BlockDims = dims;
+  f.FineSteps = std::move(fine);
+  f.BlockOffset = offset;
+  f.FineWiden = 0.5 * h;
+  return true;
+}
+
 RenderSettings Sanitized(RenderSettings s, const Volume& vol)
 {
   const double minSpacing = std::min({ vol.spacing[0], vol.spacing[1], vol.spacing[2] });
@@ -796,7 +863,10 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
   else if (tf && !f.T2D && volume.centering == Centering::Point && !IsPackedRGBA(volume.type) &&
     volume.color == DependentColor::None)
   {
-    PrepareFineSteps(f, octree, minSpacing);
+    if (!PreparePieceFineSteps(f, minSpacing))
+    {
+      PrepareFineSteps(f, octree, minSpacing);
+    }
   }
   const double valueSpan =
     IsPackedRGBA(volume.type) || !tf ? 1.0 : std::max(tf->RangeMax() - tf->RangeMin(), 1e-300);

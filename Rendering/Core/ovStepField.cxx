@@ -405,4 +405,271 @@ int StepField::FineShiftFor(
   return m;
 }
 
+//------------------------------------------------------------------------------
+bool StepField::BuildPart(const Volume& piece, const std::array<std::int64_t, 3>& offset,
+  const std::array<std::int64_t, 3>& wholeCells, int threads)
+{
+  this->Clear();
+  const auto cells = piece.CellDims();
+  for (int a = 0; a < 3; ++a)
+  {
+    if (offset[a] < 0 || wholeCells[a] < 1 || offset[a] + cells[a] > wholeCells[a])
+    {
+      return false;
+    }
+  }
+  if (!this->Allocate(piece))
+  {
+    return false;
+  }
+  // The whole's block grid, no block computed yet.
+  this->Clear();
+  const std::int64_t B = std::int64_t(1) << Level;
+  for (int a = 0; a < 3; ++a)
+  {
+    this->Blocks[a] = (wholeCells[a] + B - 1) / B;
+  }
+  this->Cells = wholeCells;
+  const std::size_t count = std::size_t(this->Blocks[0] * this->Blocks[1] * this->Blocks[2]);
+  this->Lo.assign(count, std::numeric_limits<float>::infinity());
+  this->Hi.assign(count, -std::numeric_limits<float>::infinity());
+  this->Curv.assign(count, 0.f);
+  this->Slp.assign(count, 0.f);
+  this->Done.assign(count, 0);
+  DispatchVoxels(piece,
+    [&](const auto& vox)
+    {
+      ParallelFor(
+        this->Blocks[2], threads, [&](std::int64_t bk) { this->ComputePartSlab(vox, offset, bk); });
+    });
+  std::int64_t done = 0;
+  for (unsigned char d : this->Done)
+  {
+    done += d ? 1 : 0;
+  }
+  this->Missing = std::int64_t(count) - done;
+  return true;
+}
+
+//------------------------------------------------------------------------------
+// The terms of every point of the piece whose stencil lies in the piece, exactly as ComputeBox
+// forms them (the same expressions in the same precision), reduced into the whole's blocks of
+// slab bk (whole points z in [B bk, B bk + B]).
+template <typename Vox>
+void StepField::ComputePartSlab(
+  const Vox& vox, const std::array<std::int64_t, 3>& offset, std::int64_t bk)
+{
+  const std::int64_t B = std::int64_t(1) << Level;
+  const auto& n = vox.Dims();
+  const std::int64_t z0 = std::max(bk * B, offset[2]);
+  const std::int64_t z1 = std::min({ bk * B + B, this->Cells[2], offset[2] + n[2] - 1 });
+  if (z0 > z1)
+  {
+    return;
+  }
+  const std::int64_t nbx = this->Blocks[0], nby = this->Blocks[1];
+  std::vector<double> lo(std::size_t(nbx * nby), std::numeric_limits<double>::infinity());
+  std::vector<double> hi(lo.size(), -std::numeric_limits<double>::infinity());
+  std::vector<double> curv(lo.size(), 0.0), slope(lo.size(), 0.0);
+  std::vector<unsigned char> touched(lo.size(), 0);
+  using T = typename std::decay_t<decltype(vox)>::Stored;
+  using R = std::conditional_t<std::is_integral_v<T> && sizeof(T) <= 2, float, double>;
+  const std::size_t points = static_cast<std::size_t>(n[0]);
+  std::vector<R> rv(points), rc(points), rg(points);
+  auto raise = [](auto& m, auto x) { m = x > m ? x : m; };
+  auto d = [](T x)
+  {
+    if constexpr (std::is_arithmetic_v<T>)
+    {
+      return R(x);
+    }
+    else
+    {
+      return R(AsDouble(x));
+    }
+  };
+  const std::int64_t xLast = n[0] - 1;
+  for (std::int64_t k = z0 - offset[2]; k <= z1 - offset[2]; ++k)
+  {
+    for (std::int64_t j = 0; j < n[1]; ++j)
+    {
+      const std::int64_t J = j + offset[1];
+      const std::int64_t bjA = std::min(J / B, nby - 1);
+      const std::int64_t bjB = (J % B == 0 && J > 0) ? J / B - 1 : bjA;
+      const bool hasYm = j > 0, hasYp = j + 1 < n[1], hasZm = k > 0, hasZp = k + 1 < n[2];
+      const auto r0 = vox.Row(j, k);
+      const auto ym = vox.Row(hasYm ? j - 1 : j, k);
+      const auto yp = vox.Row(hasYp ? j + 1 : j, k);
+      const auto zm = vox.Row(j, hasZm ? k - 1 : k);
+      const auto zp = vox.Row(j, hasZp ? k + 1 : k);
+      const auto yzp = vox.Row(hasYp ? j + 1 : j, hasZp ? k + 1 : k);
+      R* const v = rv.data();
+      R* const c = rc.data();
+      R* const g = rg.data();
+      for (std::int64_t i = 0; i <= xLast; ++i)
+      {
+        v[i] = d(r0[i]);
+        c[i] = 0;
+        g[i] = 0;
+      }
+      for (std::int64_t i = 1; i < xLast; ++i)
+      {
+        raise(c[i], std::fabs(v[i + 1] - 2 * v[i] + v[i - 1]));
+      }
+      if (hasYm && hasYp)
+      {
+        for (std::int64_t i = 0; i <= xLast; ++i)
+        {
+          raise(c[i], std::fabs(d(yp[i]) - 2 * v[i] + d(ym[i])));
+        }
+      }
+      if (hasZm && hasZp)
+      {
+        for (std::int64_t i = 0; i <= xLast; ++i)
+        {
+          raise(c[i], std::fabs(d(zp[i]) - 2 * v[i] + d(zm[i])));
+        }
+      }
+      if (hasYp)
+      {
+        for (std::int64_t i = 0; i < xLast; ++i)
+        {
+          raise(c[i], std::fabs(d(yp[i + 1]) - v[i + 1] - d(yp[i]) + v[i]));
+        }
+      }
+      if (hasYp && hasZp)
+      {
+        for (std::int64_t i = 0; i <= xLast; ++i)
+        {
+          raise(c[i], std::fabs(d(yzp[i]) - d(yp[i]) - d(zp[i]) + v[i]));
+        }
+      }
+      if (hasZp)
+      {
+        for (std::int64_t i = 0; i < xLast; ++i)
+        {
+          raise(c[i], std::fabs(d(zp[i + 1]) - v[i + 1] - d(zp[i]) + v[i]));
+        }
+      }
+      for (std::int64_t i = 0; i < xLast; ++i)
+      {
+        raise(g[i], std::fabs(v[i + 1] - v[i]));
+      }
+      if (hasYp)
+      {
+        for (std::int64_t i = 0; i <= xLast; ++i)
+        {
+          raise(g[i], std::fabs(d(yp[i]) - v[i]));
+        }
+      }
+      if (hasZp)
+      {
+        for (std::int64_t i = 0; i <= xLast; ++i)
+        {
+          raise(g[i], std::fabs(d(zp[i]) - v[i]));
+        }
+      }
+      // Whole block bi holds whole points [bi B, bi B + B], the last one up to the last point.
+      const std::int64_t bi0 = offset[0] > 0 ? (offset[0] - 1) / B : 0;
+      const std::int64_t bi1 = std::min((offset[0] + xLast) / B, nbx - 1);
+      for (std::int64_t bi = bi0; bi <= bi1; ++bi)
+      {
+        const std::int64_t i0 = std::max(bi * B - offset[0], std::int64_t(0));
+        const std::int64_t i1 = std::min(bi * B + B - offset[0], xLast);
+        if (i0 > i1)
+        {
+          continue;
+        }
+        double bl = std::numeric_limits<double>::infinity(), bh = -bl, bc = 0, bg = 0;
+        for (std::int64_t i = i0; i <= i1; ++i)
+        {
+          bl = v[i] < bl ? v[i] : bl;
+          bh = v[i] > bh ? v[i] : bh;
+          raise(bc, double(c[i]));
+          raise(bg, double(g[i]));
+        }
+        for (std::int64_t bj : { bjA, bjB })
+        {
+          const std::size_t b = std::size_t(bj * nbx + bi);
+          lo[b] = bl < lo[b] ? bl : lo[b];
+          hi[b] = bh > hi[b] ? bh : hi[b];
+          raise(curv[b], bc);
+          raise(slope[b], bg);
+          touched[b] = 1;
+        }
+      }
+    }
+  }
+  for (std::size_t b = 0; b < touched.size(); ++b)
+  {
+    if (!touched[b])
+    {
+      continue;
+    }
+    const std::size_t dst = std::size_t(bk) * touched.size() + b;
+    this->Lo[dst] = Down(lo[b]);
+    this->Hi[dst] = Up(hi[b]);
+    this->Curv[dst] = Up(curv[b]);
+    this->Slp[dst] = Up(slope[b]);
+    this->Done[dst] = 1;
+  }
+}
+
+//------------------------------------------------------------------------------
+bool StepField::Combine(const StepField& other)
+{
+  if (!this->IsBuilt() || this->Blocks != other.Blocks || this->Cells != other.Cells)
+  {
+    return false;
+  }
+  this->Missing = 0;
+  for (std::size_t b = 0; b < this->Lo.size(); ++b)
+  {
+    this->Lo[b] = other.Lo[b] < this->Lo[b] ? other.Lo[b] : this->Lo[b];
+    this->Hi[b] = other.Hi[b] > this->Hi[b] ? other.Hi[b] : this->Hi[b];
+    this->Curv[b] = other.Curv[b] > this->Curv[b] ? other.Curv[b] : this->Curv[b];
+    this->Slp[b] = other.Slp[b] > this->Slp[b] ? other.Slp[b] : this->Slp[b];
+    this->Done[b] = (this->Done[b] || other.Done[b]) ? 1 : 0;
+    this->Missing += this->Done[b] ? 0 : 1;
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+std::vector<float> StepField::PackForMax() const
+{
+  const std::size_t m = this->Lo.size();
+  std::vector<float> p(4 * m);
+  for (std::size_t b = 0; b < m; ++b)
+  {
+    p[b] = -this->Lo[b];
+    p[m + b] = this->Hi[b];
+    p[2 * m + b] = this->Curv[b];
+    p[3 * m + b] = this->Slp[b];
+  }
+  return p;
+}
+
+//------------------------------------------------------------------------------
+bool StepField::UnpackMax(const std::vector<float>& p)
+{
+  const std::size_t m = this->Lo.size();
+  if (!this->IsBuilt() || p.size() != 4 * m)
+  {
+    return false;
+  }
+  this->Missing = 0;
+  for (std::size_t b = 0; b < m; ++b)
+  {
+    this->Lo[b] = -p[b];
+    this->Hi[b] = p[m + b];
+    this->Curv[b] = p[2 * m + b];
+    this->Slp[b] = p[3 * m + b];
+    // A block with a value somewhere has figures from the piece that holds it.
+    this->Done[b] = this->Lo[b] <= this->Hi[b] || this->Curv[b] > 0 || this->Slp[b] > 0 ? 1 : 0;
+    this->Missing += this->Done[b] ? 0 : 1;
+  }
+  return true;
+}
+
 } // namespace ov

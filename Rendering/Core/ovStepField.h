@@ -92,7 +92,31 @@ public:
   /// it).
   void Update(const Volume& volume, const std::array<std::int64_t, 6>& box, int threads = 0);
   void Clear();
+
+  /// Pieces of a larger volume (MPI ranks, multiblock leaves) with figures equal to the whole
+  /// volume's: BuildPart() sizes the field for the WHOLE volume of `wholeCells` cells (its 8^3
+  /// blocks on the whole's grid) and computes, for every block that the points of `piece` (whose
+  /// point 0 is the whole's point `offset`) take part in, the figures of those of the block's
+  /// terms whose points all lie in the piece (a term reaching beyond the piece is left to the
+  /// neighbour that holds it). The figures are minima and maxima, so Combine() of every piece's
+  /// field (or an all-reduce of PackForMax() with MAX, UnpackMax()) gives exactly Build() of the
+  /// whole volume wherever each term lies whole in some piece: pieces sharing their face points
+  /// plus one ghost layer on each shared face. False (and not built) where Allocate() would be
+  /// false or the piece does not fit the whole.
+  bool BuildPart(const Volume& piece, const std::array<std::int64_t, 3>& offset,
+    const std::array<std::int64_t, 3>& wholeCells, int threads = 0);
+  /// Folds another field of the same block grid into this one (minimum of the minima, maximum of
+  /// the rest); false (unchanged) if the grids differ.
+  bool Combine(const StepField& other);
+  /// The figures as one array that an element-wise maximum combines (minus the minima, then the
+  /// maxima, curvatures and slopes; a block not computed holds the maximum's identity), and back.
+  /// UnpackMax() needs a field of the same grid (BuildPart) and an array of 4 values per block.
+  std::vector<float> PackForMax() const;
+  bool UnpackMax(const std::vector<float>& packed);
+
   bool IsBuilt() const { return !this->Lo.empty(); }
+  /// Cells of the volume the field's blocks cover (the whole volume's for BuildPart()).
+  const std::array<std::int64_t, 3>& CellDims() const { return this->Cells; }
   /// True if built for a volume of these cells.
   bool Matches(const Volume& volume) const;
 
@@ -124,6 +148,8 @@ private:
   // those it asks for that are not computed yet; returns how many it computed.
   std::int64_t Compute(const Volume& volume, const std::array<std::int64_t, 6>& blocks, int threads,
     const Need* needed);
+  template <typename Vox>
+  void ComputePartSlab(const Vox& vox, const std::array<std::int64_t, 3>& offset, std::int64_t bk);
   template <typename Vox>
   void ComputeBox(const Vox& vox, std::int64_t bk, std::int64_t bi0, std::int64_t bi1,
     std::int64_t bj0, std::int64_t bj1);

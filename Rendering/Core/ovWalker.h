@@ -103,6 +103,7 @@ public:
                      WalkTo(r, grid.T1), f.LeafLevel, true))
     , Reverse(reverse)
     , RunLength(64 * grid.H)
+    , Widen(f.FineWiden)
     , K(reverse ? grid.Count - 1 : 0)
   {
     this->Seg = this->It.Next();
@@ -126,15 +127,15 @@ public:
     if (this->Reverse)
     {
       // Samples with r0 < At(k) <= r1.
-      hi = this->Grid.LastAtOrBefore(r1, this->K) + 1;
-      lo = this->Grid.LastAtOrBefore(r0, hi - 1) + 1;
+      hi = this->Grid.LastAtOrBefore(r1 + this->Widen, this->K) + 1;
+      lo = this->Grid.LastAtOrBefore(r0 - this->Widen, hi - 1) + 1;
       this->K = lo - 1;
     }
     else
     {
       // Samples with r0 <= At(k) < r1.
-      lo = this->Grid.FirstAtOrAfter(r0, this->K);
-      hi = this->Grid.FirstAtOrAfter(r1, lo);
+      lo = this->Grid.FirstAtOrAfter(r0 - this->Widen, this->K);
+      hi = this->Grid.FirstAtOrAfter(r1 + this->Widen, lo);
       this->K = hi;
     }
     return true;
@@ -148,6 +149,7 @@ private:
   CellIterator It;
   bool Reverse;
   double RunLength;
+  double Widen;   // Frame::FineWiden: runs reach this far beyond their non-empty blocks
   std::int64_t K; // where the next range starts looking
   std::optional<Segment> Seg;
 };

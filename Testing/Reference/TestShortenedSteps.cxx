@@ -230,94 +230,227 @@ TEST(ShortenedSteps, ShadedSharpShellMeetsBoundAndNeverRaisesTheError)
   }
 }
 
-// MPI pieces (slabs on x with one ghost layer, PieceBox on the whole's sample grid) keep fixed
-// steps even with a step field built for the piece (RenderSettings::adaptiveSteps: a piece's
-// 8^3 blocks are not the whole's, and a block straddling a face has data on both sides), so 2
-// and 4 pieces composite to the whole's fixed-step image, not to its shortened one, and their
-// error against the float64 reference stays the fixed steps' (measured 2.73 vs 0.24/255 for the
-// whole with shortened steps). Shortened steps for pieces (issue 13) must turn this test around.
-TEST(ShortenedSteps, PiecesKeepFixedStepsForNow)
+// MPI pieces (PieceBox on the whole's sample grid, one ghost layer on each shared face) with
+// shortened steps from the whole's figures: each piece builds the figures of the whole's 8^3
+// blocks that its points take part in (StepField::BuildPart), the pieces' fields combine to
+// exactly the whole's field (as an all-reduce would), and each piece renders with the combined
+// field. 2 pieces (x slabs) and 4 (2 x 2 in x and z, blocks straddling both faces), float32 and
+// uint16, both compositing orders, unlit and Phong-shaded: the pieces blended in visibility order
+// give the whole volume's shortened-step image (one rank's) within the rounding the fixed-step
+// pieces meet (measured 4e-6), and far from its fixed-step image. A piece given a field of its
+// own blocks (StepField::Build of the piece) keeps fixed steps, and so blends to the whole's
+// fixed-step image.
+TEST(ShortenedSteps, PiecesTakeTheWholesShortenedSteps)
 {
-  Case c = MakeCase("sharp shell", { 40, 36, 32 }, Shell(), SharpShellTF());
-  const ov::Volume& v = c.vol.view;
-  const auto bmin = v.BoundsMin(), bmax = v.BoundsMax();
-  const ov::Camera cam = ovtest::OrbitCamera(v, 35.0, 25.0, 48, 48, true);
-  const auto ref = ovref::Render(c.ref, cam.viewProjection, cam.width, cam.height, 1.0 / 32);
-  ov::RenderSettings rs = Defaults(c, false);
-  rs.earlyTerminationOpacity = 1.0; // pieces blend to the whole exactly
-  rs.sampleAnchor.enabled = true;
-  rs.sampleAnchor.bounds = { bmin[0], bmax[0], bmin[1], bmax[1], bmin[2], bmax[2] };
-  const Result fixed = Render(c, cam, rs);
-  ov::RenderSettings ra = Defaults(c, true);
-  ra.earlyTerminationOpacity = 1.0;
-  const Result shortened = Render(c, cam, ra);
-  const double ef = Rmse(ref, fixed.img), es = Rmse(ref, shortened.img);
-  EXPECT_LT(es, 0.5);
-  EXPECT_GT(ef, 4 * es);
-  const bool hiInFront = [&]
+  const std::array<std::int64_t, 3> d{ 40, 36, 32 };
+  const std::array<double, 3> spacing{ 1.0, 0.8, 1.2 }, origin{ -3, 5, 11 };
+  ov::Shading shading;
+  shading.ambient = 0.15f;
+  shading.diffuse = 0.65f;
+  shading.specular = 0.3f;
+  shading.specularPower = 12.f;
+  shading.lights = { { { 0.3, 0.5, 1.0 }, { 1.f, 1.f, 1.f }, 0.8f },
+    { { -1.0, 0.2, -0.4 }, { 0.9f, 0.6f, 0.3f }, 0.5f } };
+  for (const ov::VoxelType type : { ov::VoxelType::Float32, ov::VoxelType::UInt16 })
   {
-    // +x slabs in front when the eye lies beyond the volume's +x face's side of its centre.
-    ov::Mat4 inv;
-    EXPECT_TRUE(ov::Invert(cam.viewProjection, inv));
-    ov::Vec3 n, f;
-    EXPECT_TRUE(ov::TransformPoint(inv, { 0, 0, -1 }, 1, n));
-    EXPECT_TRUE(ov::TransformPoint(inv, { 0, 0, 1 }, 1, f));
-    return f[0] < n[0];
-  }();
-  const std::int64_t nx = v.dims[0];
-  for (int count : { 2, 4 })
-  {
-    std::vector<ov::Image> parts;
-    std::vector<ovtest::OwnedVolume> keep;
-    for (int p = 0; p < count; ++p)
+    const double scale = type == ov::VoxelType::UInt16 ? 60000.0 : 1.0;
+    const ovtest::ValueFn fn = [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+      return type == ov::VoxelType::UInt16 ? std::round(scale * Shell()(i, j, k))
+                                           : Shell()(i, j, k);
+    };
+    const ovtest::OwnedVolume whole =
+      ovtest::MakeVolume(d, type, ov::Centering::Point, fn, spacing, origin);
+    const ov::Volume& v = whole.view;
+    std::vector<ov::TransferFunction::Node> tn;
+    for (ovref::Node n : SharpShellTF())
     {
-      const std::int64_t i0 = (nx - 1) * p / count, i1 = (nx - 1) * (p + 1) / count;
-      const std::int64_t g0 = std::max<std::int64_t>(i0 - 1, 0), g1 = std::min(i1 + 1, nx - 1);
-      const ovtest::OwnedVolume piece =
-        ovtest::MakeVolume({ g1 - g0 + 1, v.dims[1], v.dims[2] }, v.type, v.centering,
-          [&](std::int64_t i, std::int64_t j, std::int64_t k) { return Shell()(i + g0, j, k); },
-          v.spacing, { v.origin[0] + double(g0) * v.spacing[0], v.origin[1], v.origin[2] });
-      ov::StepField field;
-      ASSERT_TRUE(field.Build(piece.view));
-      ov::RenderSettings rp = rs;
-      rp.adaptiveSteps = &field;
-      rp.piece.enabled = true;
-      rp.piece.bounds = { v.origin[0] + double(i0) * v.spacing[0],
-        v.origin[0] + double(i1) * v.spacing[0], bmin[1], bmax[1], bmin[2], bmax[2] };
-      ov::Octree tree;
-      ASSERT_TRUE(tree.Build(piece.view, &c.tf));
-      ov::Image img;
-      const ov::FrameStats st = ov::Render(piece.view, tree, &c.tf, cam, rp, img);
-      ASSERT_EQ(st.error, "");
-      EXPECT_TRUE(st.fastPath) << "piece " << p << " of " << count;
-      parts.push_back(img);
+      n[0] *= scale;
+      tn.push_back(n);
     }
-    ov::Image blended = parts[hiInFront ? count - 1 : 0];
-    for (int q = 1; q < count; ++q)
+    const ov::TransferFunction tf = ov::TransferFunction::FromNodes(tn, 4096, 1.0);
+    ov::StepField wholeField;
+    ASSERT_TRUE(wholeField.Build(v));
+    ov::Octree wholeTree;
+    ASSERT_TRUE(wholeTree.Build(v, &tf));
+    const auto bmin = v.BoundsMin(), bmax = v.BoundsMax();
+    const char* tname = type == ov::VoxelType::UInt16 ? "uint16" : "float32";
+    for (int view = 0; view < 2; ++view)
     {
-      const ov::Image& back = parts[std::size_t(hiInFront ? count - 1 - q : q)];
-      for (std::size_t i = 0; i < blended.rgba.size(); i += 4)
+      const ov::Camera cam =
+        ovtest::OrbitCamera(v, 35.0 + 80 * view, 25.0 - 17 * view, 48, 48, view == 0);
+      // Which side of a plane x_a = c is in front: the eye's side (perspective), else the side
+      // the view direction comes from.
+      ov::Mat4 inv;
+      ASSERT_TRUE(ov::Invert(cam.viewProjection, inv));
+      ov::Vec3 eye, nearP, farP;
+      const bool perspective = ov::TransformPoint(inv, { 0, 0, 1 }, 0.0, eye);
+      ASSERT_TRUE(ov::TransformPoint(inv, { 0, 0, -1 }, 1, nearP));
+      ASSERT_TRUE(ov::TransformPoint(inv, { 0, 0, 1 }, 1, farP));
+      auto hiInFront = [&](int a, double c)
+      { return perspective ? eye[a] > c : farP[a] < nearP[a]; };
+      for (const bool shaded : { false, true })
       {
-        const float t = 1.f - blended.rgba[i + 3];
-        for (int ch = 0; ch < 4; ++ch)
+        for (const ov::CompositingMode mode :
+          { ov::CompositingMode::FrontToBack, ov::CompositingMode::BackToFront })
         {
-          blended.rgba[i + ch] += t * back.rgba[i + ch];
+          ov::RenderSettings rs;
+          rs.mode = mode;
+          rs.earlyTerminationOpacity = 1.0; // pieces blend to the whole exactly
+          rs.shading = shading;
+          rs.shading.enabled = shaded;
+          ov::Image fixedImg, shortImg;
+          ASSERT_EQ(ov::Render(v, wholeTree, &tf, cam, rs, fixedImg).error, "");
+          rs.adaptiveSteps = &wholeField;
+          const ov::FrameStats wst = ov::Render(v, wholeTree, &tf, cam, rs, shortImg);
+          ASSERT_EQ(wst.error, "");
+          ASSERT_TRUE(wst.fastPath);
+          for (const int count : { 2, 4 })
+          {
+            // Splits: x at the middle point (and z at the middle point for 4 pieces).
+            const int nz = count == 4 ? 2 : 1;
+            const std::int64_t ghost = shaded ? 2 : 1;
+            std::vector<std::array<std::int64_t, 2>> xs{ { 0, (d[0] - 1) / 2 },
+              { (d[0] - 1) / 2, d[0] - 1 } };
+            std::vector<std::array<std::int64_t, 2>> zs{ { 0, d[2] - 1 } };
+            if (nz == 2)
+            {
+              zs = { { 0, (d[2] - 1) / 2 }, { (d[2] - 1) / 2, d[2] - 1 } };
+            }
+            struct Piece
+            {
+              ovtest::OwnedVolume vol;
+              std::array<std::int64_t, 3> offset;
+              std::array<double, 6> owned;
+              int ix, iz;
+            };
+            std::vector<Piece> pieces;
+            ov::StepField combined;
+            for (int iz = 0; iz < nz; ++iz)
+            {
+              for (int ix = 0; ix < 2; ++ix)
+              {
+                const auto [x0, x1] = xs[std::size_t(ix)];
+                const auto [z0, z1] = zs[std::size_t(iz)];
+                const std::int64_t gx0 = std::max<std::int64_t>(x0 - ghost, 0);
+                const std::int64_t gx1 = std::min(x1 + ghost, d[0] - 1);
+                const std::int64_t gz0 = std::max<std::int64_t>(z0 - ghost, 0);
+                const std::int64_t gz1 = std::min(z1 + ghost, d[2] - 1);
+                Piece p;
+                p.ix = ix;
+                p.iz = iz;
+                p.offset = { gx0, 0, gz0 };
+                p.vol = ovtest::MakeVolume({ gx1 - gx0 + 1, d[1], gz1 - gz0 + 1 }, type,
+                  ov::Centering::Point,
+                  [&](std::int64_t i, std::int64_t j, std::int64_t k)
+                  { return fn(i + gx0, j, k + gz0); },
+                  spacing,
+                  { origin[0] + double(gx0) * spacing[0], origin[1],
+                    origin[2] + double(gz0) * spacing[2] });
+                p.owned = { origin[0] + double(x0) * spacing[0],
+                  origin[0] + double(x1) * spacing[0], bmin[1], bmax[1],
+                  origin[2] + double(z0) * spacing[2], origin[2] + double(z1) * spacing[2] };
+                ov::StepField part;
+                ASSERT_TRUE(part.BuildPart(p.vol.view, p.offset, v.CellDims()));
+                if (!combined.IsBuilt())
+                {
+                  combined = part;
+                }
+                else
+                {
+                  ASSERT_TRUE(combined.Combine(part));
+                }
+                pieces.push_back(std::move(p));
+              }
+            }
+            // The combined figures are the whole's, bit for bit.
+            ASSERT_TRUE(combined.IsComplete());
+            ASSERT_EQ(combined.BlockDims(), wholeField.BlockDims());
+            for (std::size_t b = 0; b < std::size_t(wholeField.BlockDims()[0] *
+                                          wholeField.BlockDims()[1] * wholeField.BlockDims()[2]);
+                 ++b)
+            {
+              ASSERT_EQ(combined.Min(b), wholeField.Min(b)) << b;
+              ASSERT_EQ(combined.Max(b), wholeField.Max(b)) << b;
+              ASSERT_EQ(combined.Curvature(b), wholeField.Curvature(b)) << b;
+              ASSERT_EQ(combined.Slope(b), wholeField.Slope(b)) << b;
+            }
+            // Front to back: near x half first, and in each half the near z half.
+            const bool xHi = hiInFront(0, origin[0] + double(xs[0][1]) * spacing[0]);
+            const bool zHi = hiInFront(2, origin[2] + double(zs[0][1]) * spacing[2]);
+            std::sort(pieces.begin(), pieces.end(),
+              [&](const Piece& a, const Piece& b)
+              {
+                const int ax = xHi ? 1 - a.ix : a.ix, bx = xHi ? 1 - b.ix : b.ix;
+                const int az = zHi ? nz - 1 - a.iz : a.iz, bz = zHi ? nz - 1 - b.iz : b.iz;
+                return ax != bx ? ax < bx : az < bz;
+              });
+            for (const bool own : { false, true })
+            {
+              ov::Image blended;
+              std::uint64_t samples = 0;
+              for (const Piece& p : pieces)
+              {
+                ov::StepField ownField;
+                ASSERT_TRUE(ownField.Build(p.vol.view));
+                ov::RenderSettings rp = rs;
+                rp.adaptiveSteps = own ? &ownField : &combined;
+                rp.sampleAnchor.enabled = true;
+                rp.sampleAnchor.bounds = { bmin[0], bmax[0], bmin[1], bmax[1], bmin[2], bmax[2] };
+                rp.piece.enabled = true;
+                rp.piece.bounds = p.owned;
+                ov::Octree tree;
+                ASSERT_TRUE(tree.Build(p.vol.view, &tf));
+                ov::Image img;
+                const ov::FrameStats st = ov::Render(p.vol.view, tree, &tf, cam, rp, img);
+                ASSERT_EQ(st.error, "");
+                EXPECT_TRUE(st.fastPath);
+                samples += st.samples;
+                if (blended.rgba.empty())
+                {
+                  blended = img;
+                  continue;
+                }
+                for (std::size_t i = 0; i < blended.rgba.size(); i += 4)
+                {
+                  const float t = 1.f - blended.rgba[i + 3];
+                  for (int ch = 0; ch < 4; ++ch)
+                  {
+                    blended.rgba[i + ch] += t * img.rgba[i + ch];
+                  }
+                }
+              }
+              float worstFixed = 0, worstShort = 0;
+              for (std::size_t i = 0; i < blended.rgba.size(); ++i)
+              {
+                worstFixed = std::max(worstFixed, std::fabs(blended.rgba[i] - fixedImg.rgba[i]));
+                worstShort = std::max(worstShort, std::fabs(blended.rgba[i] - shortImg.rgba[i]));
+              }
+              std::printf("%s view %d %s %s, %d pieces, %s field: largest difference to the "
+                          "whole's fixed steps %.3g, shortened %.3g (x 255); samples %llu "
+                          "(whole %llu)\n",
+                tname, view, shaded ? "shaded" : "unlit",
+                mode == ov::CompositingMode::FrontToBack ? "front to back" : "back to front", count,
+                own ? "own" : "whole's", 255.0 * double(worstFixed), 255.0 * double(worstShort),
+                static_cast<unsigned long long>(samples),
+                static_cast<unsigned long long>(wst.samples));
+              const std::string what = std::string(tname) + " view " + std::to_string(view) +
+                (shaded ? " shaded " : " unlit ") + std::to_string(int(mode)) + " " +
+                std::to_string(count) + " pieces";
+              if (own)
+              {
+                EXPECT_LT(worstFixed, 3e-5f) << what << ": own blocks keep fixed steps";
+                EXPECT_GT(255.0 * double(worstShort), 1.0) << what;
+              }
+              else
+              {
+                EXPECT_LT(worstShort, 3e-5f) << what << ": the whole's shortened steps";
+                EXPECT_GT(255.0 * double(worstFixed), 1.0) << what;
+              }
+            }
+          }
         }
       }
     }
-    float worstFixed = 0, worstShortened = 0;
-    for (std::size_t i = 0; i < blended.rgba.size(); ++i)
-    {
-      worstFixed = std::max(worstFixed, std::fabs(blended.rgba[i] - fixed.img.rgba[i]));
-      worstShortened = std::max(worstShortened, std::fabs(blended.rgba[i] - shortened.img.rgba[i]));
-    }
-    const double ep = Rmse(ref, blended);
-    std::printf("%d pieces: RMSE %.3f (whole: fixed %.3f, shortened %.3f); largest difference "
-                "to the whole fixed %.2g, shortened %.3f /255\n",
-      count, ep, ef, es, double(worstFixed), 255.0 * double(worstShortened));
-    EXPECT_LT(worstFixed, 3e-5f) << count << " pieces: fixed steps, the whole's image";
-    EXPECT_GT(255.0 * double(worstShortened), 1.0) << count << " pieces";
-    EXPECT_NEAR(ep, ef, 0.01) << count << " pieces";
   }
 }
 
