@@ -6,14 +6,16 @@
 //                        [--leaf L] [--shade 0|1] [--pieces P] [--compare 0|1]
 //                        [--termination A] [--adaptive 0|1] [--sharp 0|1]
 // --shade 1: Phong shading with one light; --pieces P: the volume cut into P slabs along x with
-// one ghost layer (as MPI ranks hold it), each rendered on the whole volume's sample grid
-// (PieceBox, SampleAnchor) one after another and blended in visibility order (times and samples
-// are the pieces' sums); --compare 1: also the RMSE and largest difference (/255, premultiplied
-// RGBA) of the last frame against the double reference path on the whole volume; --termination:
-// the early-termination opacity (default 0.99; 1 makes pieces blend to the whole exactly);
-// --adaptive 1: the mapper's shortened steps (a StepField of the whole volume; pieces, which
-// ignore it, keep fixed steps); --sharp 1: the shell through a sharp transfer function (opacity
-// 0 to 0.6 over a fifth of the values, as ShortenedSteps' sharp shell), where steps shorten.
+// one ghost layer (as MPI ranks hold it; two when shaded with shortened steps), each rendered on
+// the whole volume's sample grid (PieceBox, SampleAnchor) one after another and blended in
+// visibility order (times and samples are the pieces' sums); --compare 1: also the RMSE and largest
+// difference (/255, premultiplied RGBA) of the last frame against the double reference path on the
+// whole volume; --termination: the early-termination opacity (default 0.99; 1 makes pieces blend to
+// the whole exactly);
+// --adaptive 1: the mapper's shortened steps (a StepField of the whole volume; pieces: each
+// piece's StepField::BuildPart, combined, as the representation's all-reduce); --sharp 1: the shell
+// through a sharp transfer function (opacity 0 to 0.6 over a fifth of the values, as
+// ShortenedSteps' sharp shell), where steps shorten.
 #include "ovBenchmarkScenes.h"
 
 #include "ovFastPath.h"
@@ -79,9 +81,15 @@ struct Piece
   double x0 = 0, x1 = 0; // owned x range, data coordinates
 };
 
+// With rs.adaptiveSteps: the whole's figures from the pieces' parts (`combined`, which the
+// pieces' settings point to).
 std::vector<Piece> MakePieces(const ovbench::BenchScene& s, int count, const ov::RenderSettings& rs,
-  const ov::TransferFunction* tf, int threads)
+  const ov::TransferFunction* tf, int threads, ov::StepField& combined)
 {
+  combined.Clear();
+  // Shaded shortened steps: gradients one voxel around substeps up to 3/8 of a step past the
+  // face.
+  const std::int64_t ghost = rs.adaptiveSteps && rs.shading.enabled ? 2 : 1;
   const ov::Volume& v = s.vol.view;
   const auto lo = v.BoundsMin(), hi = v.BoundsMax();
   std::vector<Piece> out(std::size_t(std::max(count, 1)));
@@ -90,11 +98,25 @@ std::vector<Piece> MakePieces(const ovbench::BenchScene& s, int count, const ov:
   {
     Piece& pc = out[std::size_t(p)];
     const std::int64_t i0 = (n - 1) * p / int(out.size()), i1 = (n - 1) * (p + 1) / int(out.size());
-    const std::int64_t g0 = std::max<std::int64_t>(i0 - 1, 0), g1 = std::min(i1 + 1, n - 1);
+    const std::int64_t g0 = std::max<std::int64_t>(i0 - ghost, 0);
+    const std::int64_t g1 = std::min(i1 + ghost, n - 1);
     pc.vol = ovtest::MakeVolume({ g1 - g0 + 1, v.dims[1], v.dims[2] }, v.type, v.centering,
       [&](std::int64_t i, std::int64_t j, std::int64_t k) { return ov::ValueAt(v, i + g0, j, k); },
       v.spacing, { v.origin[0] + double(g0) * v.spacing[0], v.origin[1], v.origin[2] });
     pc.tree.Build(pc.vol.view, tf, threads);
+    if (rs.adaptiveSteps)
+    {
+      ov::StepField part;
+      part.BuildPart(pc.vol.view, { g0, 0, 0 }, v.CellDims(), threads);
+      if (!combined.IsBuilt())
+      {
+        combined = std::move(part);
+      }
+      else
+      {
+        combined.Combine(part);
+      }
+    }
     pc.x0 = v.origin[0] + double(i0) * v.spacing[0];
     pc.x1 = v.origin[0] + double(i1) * v.spacing[0];
     pc.rs = rs;
@@ -105,6 +127,10 @@ std::vector<Piece> MakePieces(const ovbench::BenchScene& s, int count, const ov:
       pc.rs.piece.enabled = true;
       pc.rs.piece.bounds = { pc.x0, pc.x1, lo[1], hi[1], lo[2], hi[2] };
     }
+  }
+  for (Piece& pc : out)
+  {
+    pc.rs.adaptiveSteps = rs.adaptiveSteps ? &combined : nullptr;
   }
   return out;
 }
@@ -328,9 +354,10 @@ int main(int argc, char** argv)
       rs.adaptiveSteps = &field;
     }
     std::vector<Piece> parts;
+    ov::StepField combined;
     if (pieces > 0)
     {
-      parts = MakePieces(s, pieces, rs, tf, threads);
+      parts = MakePieces(s, pieces, rs, tf, threads, combined);
     }
     std::vector<double> times, cpu;
     ov::FrameStats stats;
