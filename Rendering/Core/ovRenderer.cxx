@@ -321,12 +321,13 @@ void PrepareFineSteps(Frame& f, const Octree& octree, double minSpacing)
 // comes from the anchor box (whole cells = its size / spacing, offset = the piece's origin from
 // its corner, both integral). A block is empty where its value range is transparent (the whole's
 // octree decides alike: a block's value range is the union of its cells', and MayBeVisible of a
-// union of overlapping ranges is the union of theirs). False (fixed steps) if the field does
-// not fit.
+// union of overlapping ranges is the union of theirs). False (fixed steps) if the field is not
+// such a field (a piece's own field, StepField::Build or Allocate: its blocks are not the
+// whole's) or does not fit.
 bool PreparePieceFineSteps(Frame& f, double minSpacing)
 {
   const StepField* field = f.Settings.adaptiveSteps;
-  if (!field || !field->IsBuilt() || !f.Settings.sampleAnchor.enabled ||
+  if (!field || !field->ForPieces() || !f.Settings.sampleAnchor.enabled ||
     f.Settings.mode == CompositingMode::FirstHit || !field->IsComplete())
   {
     return false;

@@ -199,8 +199,12 @@ struct RenderSettings
   /// volume; ovStepField.h), between sampleDistance / 4 and 4 sampleDistance. Point sampling
   /// on the SIMD path (Frame::UseFast, front to back and back to front): steps shortened per
   /// block to sampleDistance / 2 or / 4 (StepField::FineShiftFor). nullptr, or a field not
-  /// built for the volume: fixed steps. Ignored with sampleAnchor (pieces of a dataset would
-  /// choose their steps from different blocks).
+  /// built for the volume: fixed steps. With sampleAnchor (a piece of a larger volume) only a
+  /// field of the whole's blocks with the whole's figures applies (StepField::BuildPart of every
+  /// piece, combined): point sampling then takes exactly the whole's shortened steps (needs ghost
+  /// layers of half a step, 1 + 3/8 of a step when shaded: the gradient around a substep); with
+  /// another field (pieces of a dataset would choose their steps from different blocks) and for
+  /// pre-integration pieces keep fixed steps.
   const StepField* adaptiveSteps = nullptr;
   /// Octree level whose cells bound the sampled stretches of point data (0 = single cells;
   /// samples in empty cells of a non-empty block cost time but add nothing); -1 = automatic.

@@ -39,6 +39,7 @@ void StepField::Clear()
   this->Slp.clear();
   this->Done.clear();
   this->Missing = 0;
+  this->Pieces = false;
   this->Blocks = { 0, 0, 0 };
   this->Cells = { 0, 0, 0 };
 }
@@ -448,6 +449,7 @@ bool StepField::BuildPart(const Volume& piece, const std::array<std::int64_t, 3>
     done += d ? 1 : 0;
   }
   this->Missing = std::int64_t(count) - done;
+  this->Pieces = true;
   return true;
 }
 
@@ -618,7 +620,8 @@ void StepField::ComputePartSlab(
 //------------------------------------------------------------------------------
 bool StepField::Combine(const StepField& other)
 {
-  if (!this->IsBuilt() || this->Blocks != other.Blocks || this->Cells != other.Cells)
+  if (!this->IsBuilt() || this->Blocks != other.Blocks || this->Cells != other.Cells ||
+    this->Pieces != other.Pieces)
   {
     return false;
   }

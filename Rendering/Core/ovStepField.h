@@ -115,6 +115,10 @@ public:
   bool UnpackMax(const std::vector<float>& packed);
 
   bool IsBuilt() const { return !this->Lo.empty(); }
+  /// True for a field made by BuildPart() (and combined): only such a field gives pieces
+  /// (RenderSettings::sampleAnchor) shortened steps; with another one they keep fixed steps, as
+  /// every piece of an MPI dataset must decide alike.
+  bool ForPieces() const { return this->Pieces; }
   /// Cells of the volume the field's blocks cover (the whole volume's for BuildPart()).
   const std::array<std::int64_t, 3>& CellDims() const { return this->Cells; }
   /// True if built for a volume of these cells.
@@ -160,6 +164,7 @@ private:
   std::vector<float> Lo, Hi, Curv, Slp;
   std::vector<unsigned char> Done; // per block: figures computed
   std::int64_t Missing = 0;        // blocks not computed
+  bool Pieces = false;             // made by BuildPart()
 };
 
 } // namespace ov
