@@ -338,6 +338,37 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
       hn::Add(ci[0], hn::Mul(hn::Add(ci[1], hn::Mul(ci[2], hn::Set(di, fby))), hn::Set(di, fbx)));
     return block;
   };
+  // The same blocks, cheaper: from the float positions (t: the samples' float distances) where
+  // no active lane lies within 2^-8 of a cell of a block face (float positions are off by at
+  // most 2^-11 of a cell, FastPathApplies: there the float block is the exact one), else from
+  // fineBlocks.
+  auto stepBlocks = [&](VF t, VI vk, decltype(hn::Eq(vk, vk)) active)
+  {
+    VI ci[3];
+    auto near = hn::Lt(vk, hn::Set(di, std::numeric_limits<std::int32_t>::min())); // none
+    for (int q = 0; q < 3; ++q)
+    {
+      const VF p = hn::MulAdd(t, vD[q], vO[q]);
+      const VF fl = hn::Floor(p);
+      const VF w = hn::Sub(p, fl);
+      const VI c = hn::Add(hn::Min(hn::Max(hn::ConvertTo(di, fl), hn::Zero(di)),
+                             hn::Set(di, std::int32_t(cells[q] - 1))),
+        hn::Set(di, f.BlockOffset[q]));
+      const VI m = hn::And(c, hn::Set(di, (1 << fineLevel) - 1));
+      const auto lo =
+        hn::And(hn::Eq(m, hn::Zero(di)), hn::RebindMask(di, hn::Lt(w, hn::Set(df, 0x1p-8f))));
+      const auto hi = hn::And(hn::Eq(m, hn::Set(di, (1 << fineLevel) - 1)),
+        hn::RebindMask(di, hn::Gt(w, hn::Set(df, 1.f - 0x1p-8f))));
+      near = hn::Or(near, hn::Or(lo, hi));
+      ci[q] = hn::ShiftRightSame(c, fineLevel);
+    }
+    if (!hn::AllFalse(di, hn::And(near, active)))
+    {
+      return fineBlocks(vk);
+    }
+    return hn::Add(
+      ci[0], hn::Mul(hn::Add(ci[1], hn::Mul(ci[2], hn::Set(di, fby))), hn::Set(di, fbx)));
+  };
 
   // Trilinear value of every lane at cells ci with weights w; the nearest corner's value (as
   // PointField's nearest interpolation: the corner on the side of each weight >= 1/2) if
@@ -648,7 +679,7 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
       VI nSub = hn::Set(di, 1);
       if (fine)
       {
-        nSub = hn::IfThenElse(active, hn::GatherIndex(di, fine, fineBlocks(vk)), nSub);
+        nSub = hn::IfThenElse(active, hn::GatherIndex(di, fine, stepBlocks(t, vk, active)), nSub);
         const auto partial = hn::Or(hn::And(hn::Eq(vk, hn::Zero(di)), hn::Ne(vCutLo, hn::Zero(di))),
           hn::And(hn::Eq(vk, vLast), hn::Ne(vCutHi, hn::Zero(di))));
         sub = hn::AndNot(partial, hn::And(active, hn::Gt(nSub, hn::Set(di, 1))));
