@@ -38,6 +38,22 @@ namespace
 using SDDP = vtkStreamingDemandDrivenPipeline;
 using Layout = vtkOctreeVolumeReplicationLayout;
 
+// lo[i] and hi[i] become the minimum and maximum over every rank's (collective where there are
+// several ranks).
+void ReduceOverRanks(double* lo, double* hi, int n)
+{
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  if (!controller || controller->GetNumberOfProcesses() <= 1)
+  {
+    return;
+  }
+  std::vector<double> all(static_cast<std::size_t>(n));
+  controller->AllReduce(lo, all.data(), n, vtkCommunicator::MIN_OP);
+  std::copy(all.begin(), all.end(), lo);
+  controller->AllReduce(hi, all.data(), n, vtkCommunicator::MAX_OP);
+  std::copy(all.begin(), all.end(), hi);
+}
+
 // The colour array chosen for the representation (name, association), if any.
 const char* ChosenArray(vtkInformation* info, int& association)
 {
@@ -481,10 +497,45 @@ int vtkOctreeVolumeRepresentation::RequestData(
     return 0;
   }
   this->KeepGhostLayers(keep);
-  this->GatherLeafBounds(inputVector[0]->GetNumberOfInformationObjects() == 1
-      ? vtkDataObject::GetData(inputVector[0], 0)
-      : nullptr);
+  vtkDataObject* data = inputVector[0]->GetNumberOfInformationObjects() == 1
+    ? vtkDataObject::GetData(inputVector[0], 0)
+    : nullptr;
+  this->GatherLeafBounds(data);
+  this->GatherTransfer2DRanges(data);
   return 1;
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::GatherTransfer2DRanges(vtkDataObject* input)
+{
+  // UseTransfer2D is the same on every rank: the reduction is collective.
+  double* r = this->Transfer2DRanges;
+  r[0] = r[2] = 0.0;
+  r[1] = r[3] = -1.0;
+  if (!this->UseTransfer2D)
+  {
+    return;
+  }
+  int association;
+  const char* name = ChosenArray(this->GetInputArrayInformation(0), association);
+  const bool secondArray = !this->UseGradientForTransfer2D && !this->ColorArray2Name.empty();
+  double x[2], y[2];
+  vtkOctreeVolumeMapper::GetTransfer2DRanges(input,
+    association == vtkDataObject::FIELD_ASSOCIATION_POINTS ? name : nullptr,
+    secondArray ? this->ColorArray2Name.c_str() : nullptr, std::max(this->ColorArray2Component, 0),
+    x, y);
+  // As minima and maxima (an unknown range: +max, -max), reduced over the ranks.
+  double lo[2] = { x[0] <= x[1] ? x[0] : VTK_DOUBLE_MAX, y[0] <= y[1] ? y[0] : VTK_DOUBLE_MAX };
+  double hi[2] = { x[0] <= x[1] ? x[1] : -VTK_DOUBLE_MAX, y[0] <= y[1] ? y[1] : -VTK_DOUBLE_MAX };
+  ReduceOverRanks(lo, hi, 2);
+  for (int a = 0; a < 2; ++a)
+  {
+    if (lo[a] <= hi[a])
+    {
+      r[2 * a] = lo[a];
+      r[2 * a + 1] = hi[a];
+    }
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -509,14 +560,9 @@ void vtkOctreeVolumeRepresentation::GatherLeafBounds(vtkDataObject* input)
   }
   // Every rank has composite input or none has (the pipeline's data type): the reductions are
   // collective.
-  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
-  if (tree && controller && controller->GetNumberOfProcesses() > 1)
+  if (tree)
   {
-    double allLo[3], allHi[3];
-    controller->AllReduce(lo, allLo, 3, vtkCommunicator::MIN_OP);
-    controller->AllReduce(hi, allHi, 3, vtkCommunicator::MAX_OP);
-    std::copy(allLo, allLo + 3, lo);
-    std::copy(allHi, allHi + 3, hi);
+    ReduceOverRanks(lo, hi, 3);
   }
   for (int a = 0; a < 3; ++a)
   {
@@ -689,6 +735,11 @@ void vtkOctreeVolumeRepresentation::UpdateMapperParameters()
     secondArray ? this->ColorArray2Name.c_str() : nullptr);
   this->OctreeMapper->SetTransfer2DYAxisComponent(
     secondArray ? std::max(this->ColorArray2Component, 0) : 0);
+  // Its axes span the whole dataset's ranges (gathered over the ranks), on every rank alike.
+  const double unset[2] = { 0, -1 };
+  this->OctreeMapper->SetTransfer2DXRange(this->UseTransfer2D ? this->Transfer2DRanges : unset);
+  this->OctreeMapper->SetTransfer2DYRange(
+    this->UseTransfer2D && secondArray ? this->Transfer2DRanges + 2 : unset);
 
   // Vectors: what ParaView's "Volume" gives vtkSmartVolumeMapper, the colour map's vector
   // mode and component (MAGNITUDE, COMPONENT) with independent components; dependent
