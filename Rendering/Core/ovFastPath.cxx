@@ -202,6 +202,11 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
   LaneRay<T> lane[kLanes];
   alignas(64) float base[kLanes], anchor[kLanes], o[3][kLanes], d[3][kLanes], eye[3][kLanes];
   alignas(64) std::int32_t lo[kLanes], hi[kLanes], last[kLanes], live[kLanes];
+  // Shortened steps: each lane's ray in double (grid coordinates) and the distance of its sample
+  // 0 (see fineBlocks), and whether its first / last step is partial (a piece's step at a shared
+  // face is whole, as in the whole volume, and is shortened like any other).
+  alignas(64) double oD[3][kLanes], dD[3][kLanes], tD[kLanes];
+  alignas(64) std::int32_t cutLo[kLanes], cutHi[kLanes];
   const double h = f.Settings.sampleDistance;
   bool anyLive = false;
   for (int l = 0; l < kLanes; ++l)
@@ -209,10 +214,13 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
     LaneRay<T>& L = lane[l];
     live[l] = 0;
     lo[l] = hi[l] = last[l] = -1;
+    cutLo[l] = cutHi[l] = 1;
     base[l] = anchor[l] = 0;
+    tD[l] = 0;
     for (int a = 0; a < 3; ++a)
     {
       o[a][l] = d[a][l] = eye[a][l] = 0;
+      oD[a][l] = dD[a][l] = 0;
     }
     if (!cast[l] || !MakeRay(f, px[l], py[l], L.Ray, L.NearP, L.Dir))
     {
@@ -229,10 +237,13 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
     }
     t0 = L.Stretches[0][0];
     t1 = L.Stretches[0][1];
+    const double s0 = t0, s1 = t1;
     if (!Compositor::MidpointGrid && !WholeStepsAtPieceFaces(f, L.Ray, t0, t1))
     {
       continue;
     }
+    cutLo[l] = s0 == L.Ray.pieceStart && t0 > L.Ray.freeStart ? 0 : 1;
+    cutHi[l] = s1 == L.Ray.pieceEnd && t1 < L.Ray.freeEnd ? 0 : 1;
     const SampleGrid& g = L.Grid.emplace(t0, t1, h, L.Ray.anchor, Compositor::MidpointGrid);
     if (g.Count <= 0 || double(g.Count) > 4194304.0)
     {
@@ -254,8 +265,11 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
     lo[l] = std::int32_t(L.Lo);
     hi[l] = std::int32_t(L.Hi);
     last[l] = std::int32_t(g.Count - 1);
+    tD[l] = g.A + (double(g.J0) + (Compositor::MidpointGrid ? 0.5 : -0.5)) * h;
     for (int a = 0; a < 3; ++a)
     {
+      oD[a][l] = L.Ray.o[a];
+      dD[a][l] = L.Ray.d[a];
       o[a][l] = float(L.Ray.o[a]);
       d[a][l] = float(L.Ray.d[a]);
       eye[a][l] = float(L.Ray.toEye[a]);
@@ -296,6 +310,70 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
   const int fineLevel = f.StepLevel;
   const std::int32_t fbx = std::int32_t(f.BlockDims[0]), fby = std::int32_t(f.BlockDims[1]);
   const std::int32_t pairs = tb.PairsPerStep;
+  const VI vCutLo = hn::Load(di, cutLo), vCutHi = hn::Load(di, cutHi);
+
+  // The step-field block of every lane's nominal sample vk, from its position in double (the
+  // same block, bar ties within ~1e-13 of a cell, wherever the ray starts: in the whole volume
+  // or in a piece of it, whose cell 0 is the whole's cell BlockOffset): the decision is
+  // discontinuous at block faces, so float positions (off by up to ~1e-5 of a cell between a
+  // piece and the whole) would split a few steps differently.
+  auto fineBlocks = [&](VI vk)
+  {
+    const hn::Half<DI> dhi;
+    VI block = hn::Zero(di);
+    VI ci[3];
+    VD kd[2] = { hn::PromoteTo(dd, hn::LowerHalf(dhi, vk)),
+      hn::PromoteTo(dd, hn::UpperHalf(dhi, vk)) };
+    for (int q = 0; q < 3; ++q)
+    {
+      hn::Vec<hn::Half<DI>> c[2];
+      for (int half = 0; half < 2; ++half)
+      {
+        const int h0 = half * kLanes / 2;
+        const VD t = hn::MulAdd(kd[half], hn::Set(dd, h), hn::Load(dd, tD + h0));
+        const VD p = hn::MulAdd(t, hn::Load(dd, dD[q] + h0), hn::Load(dd, oD[q] + h0));
+        const VD pc =
+          hn::Min(hn::Max(hn::Floor(p), hn::Zero(dd)), hn::Set(dd, double(cells[q] - 1)));
+        c[half] = hn::DemoteTo(dhi, pc);
+      }
+      ci[q] = hn::ShiftRightSame(
+        hn::Add(hn::Combine(di, c[1], c[0]), hn::Set(di, f.BlockOffset[q])), fineLevel);
+    }
+    block =
+      hn::Add(ci[0], hn::Mul(hn::Add(ci[1], hn::Mul(ci[2], hn::Set(di, fby))), hn::Set(di, fbx)));
+    return block;
+  };
+  // The same blocks, cheaper: from the float positions (t: the samples' float distances) where
+  // no active lane lies within 2^-8 of a cell of a block face (float positions are off by at
+  // most 2^-11 of a cell, FastPathApplies: there the float block is the exact one), else from
+  // fineBlocks.
+  auto stepBlocks = [&](VF t, VI vk, decltype(hn::Eq(vk, vk)) active)
+  {
+    VI ci[3];
+    auto near = hn::Lt(vk, hn::Set(di, std::numeric_limits<std::int32_t>::min())); // none
+    for (int q = 0; q < 3; ++q)
+    {
+      const VF p = hn::MulAdd(t, vD[q], vO[q]);
+      const VF fl = hn::Floor(p);
+      const VF w = hn::Sub(p, fl);
+      const VI c = hn::Add(hn::Min(hn::Max(hn::ConvertTo(di, fl), hn::Zero(di)),
+                             hn::Set(di, std::int32_t(cells[q] - 1))),
+        hn::Set(di, f.BlockOffset[q]));
+      const VI m = hn::And(c, hn::Set(di, (1 << fineLevel) - 1));
+      const auto lo =
+        hn::And(hn::Eq(m, hn::Zero(di)), hn::RebindMask(di, hn::Lt(w, hn::Set(df, 0x1p-8f))));
+      const auto hi = hn::And(hn::Eq(m, hn::Set(di, (1 << fineLevel) - 1)),
+        hn::RebindMask(di, hn::Gt(w, hn::Set(df, 1.f - 0x1p-8f))));
+      near = hn::Or(near, hn::Or(lo, hi));
+      ci[q] = hn::ShiftRightSame(c, fineLevel);
+    }
+    if (!hn::AllFalse(di, hn::And(near, active)))
+    {
+      return fineBlocks(vk);
+    }
+    return hn::Add(
+      ci[0], hn::Mul(hn::Add(ci[1], hn::Mul(ci[2], hn::Set(di, fby))), hn::Set(di, fbx)));
+  };
 
   // Trilinear value of every lane at cells ci with weights w; the nearest corner's value (as
   // PointField's nearest interpolation: the corner on the side of each weight >= 1/2) if
@@ -430,9 +508,8 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
   const float invUnit = float(1.0 / f.UnitDistance);
 
   // Value, colour and opacity at distance t of every lane (opacities from the table at offset
-  // aOff, unlit; lit: from the opacity per unit distance over a step of `length`); the lanes'
-  // blocks of the step field when `block` is given.
-  auto classify = [&](VF t, VI aOff, VF length, VF rgb[3], VF& a, VI* block) OV_INLINE_LAMBDA
+  // aOff, unlit; lit: from the opacity per unit distance over a step of `length`).
+  auto classify = [&](VF t, VI aOff, VF length, VF rgb[3], VF& a) OV_INLINE_LAMBDA
   {
     VI ci[3];
     VF w[3], p[3];
@@ -443,13 +520,6 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
         hn::Set(di, std::int32_t(cells[q] - 1)));
       w[q] =
         hn::Min(hn::Max(hn::Sub(p[q], hn::ConvertTo(df, ci[q])), hn::Zero(df)), hn::Set(df, 1.f));
-    }
-    if (block)
-    {
-      *block = hn::Add(hn::ShiftRightSame(ci[0], fineLevel),
-        hn::Mul(hn::Add(hn::ShiftRightSame(ci[1], fineLevel),
-                  hn::Mul(hn::ShiftRightSame(ci[2], fineLevel), hn::Set(di, fby))),
-          hn::Set(di, fbx)));
     }
     const VF s = interpolate(ci, w, nearestValues);
     // Table position as StepTable::Lookup; NaN is transparent.
@@ -615,20 +685,15 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
     {
       const VI kj = hn::Set(di, q + j);
       const VF tj = hn::MulAdd(hn::Add(vBase, hn::ConvertTo(df, kj)), vH, vAnchor);
-      VI ci[3];
-      for (int a = 0; a < 3; ++a)
-      {
-        // As classify() finds the sample's cell.
-        ci[a] =
-          hn::Min(hn::Max(hn::ConvertTo(di, hn::Floor(hn::MulAdd(tj, vD[a], vO[a]))), hn::Zero(di)),
-            hn::Set(di, std::int32_t(cells[a] - 1)));
-      }
-      const VI b = hn::Add(hn::ShiftRightSame(ci[0], fineLevel),
-        hn::Mul(hn::Add(hn::ShiftRightSame(ci[1], fineLevel),
-                  hn::Mul(hn::ShiftRightSame(ci[2], fineLevel), hn::Set(di, fby))),
-          hn::Set(di, fbx)));
-      // Whole steps only (not the partial first and last ones).
-      const auto whole = hn::And(hn::Gt(kj, hn::Zero(di)), hn::Lt(kj, vLast));
+      // The sample's block as the shortened steps find it (exact at block faces, on the whole's
+      // grid in a piece).
+      const VI b = stepBlocks(tj, kj, liveMask);
+      // Whole steps only (not the partial first and last ones: a piece's first and last steps at
+      // a face shared with another piece are whole).
+      const auto partial = hn::Or(hn::And(hn::Eq(kj, hn::Zero(di)), hn::Ne(vCutLo, hn::Zero(di))),
+        hn::And(hn::Eq(kj, vLast), hn::Ne(vCutHi, hn::Zero(di))));
+      const auto whole =
+        hn::AndNot(partial, hn::And(hn::Not(hn::Lt(kj, hn::Zero(di))), hn::Not(hn::Gt(kj, vLast))));
       member[j] = hn::IfThenElse(whole, hn::GatherIndex(di, fine, b), hn::Set(di, 1));
     }
     auto allows = [&](int j, int n) { return hn::Lt(member[j], hn::Set(di, 1 - n)); };
@@ -692,7 +757,7 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
       const auto sampled = hn::Or(hn::AndNot(merged, active), lead);
       if (!hn::AllFalse(di, sampled))
       {
-        classify(tAt, aOff, len, rgb, a, nullptr);
+        classify(tAt, aOff, len, rgb, a);
         if (!firstHit)
         {
           // Partial steps from the reference classifier (never in a merged group).
@@ -729,8 +794,10 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
       auto sub = hn::And(active, hn::Lt(vk, hn::Zero(di))); // none
       if (fine)
       {
-        sub = hn::AndNot(hn::Or(hn::Eq(vk, hn::Zero(di)), hn::Eq(vk, vLast)),
-          hn::AndNot(merged, hn::And(active, hn::Gt(nSub, hn::Set(di, 1)))));
+        const auto partial = hn::Or(hn::And(hn::Eq(vk, hn::Zero(di)), hn::Ne(vCutLo, hn::Zero(di))),
+          hn::And(hn::Eq(vk, vLast), hn::Ne(vCutHi, hn::Zero(di))));
+        sub =
+          hn::AndNot(partial, hn::AndNot(merged, hn::And(active, hn::Gt(nSub, hn::Set(di, 1)))));
       }
       const auto single = hn::AndNot(sub, sampled);
       st.samples += hn::CountTrue(di, single);
@@ -751,7 +818,7 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
           st.samples += hn::CountTrue(di, m);
           // The centre of part j of the nominal step [t - h/2, t + h/2].
           const VF frac = hn::MulSub(hn::Set(df, float(j) + 0.5f), invN, hn::Set(df, 0.5f));
-          classify(hn::MulAdd(frac, vH, t), aSub, hn::Mul(vH, invN), rgb, a, nullptr);
+          classify(hn::MulAdd(frac, vH, t), aSub, hn::Mul(vH, invN), rgb, a);
           blend(rgb, a, m, vk);
         }
       }
