@@ -461,6 +461,19 @@ public:
   bool OctreeValid = false;
   ov::StepField Steps; // adaptive steps' per-block figures (point data), made with the octree
   ov::TransferFunction OctreeTF; // the tables the octree was classified with
+  // Shortened steps of a piece of a larger dataset: the figures on the whole's block grid
+  // (ComputePieceSteps, then SetCombinedPieceSteps) and the piece they were computed for.
+  ov::StepField PieceSteps;
+  struct PieceKey
+  {
+    DataKey Data; // InputTime unused: the image rendered is a shallow copy of the one computed
+    std::array<std::int64_t, 3> Dims{ 0, 0, 0 };
+    std::array<double, 3> Origin{ 0, 0, 0 }, Spacing{ 0, 0, 0 };
+    std::array<double, 3> WholeOrigin{ 0, 0, 0 };
+    std::array<std::int64_t, 3> WholeCells{ 0, 0, 0 };
+  };
+  PieceKey PieceFrom;
+  bool PieceStepsCombined = false;
   // VoxelsModified() extents not yet applied to the octree (input structured coordinates).
   std::vector<std::array<int, 6>> PendingEdits;
 
@@ -1330,6 +1343,14 @@ bool vtkOctreeVolumeMapper::UpdateSettings()
   rs.useOctree = this->UseOctree;
   rs.preIntegration = this->PreIntegration;
   rs.adaptiveSteps = this->AdaptiveSteps && in.Steps.Matches(in.Volume) ? &in.Steps : nullptr;
+  this->LastUsedPieceSteps = false;
+  if (this->AdaptiveSteps && !this->PreIntegration && this->UsePieceSteps())
+  {
+    // A piece of a larger dataset with the whole's figures: its shortened steps are the
+    // whole's (ovRenderer.cxx, PreparePieceFineSteps).
+    rs.adaptiveSteps = &in.PieceSteps;
+    this->LastUsedPieceSteps = true;
+  }
   rs.interpolation = prop->GetInterpolationType() == VTK_NEAREST_INTERPOLATION
     ? ov::Interpolation::Nearest
     : ov::Interpolation::Linear;
@@ -1708,6 +1729,128 @@ vtkIdType vtkOctreeVolumeMapper::CountNonEmptyCells(
     return -1;
   }
   return vtkIdType(octree.NumberOfNonEmptyCells());
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeMapper::ClearPieceSteps()
+{
+  vtkInternals& in = *this->Internals;
+  in.PieceSteps.Clear();
+  in.PieceFrom = vtkInternals::PieceKey();
+  in.PieceStepsCombined = false;
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeMapper::ComputePieceSteps(vtkImageData* image, vtkVolumeProperty* property,
+  const double wholeOrigin[3], const int wholeCells[3], std::vector<float>& packed)
+{
+  vtkInternals& in = *this->Internals;
+  this->ClearPieceSteps();
+  // The identity of the element-wise maximum on the whole's block grid (the layout of
+  // ov::StepField::PackForMax: minus the minima, the maxima, curvatures, slopes).
+  std::array<std::int64_t, 3> cells;
+  std::size_t blocks = 1;
+  const std::int64_t B = std::int64_t(1) << ov::StepField::Level;
+  for (int a = 0; a < 3; ++a)
+  {
+    cells[a] = std::max(wholeCells[a], 1);
+    blocks *= std::size_t((cells[a] + B - 1) / B);
+  }
+  packed.assign(4 * blocks, 0.f);
+  std::fill(packed.begin(), packed.begin() + 2 * blocks, -std::numeric_limits<float>::infinity());
+  if (!image || !property || Input::HasNoExtentAtAll(image) || !Input::CheckGeometry(image).empty())
+  {
+    return false;
+  }
+  int cellFlag = 0;
+  vtkDataArray* scalars = vtkAbstractMapper::GetScalars(
+    image, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+  DataKey key;
+  key.Reading = Input::Classify(scalars, property->GetIndependentComponents() != 0, cellFlag != 0,
+    this->VectorMode, this->VectorComponent);
+  if (key.Reading.kind != Input::Kind::Scalars)
+  {
+    return false; // invalid, or packed colours (no steps to shorten)
+  }
+  ov::Volume volume = Input::Grid(image, cellFlag != 0, key.Reading);
+  std::vector<double> converted; // read at once, below
+  if (!Input::CheckTupleCount(scalars, volume, cellFlag != 0).empty() ||
+    !Input::View(scalars, key.Reading, volume, converted).empty() || !volume.Validate().empty())
+  {
+    return false;
+  }
+  std::array<std::int64_t, 3> offset;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double o = (volume.origin[a] - wholeOrigin[a]) / volume.spacing[a];
+    const double ro = std::round(o);
+    if (!(std::fabs(o - ro) <= 1e-6 * std::max(1.0, std::fabs(o))))
+    {
+      return false; // off the whole's grid
+    }
+    offset[a] = std::int64_t(ro);
+  }
+  if (!in.PieceSteps.BuildPart(volume, offset, cells, this->NumberOfThreads))
+  {
+    return false; // cell data, or a piece outside the whole
+  }
+  packed = in.PieceSteps.PackForMax();
+  key.Scalars = scalars;
+  key.ScalarsTime = scalars->GetMTime();
+  key.Pointer = scalars->GetVoidPointer(0);
+  key.Cells = cellFlag != 0;
+  vtkInternals::PieceKey& from = in.PieceFrom;
+  from.Data = key;
+  from.Dims = volume.dims;
+  from.Origin = volume.origin;
+  from.Spacing = volume.spacing;
+  std::copy(wholeOrigin, wholeOrigin + 3, from.WholeOrigin.begin());
+  from.WholeCells = cells;
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeMapper::SetCombinedPieceSteps(const std::vector<float>& packed)
+{
+  vtkInternals& in = *this->Internals;
+  in.PieceStepsCombined = in.PieceSteps.IsBuilt() && in.PieceSteps.UnpackMax(packed);
+  if (!in.PieceStepsCombined)
+  {
+    this->ClearPieceSteps();
+  }
+  this->Modified(); // the cached image may have other steps
+  return in.PieceStepsCombined;
+}
+
+//------------------------------------------------------------------------------
+bool vtkOctreeVolumeMapper::UsePieceSteps()
+{
+  vtkInternals& in = *this->Internals;
+  const double* grid = this->SampleGridBounds;
+  if (!in.PieceStepsCombined || !(grid[0] <= grid[1] && grid[2] <= grid[3] && grid[4] <= grid[5]))
+  {
+    return false;
+  }
+  const vtkInternals::PieceKey& from = in.PieceFrom;
+  const DataKey& d = in.Data;
+  if (from.Data.Scalars != d.Scalars || from.Data.ScalarsTime != d.ScalarsTime ||
+    from.Data.Pointer != d.Pointer || !(from.Data.Reading == d.Reading) ||
+    from.Data.Cells != d.Cells || from.Dims != in.Volume.dims || from.Origin != in.Volume.origin ||
+    from.Spacing != in.Volume.spacing)
+  {
+    return false; // the data changed since: fixed steps until figures for it come
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    const double h = in.Volume.spacing[a];
+    if (std::fabs(grid[2 * a] - from.WholeOrigin[a]) > 1e-6 * h ||
+      std::llround((grid[2 * a + 1] - grid[2 * a]) / h) !=
+        std::max<long long>(from.WholeCells[a], 1))
+    {
+      return false; // another whole
+    }
+  }
+  return true;
 }
 
 //------------------------------------------------------------------------------
@@ -2552,6 +2695,7 @@ void vtkOctreeVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "UseOctree: " << this->UseOctree << "\n";
   os << indent << "PreIntegration: " << this->PreIntegration << "\n";
   os << indent << "AdaptiveSteps: " << this->AdaptiveSteps << "\n";
+  os << indent << "LastUsedPieceSteps: " << this->LastUsedPieceSteps << "\n";
   os << indent << "TransferFunctionResolution: " << this->TransferFunctionResolution << "\n";
   os << indent << "VectorMode: " << this->VectorMode
      << " VectorComponent: " << this->VectorComponent << "\n";

@@ -214,7 +214,8 @@ public:
    * to a half or a quarter of SampleDistance where the transfer function is steep over the
    * block's values and the data crosses them fast, SampleDistance elsewhere. SampleDistance
    * keeps scaling every step. Default on. Off, or with a sample grid shared between pieces of
-   * a dataset (SetSampleGridBounds), every step is SampleDistance.
+   * a dataset (SetSampleGridBounds), every step is SampleDistance, except for point sampling
+   * with the whole dataset's figures given (ComputePieceSteps / SetCombinedPieceSteps).
    */
   vtkSetMacro(AdaptiveSteps, bool);
   vtkGetMacro(AdaptiveSteps, bool);
@@ -416,7 +417,36 @@ public:
    */
   bool CastDeferredFrame(const double worldToClip[16], int viewportWidth, int viewportHeight,
     int tileWidth, int tileHeight, const float* opaqueDepth, CastImage& image);
+
+  /**
+   * Shortened steps for the pieces of a larger dataset (SampleGridBounds set), in two halves
+   * that the holders of the pieces join with an element-wise maximum (an MPI all-reduce with
+   * MAX; one holder: nothing in between):
+   * - ComputePieceSteps(): the step figures of the piece `image` (this mapper's array selection
+   *   and `property`'s component mode; with its ghost layers: one, two when shaded) on the
+   *   8^3-block grid of the whole dataset of `wholeCells` cells whose box starts at
+   *   `wholeOrigin` (data coordinates), as 4 floats per block of the whole
+   *   (ov::StepField::PackForMax). A piece that cannot contribute (no points, cell data, packed
+   *   colours, an array it lacks, a piece off the whole's grid) gives the maximum's identity of
+   *   the same size, so every holder passes arrays of equal length; returns whether it computed.
+   * - SetCombinedPieceSteps(): the joined arrays; the mapper keeps them (with the piece they
+   *   were computed for) and, while the input's array, its values and geometry are those of
+   *   the last ComputePieceSteps() and SampleGridBounds is set, takes its point-sampled steps
+   *   from them (AdaptiveSteps; PreIntegration keeps fixed steps). False (and the figures
+   *   dropped) if the array does not fit the last computed piece.
+   */
+  bool ComputePieceSteps(vtkImageData* image, vtkVolumeProperty* property,
+    const double wholeOrigin[3], const int wholeCells[3], std::vector<float>& packed);
+  bool SetCombinedPieceSteps(const std::vector<float>& packed);
+  /// Drops the figures of the two calls above (the mapper then keeps fixed steps for pieces).
+  void ClearPieceSteps();
 #endif
+
+  /**
+   * Whether the last Render() took its steps from figures given by SetCombinedPieceSteps()
+   * (for tests).
+   */
+  vtkGetMacro(LastUsedPieceSteps, bool);
 
   /**
    * Draws a premultiplied RGBA float image (rows from the bottom) over the renderer's viewport,
@@ -579,6 +609,7 @@ protected:
   int NumberOfOctreeUpdates = 0;
   vtkIdType NumberOfUpdatedVoxels = 0;
   int LastNumberOfLeaves = 0;
+  bool LastUsedPieceSteps = false;
 
   /// vtkImageData as the superclass takes it, and composite data whose leaves are image data.
   int FillInputPortInformation(int port, vtkInformation* info) override;
@@ -629,6 +660,9 @@ protected:
 
   /// Deferred casting: keeps what the frame's later stages need (after UpdateSettings()).
   void RecordDeferredFrame();
+
+  /// Whether the figures of SetCombinedPieceSteps() fit this frame's data and SampleGridBounds.
+  bool UsePieceSteps();
 
 private:
   vtkOctreeVolumeMapper(const vtkOctreeVolumeMapper&) = delete;

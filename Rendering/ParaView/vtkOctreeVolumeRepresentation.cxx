@@ -96,8 +96,9 @@ vtkDataArray* FallbackArray(vtkImageData* image, bool& cells)
 // One layer of ghost points around each piece: the neighbour's boundary values, so that the
 // gradients of shading and gradient opacity at a piece's faces (central differences one voxel
 // apart) are those of the whole dataset, not one-sided. Interpolation alone needs none (pieces
-// share their boundary points), which is why only shaded images showed seams.
-void RequestGhostLevel(vtkInformationVector* inputs)
+// share their boundary points), which is why only shaded images showed seams. The shortened
+// steps' figures need one layer unlit and two shaded (ov::StepField::BuildPart).
+void RequestGhostLevel(vtkInformationVector* inputs, int wanted)
 {
   for (int kk = 0; kk < inputs->GetNumberOfInformationObjects(); ++kk)
   {
@@ -107,9 +108,9 @@ void RequestGhostLevel(vtkInformationVector* inputs)
     const int levels = info->Has(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS())
       ? info->Get(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS())
       : 0;
-    if (pieces > 1 && levels < 1)
+    if (pieces > 1 && levels < wanted)
     {
-      info->Set(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS(), 1);
+      info->Set(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS(), wanted);
     }
   }
 }
@@ -261,13 +262,32 @@ void vtkOctreeVolumeRepresentation::SetEarlyTerminationOpacity(double v)
 //------------------------------------------------------------------------------
 void vtkOctreeVolumeRepresentation::SetPreIntegration(int v)
 {
-  this->OctreeMapper->SetPreIntegration(v != 0);
+  if ((v != 0) != this->OctreeMapper->GetPreIntegration())
+  {
+    this->OctreeMapper->SetPreIntegration(v != 0);
+    this->MarkModified(); // the pieces' step figures are gathered in RequestData
+  }
 }
 
 //------------------------------------------------------------------------------
 void vtkOctreeVolumeRepresentation::SetAdaptiveSteps(int v)
 {
-  this->OctreeMapper->SetAdaptiveSteps(v != 0);
+  if ((v != 0) != this->OctreeMapper->GetAdaptiveSteps())
+  {
+    this->OctreeMapper->SetAdaptiveSteps(v != 0);
+    this->MarkModified(); // the pieces' step figures are gathered in RequestData
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::SetShade(bool v)
+{
+  const int levels = this->GhostLevelsWanted();
+  this->Superclass::SetShade(v);
+  if (this->GhostLevelsWanted() != levels)
+  {
+    this->MarkModified(); // the pieces' ghost layers and step figures follow
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -449,7 +469,7 @@ int vtkOctreeVolumeRepresentation::RequestUpdateExtent(
     this->GroupMembers = 1;
     this->GroupMember = 0;
     this->AutoPhase = this->ReplicationGroupSize == 0 && ranks > 1 ? 1 : 0;
-    RequestGhostLevel(inputVector[0]);
+    RequestGhostLevel(inputVector[0], this->GhostLevelsWanted());
     return 1;
   }
   if (this->ReplicationGroupSize > 0)
@@ -462,7 +482,7 @@ int vtkOctreeVolumeRepresentation::RequestUpdateExtent(
     info->Set(SDDP::UPDATE_PIECE_NUMBER(), this->Group);
     info->Set(SDDP::UPDATE_NUMBER_OF_PIECES(), this->NumberOfGroups);
   }
-  RequestGhostLevel(inputVector[0]);
+  RequestGhostLevel(inputVector[0], this->GhostLevelsWanted());
   return 1;
 }
 
@@ -500,6 +520,7 @@ int vtkOctreeVolumeRepresentation::RequestData(
   vtkDataObject* data = inputVector[0]->GetNumberOfInformationObjects() == 1
     ? vtkDataObject::GetData(inputVector[0], 0)
     : nullptr;
+  this->GatherPieceSteps(data);
   this->GatherLeafBounds(data);
   this->GatherTransfer2DRanges(data);
   return 1;
@@ -606,7 +627,7 @@ void vtkOctreeVolumeRepresentation::KeepGhostLayers(vtkImageData* input)
     generator->SetController(controller);
     generator->SetInputData(copy);
     generator->BuildIfRequiredOff();
-    generator->SetNumberOfGhostLayers(1);
+    generator->SetNumberOfGhostLayers(this->GhostLevelsWanted());
     generator->Update();
     vtkImageData* out = vtkImageData::SafeDownCast(generator->GetOutputDataObject(0));
     ghosted = hasPoints && out && out->GetNumberOfPoints() > 0 ? out : nullptr;
@@ -632,6 +653,59 @@ void vtkOctreeVolumeRepresentation::KeepGhostLayers(vtkImageData* input)
   }
   this->Cache = cache;
   this->OctreeMapper->SetPieceBounds(bounds);
+}
+
+//------------------------------------------------------------------------------
+int vtkOctreeVolumeRepresentation::GhostLevelsWanted()
+{
+  return this->Property && this->Property->GetShade() ? 2 : 1;
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeRepresentation::GatherPieceSteps(vtkDataObject* input)
+{
+  vtkOctreeVolumeMapper* mapper = this->OctreeMapper;
+  mapper->ClearPieceSteps();
+  // The same decision on every rank (the mapper's settings and the pipeline's data type).
+  if (!mapper->GetAdaptiveSteps() || mapper->GetPreIntegration() ||
+    vtkDataObjectTree::SafeDownCast(input))
+  {
+    return;
+  }
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  const bool ranks = controller && controller->GetNumberOfProcesses() > 1;
+  // The whole's cells (0 where unknown), the largest over the ranks, so that every rank's array
+  // has the same length.
+  const int* e = this->WholeExtent;
+  int cells[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    cells[a] = e[2 * a] <= e[2 * a + 1] ? std::max(e[2 * a + 1] - e[2 * a], 1) : 0;
+  }
+  if (ranks)
+  {
+    int all[3];
+    controller->AllReduce(cells, all, 3, vtkCommunicator::MAX_OP);
+    std::copy(all, all + 3, cells);
+  }
+  if (cells[0] < 1 || cells[1] < 1 || cells[2] < 1)
+  {
+    return;
+  }
+  vtkImageData* image = vtkImageData::SafeDownCast(this->Cache);
+  double whole[6];
+  const bool known = image && this->GetWholeBounds(whole);
+  const double origin[3] = { known ? whole[0] : 0, known ? whole[2] : 0, known ? whole[4] : 0 };
+  std::vector<float> packed;
+  mapper->ComputePieceSteps(known ? image : nullptr, this->Property, origin, cells, packed);
+  if (ranks)
+  {
+    std::vector<float> all(packed.size());
+    controller->AllReduce(
+      packed.data(), all.data(), vtkIdType(packed.size()), vtkCommunicator::MAX_OP);
+    packed.swap(all);
+  }
+  mapper->SetCombinedPieceSteps(packed);
 }
 
 //------------------------------------------------------------------------------

@@ -67,6 +67,9 @@ public:
   void SetEarlyTerminationOpacity(double);
   void SetPreIntegration(int);
   void SetAdaptiveSteps(int);
+  /// The superclass's (forwarded to the property); the pieces then ask for the ghost levels
+  /// shading needs (two instead of one).
+  void SetShade(bool);
   void SetFirstHitOpacityThreshold(double);
   void SetNumberOfThreads(int);
   void SetInteractiveImageSampleDistance(double);
@@ -137,9 +140,18 @@ protected:
   /// Whether this view's frames are composited by the compositor (decided at each update, the
   /// same on every rank), and if not why (told to the compositor).
   bool UseExactCompositing();
-  /// Hands the mapper the piece with one layer of ghost points (generated across the ranks where
-  /// the source delivered none) and the piece's own box to render. Collective over the ranks.
+  /// Hands the mapper the piece with its ghost layers (one, two when the property shades;
+  /// generated across the ranks where the source delivered none) and the piece's own box to
+  /// render. Collective over the ranks.
   void KeepGhostLayers(vtkImageData* input);
+  /// Shortened steps (AdaptiveSteps, point sampling): the mapper's step figures of this rank's
+  /// piece on the whole dataset's block grid, joined over the ranks by an all-reduce with MAX
+  /// (one rank: as they are) and handed back, so that every piece takes the whole's steps.
+  /// Ranks without a piece contribute the identity. Image input only (composite leaves keep
+  /// fixed steps). Collective over the ranks.
+  void GatherPieceSteps(vtkDataObject* input);
+  /// Ghost levels the pieces need: 1, 2 when the property shades.
+  int GhostLevelsWanted();
   int RequestUpdateExtent(vtkInformation* request, vtkInformationVector** inputVector,
     vtkInformationVector* outputVector) override;
   int RequestData(vtkInformation* request, vtkInformationVector** inputVector,

@@ -10,7 +10,9 @@ opaque sphere cutting into the volume, the maximum of cell data, and the maximum
 replication groups of 2 ranks; then the maximum with ExactParallelCompositing off, which IceT
 blends (the one frame allowed to depend on the rank count); then a 2-D transfer function over
 the scalar and its gradient magnitude, and over the scalar and a second point array (a
-Calculator's, computed per piece), whose axes must span the whole data's ranges on every rank. The blend modes are set past the property's domain, as ParaView
+Calculator's, computed per piece), whose axes must span the whole data's ranges on every rank;
+then shortened steps (AdaptiveSteps) on a sharp opacity peak, unlit and shaded, and the same with
+fixed steps. The blend modes are set past the property's domain, as ParaView
 5.11 offers only Composite, Isosurface and Slice in its panel.
 Any failure exits non-zero at once (an uncaught exception would hang the MPI job).
 """
@@ -131,6 +133,39 @@ try:
                         "members": 1,
                         "x_range": list(do.GetClientSideObject().GetActiveRepresentation()
                                         .GetOctreeMapper().GetTransfer2DXRange()),
+                        "received_kib": compositor.GetLastBytesReceived() / 1024.0,
+                        "exchange_ms": 1000 * compositor.GetLastExchangeTime()}
+        print("%s %s: %.1f %% visible, %s" % (tag, name, 100 * ovtest.visible(
+            ovtest.read_png(path)), frames[name]))
+    # Shortened steps (AdaptiveSteps, point sampling): a sharp opacity peak, unlit and shaded,
+    # on the whole's grid on every rank count (the ranks' step figures joined by an all-reduce,
+    # vtkOctreeVolumeRepresentation::GatherPieceSteps), and the same with fixed steps, which the
+    # comparison must find far from the shortened image. Rank 0's mapper reports its samples and
+    # whether it took the joined figures.
+    for other_display in (dc, do):
+        other_display.Visibility = 0
+    d.Visibility = 1
+    d.GetProperty("BlendMode").SetElement(0, 0)
+    d.ReplicationGroupSize = 1
+    d.ExactParallelCompositing = 1
+    otf.Points = [37, 0, 0.5, 0, 180, 0, 0.5, 0, 185, 1, 0.5, 0, 190, 0, 0.5, 0, 277, 0, 0.5, 0]
+    for name, adaptive, shade in (("steps", 1, 0), ("steps_fixed", 0, 0),
+                                  ("steps_shaded", 1, 1), ("steps_shaded_fixed", 0, 1)):
+        d.AdaptiveSteps = adaptive
+        d.Shade = shade
+        d.UpdateVTKObjects()
+        ovtest.frame(v, 35, 25)
+        Render(v)
+        path = os.path.join(out, "%s_%s.png" % (tag, name))
+        SaveScreenshot(path, v)
+        rep = d.GetClientSideObject().GetActiveRepresentation()
+        compositor = rep.GetCompositor()
+        mapper = rep.GetOctreeMapper()
+        frames[name] = {"exact": bool(compositor.GetLastFrameExact()),
+                        "reason": compositor.GetLastFallbackReason(),
+                        "members": rep.GetGroupMembers(),
+                        "samples": mapper.GetLastSamples(),
+                        "piece_steps": bool(mapper.GetLastUsedPieceSteps()),
                         "received_kib": compositor.GetLastBytesReceived() / 1024.0,
                         "exchange_ms": 1000 * compositor.GetLastExchangeTime()}
         print("%s %s: %.1f %% visible, %s" % (tag, name, 100 * ovtest.visible(

@@ -1,9 +1,10 @@
-"""Compares the images TestIntensityParallel.py rendered on 1 and on N ranks (projections and
-2-D transfer functions): every pixel within
+"""Compares the images TestIntensityParallel.py rendered on 1 and on N ranks (projections,
+2-D transfer functions, shortened steps): every pixel within
 1/255 of the one-rank image (measured: identical), something visible, the frames on several ranks
 composited across ranks (not left to IceT's blend), no OpenGL error and no warning that the
-projections are drawn per rank; and the one frame left to IceT on purpose (ExactParallelCompositing
-off) warned about and far from the one-rank image.
+projections are drawn per rank; shortened steps taken on every rank count (rank 0's samples
+over the fixed steps', the image far from the fixed-step one); and the one frame left to IceT on
+purpose (ExactParallelCompositing off) warned about and far from the one-rank image.
 
 Usage: pvpython TestIntensityParallelCompare.py <out dir> <rank count>...
 """
@@ -18,7 +19,11 @@ import ovtest  # noqa: E402
 from ovtest import check, finish  # noqa: E402
 
 out, counts = sys.argv[1], [int(n) for n in sys.argv[2:]]
-scenes = ("max", "min", "max_sphere", "max_cells", "min_groups", "tf2d_gradient", "tf2d_array")
+scenes = ("max", "min", "max_sphere", "max_cells", "min_groups", "tf2d_gradient", "tf2d_array",
+          "steps", "steps_fixed", "steps_shaded", "steps_shaded_fixed")
+# Shortened steps: the fixed-step image differs from the shortened one by at least this RMSE
+# (measured 1.5-2.3 on one rank), so that a rank keeping fixed steps would be seen.
+MIN_FIXED_RMSE = 0.3
 for n in counts:
     with open(os.path.join(out, "np%d_frames.json" % n)) as f:
         frames = json.load(f)
@@ -59,6 +64,25 @@ for n in counts:
             lo, hi = frame["x_range"]
             check(lo < 40 and hi > 270, "%s, %d ranks: the 2-D function's x axis spans [%g, %g]"
                   % (scene, n, lo, hi))
+        if scene.startswith("steps"):
+            # Rank 0 took the joined figures exactly when AdaptiveSteps is on, and more samples
+            # than with fixed steps.
+            shortened = not scene.endswith("fixed")
+            check(frame["piece_steps"] == shortened, "%s, %d ranks: rank 0 took piece steps %s"
+                  % (scene, n, frame["piece_steps"]))
+            if shortened:
+                fixed = frames[scene + "_fixed"]
+                print("%s, %d ranks: rank 0 samples %d shortened, %d fixed (%.2fx)"
+                      % (scene, n, frame["samples"], fixed["samples"],
+                         frame["samples"] / max(fixed["samples"], 1)))
+                check(frame["samples"] > 1.05 * fixed["samples"],
+                      "%s, %d ranks: rank 0 took %d samples, %d with fixed steps"
+                      % (scene, n, frame["samples"], fixed["samples"]))
+                other = ovtest.read_png(os.path.join(out, "np1_%s_fixed.png" % scene))
+                e_fixed = ovtest.rmse(img, other)
+                print("%s, %d ranks vs fixed steps on 1: RMSE %.3f" % (scene, n, e_fixed))
+                check(e_fixed >= MIN_FIXED_RMSE, "%s, %d ranks: equals the fixed-step image "
+                      "(RMSE %.3f)" % (scene, n, e_fixed))
         if scene == "min_groups" and n == 4:
             check(frame["members"] == 2, "min_groups, 4 ranks: %d members, not 2"
                   % frame["members"])

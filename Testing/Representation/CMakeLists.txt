@@ -25,6 +25,14 @@ foreach (_case IN ITEMS vector_magnitude vector_component rgba_points separate_o
   octreevolume_rendering_test(TestParity.${_case})
 endforeach ()
 
+# Shortened steps in ParaView (one rank): AdaptiveSteps takes more samples than fixed steps on a
+# sharp opacity peak and draws the plain mapper's shortened-step image (unlit and shaded).
+add_test(NAME TestShortenedStepsRepresentation
+  COMMAND "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestShortenedStepsRepresentation.py"
+          "${OCTREEVOLUME_PLUGIN}" "${OCTREEVOLUME_TEST_OUTPUT}/shortened-steps")
+set_tests_properties(TestShortenedStepsRepresentation PROPERTIES LABELS paraview TIMEOUT 300)
+octreevolume_rendering_test(TestShortenedStepsRepresentation)
+
 # Multiblock input (a .vtm of image blocks) as "Octree Volume" against "Volume" and against the
 # uncut volume (TestMultiblock.py).
 add_test(NAME TestMultiblockRepresentation
