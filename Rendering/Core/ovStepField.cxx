@@ -71,7 +71,13 @@ bool StepField::Allocate(const Volume& volume)
   {
     return false;
   }
-  const auto cells = volume.CellDims();
+  this->SizeFor(volume.CellDims());
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void StepField::SizeFor(const std::array<std::int64_t, 3>& cells)
+{
   const std::int64_t B = std::int64_t(1) << Level;
   for (int a = 0; a < 3; ++a)
   {
@@ -85,7 +91,6 @@ bool StepField::Allocate(const Volume& volume)
   this->Slp.assign(count, 0.f);
   this->Done.assign(count, 0);
   this->Missing = std::int64_t(count);
-  return true;
 }
 
 //------------------------------------------------------------------------------
@@ -467,18 +472,7 @@ bool StepField::BuildPart(const Volume& piece, const std::array<std::int64_t, 3>
   }
   // The whole's block grid, no block computed yet.
   this->Clear();
-  const std::int64_t B = std::int64_t(1) << Level;
-  for (int a = 0; a < 3; ++a)
-  {
-    this->Blocks[a] = (wholeCells[a] + B - 1) / B;
-  }
-  this->Cells = wholeCells;
-  const std::size_t count = std::size_t(this->Blocks[0] * this->Blocks[1] * this->Blocks[2]);
-  this->Lo.assign(count, std::numeric_limits<float>::infinity());
-  this->Hi.assign(count, -std::numeric_limits<float>::infinity());
-  this->Curv.assign(count, 0.f);
-  this->Slp.assign(count, 0.f);
-  this->Done.assign(count, 0);
+  this->SizeFor(wholeCells);
   DispatchVoxels(piece,
     [&](const auto& vox)
     {
@@ -490,7 +484,7 @@ bool StepField::BuildPart(const Volume& piece, const std::array<std::int64_t, 3>
   {
     done += d ? 1 : 0;
   }
-  this->Missing = std::int64_t(count) - done;
+  this->Missing = std::int64_t(this->Done.size()) - done;
   this->Pieces = true;
   return true;
 }

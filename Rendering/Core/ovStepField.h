@@ -168,6 +168,8 @@ public:
 
 private:
   using Need = std::function<bool(std::int64_t, std::int64_t, std::int64_t)>;
+  // Sizes the field for a volume of `cells` cells, every block not computed.
+  void SizeFor(const std::array<std::int64_t, 3>& cells);
   // The blocks of `blocks` (bi0, bi1, bj0, bj1, bk0, bk1), all of them without `needed`, else
   // those it asks for that are not computed yet; returns how many it computed.
   std::int64_t Compute(const Volume& volume, const std::array<std::int64_t, 6>& blocks, int threads,
