@@ -149,12 +149,14 @@ try:
     d.ReplicationGroupSize = 1
     d.ExactParallelCompositing = 1
     otf.Points = [37, 0, 0.5, 0, 180, 0, 0.5, 0, 185, 1, 0.5, 0, 190, 0, 0.5, 0, 277, 0, 0.5, 0]
+    # One camera for the four (ovtest.frame turns the camera from where it is), so that the
+    # shortened and the fixed images differ by their steps only.
+    ovtest.frame(v, 35, 25)
     for name, adaptive, shade in (("steps", 1, 0), ("steps_fixed", 0, 0),
                                   ("steps_shaded", 1, 1), ("steps_shaded_fixed", 0, 1)):
         d.AdaptiveSteps = adaptive
         d.Shade = shade
         d.UpdateVTKObjects()
-        ovtest.frame(v, 35, 25)
         Render(v)
         path = os.path.join(out, "%s_%s.png" % (tag, name))
         SaveScreenshot(path, v)

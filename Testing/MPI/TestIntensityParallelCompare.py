@@ -22,8 +22,9 @@ out, counts = sys.argv[1], [int(n) for n in sys.argv[2:]]
 scenes = ("max", "min", "max_sphere", "max_cells", "min_groups", "tf2d_gradient", "tf2d_array",
           "steps", "steps_fixed", "steps_shaded", "steps_shaded_fixed")
 # Shortened steps: the fixed-step image differs from the shortened one by at least this RMSE
-# (measured 1.5-2.3 on one rank), so that a rank keeping fixed steps would be seen.
-MIN_FIXED_RMSE = 0.3
+# (measured 13.6 unlit, 10.7 shaded on one rank, same camera), so that a rank keeping fixed
+# steps would be seen.
+MIN_FIXED_RMSE = 3.0
 for n in counts:
     with open(os.path.join(out, "np%d_frames.json" % n)) as f:
         frames = json.load(f)
