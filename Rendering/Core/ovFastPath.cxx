@@ -43,8 +43,20 @@ namespace hn = hwy::HWY_NAMESPACE;
 #include "ovBlend.inl"
 
 // The per-sample lambdas are inlined into the sample loop: called, their vectors travel through
-// memory (measured: the classification was an out-of-line call).
+// memory (measured: the classification was an out-of-line call). Not forced in sanitizer builds
+// (ASan, TSan, libFuzzer), whose compile of this file it made many times slower.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define OV_SANITIZED_BUILD 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define OV_SANITIZED_BUILD 1
+#endif
+#endif
+#ifdef OV_SANITIZED_BUILD
+#define OV_INLINE_LAMBDA
+#else
 #define OV_INLINE_LAMBDA __attribute__((always_inline))
+#endif
 
 using DF = hn::ScalableTag<float>;
 using DI = hn::RebindToSigned<DF>;
