@@ -11,6 +11,7 @@
 #include "ovOctree.h"
 #include "ovRenderer.h"
 #include "ovTransferFunction.h"
+#include "ovTraversal.h"
 #include "ovVolume.h"
 
 #include <array>
@@ -64,6 +65,9 @@ struct Frame
   /// The 2-D transfer function in use (Settings.transfer2D where it applies), or nullptr.
   const Transfer2D* T2D = nullptr;
   int LeafLevel = 0; // octree level of the segments for point data
+  /// The octree's LeafCodes of LeafLevel (empty where the level has too many leaves): the point
+  /// walks' CellIterators read them instead of climbing the pyramid.
+  LeafCodes Leaves;
   // Packed RGBA: ln(1 - alpha/255) / voxelUnitDistance per alpha byte.
   std::array<double, 256> LogTransmit{};
   // Clip planes and cropping planes in grid coordinates.

@@ -977,6 +977,13 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
     f.LeafLevel = std::max(f.LeafLevel, StepField::Level);
   }
 
+  if (f.Tree)
+  {
+    // One byte per leaf of the point walks' level instead of climbing the pyramid at every
+    // traversal step (same segments); at most 2^18 leaves (256 KiB: level 4 of 1024^3).
+    f.Leaves.Build(*f.Tree, f.LeafLevel, std::int64_t(1) << 18, f.Settings.numberOfThreads);
+  }
+
   int x0, y0, x1, y1;
   ProjectedRect(f, x0, y0, x1, y1);
   const int ts = f.Settings.tileSize;

@@ -273,8 +273,9 @@ bool WalkGridOverlaps(const Frame& f, const GridRay& r, const SampleGrid& grid, 
   double t1, Classifier& cls, Compositor& comp, RayCounters& n)
 {
   constexpr bool rev = Compositor::Reverse;
-  CellIterator it = rev ? CellIterator::Reversed(f.Tree, f.CellDims, r.o, r.d, t0, t1, f.LeafLevel)
-                        : CellIterator(f.Tree, f.CellDims, r.o, r.d, t0, t1, f.LeafLevel);
+  CellIterator it = rev
+    ? CellIterator::Reversed(f.Tree, f.CellDims, r.o, r.d, t0, t1, f.LeafLevel, false, &f.Leaves)
+    : CellIterator(f.Tree, f.CellDims, r.o, r.d, t0, t1, f.LeafLevel, false, &f.Leaves);
   std::int64_t k = rev ? grid.Count - 1 : 0;
   bool done = false;
   while (!done)

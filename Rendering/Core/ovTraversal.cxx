@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "ovTraversal.h"
 
+#include "ovParallel.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -11,7 +13,7 @@ namespace ov
 //------------------------------------------------------------------------------
 CellIterator::CellIterator(const Octree* octree, const std::array<std::int64_t, 3>& cellDims,
   const std::array<double, 3>& origin, const std::array<double, 3>& dir, double tMin, double tMax,
-  int leafLevel, bool mergeFull)
+  int leafLevel, bool mergeFull, const LeafCodes* codes)
   : Tree(octree)
   , Level(std::max(leafLevel, 0))
   , CellDims(cellDims)
@@ -30,7 +32,9 @@ CellIterator::CellIterator(const Octree* octree, const std::array<std::int64_t, 
       return;
     }
     this->Level = std::min(this->Level, this->Tree->NumberOfLevels() - 1);
+    this->Codes = codes && codes->Matches(this->Tree, this->Level) ? codes : nullptr;
   }
+  this->LeafSize = std::ldexp(1.0, this->Level);
   for (int a = 0; a < 3; ++a)
   {
     this->Dims[a] = ((cellDims[a] - 1) >> this->Level) + 1;
@@ -40,7 +44,7 @@ CellIterator::CellIterator(const Octree* octree, const std::array<std::int64_t, 
     this->Done = true;
     return;
   }
-  const double leafSize = std::ldexp(1.0, this->Level);
+  const double leafSize = this->LeafSize;
   for (int a = 0; a < 3; ++a)
   {
     this->InvDir[a] = 1.0 / dir[a];
@@ -84,7 +88,8 @@ CellIterator::CellIterator(const Octree* octree, const std::array<std::int64_t, 
 //------------------------------------------------------------------------------
 CellIterator CellIterator::Reversed(const Octree* octree,
   const std::array<std::int64_t, 3>& cellDims, const std::array<double, 3>& origin,
-  const std::array<double, 3>& dir, double tMin, double tMax, int leafLevel, bool mergeFull)
+  const std::array<double, 3>& dir, double tMin, double tMax, int leafLevel, bool mergeFull,
+  const LeafCodes* codes)
 {
   std::array<double, 3> farO, backD;
   for (int a = 0; a < 3; ++a)
@@ -92,7 +97,7 @@ CellIterator CellIterator::Reversed(const Octree* octree,
     farO[a] = origin[a] + tMax * dir[a];
     backD[a] = -dir[a];
   }
-  CellIterator it(octree, cellDims, farO, backD, 0.0, tMax - tMin, leafLevel, mergeFull);
+  CellIterator it(octree, cellDims, farO, backD, 0.0, tMax - tMin, leafLevel, mergeFull, codes);
   it.Flip = true;
   it.FlipAt = tMax;
   return it;
@@ -130,7 +135,7 @@ bool CellIterator::Locate(int a, double t, std::int64_t i)
 }
 
 //------------------------------------------------------------------------------
-int CellIterator::BlockShift(bool full) const
+int CellIterator::ClimbShift(bool full) const
 {
   // Climb to the coarsest level whose cell around the ray is still empty (or still full).
   const auto& idx = this->Index;
@@ -184,7 +189,7 @@ void CellIterator::JumpOver(int shift)
     this->T = this->TMax;
     return;
   }
-  const double leafSize = std::ldexp(1.0, this->Level);
+  const double leafSize = this->LeafSize;
   for (int a = 0; a < 3 && !this->Done; ++a)
   {
     if (this->NextExit[a] <= tExit)
@@ -198,6 +203,80 @@ void CellIterator::JumpOver(int shift)
     }
   }
   this->T = tExit;
+}
+
+//------------------------------------------------------------------------------
+bool LeafCodes::Build(const Octree& tree, int level, std::int64_t maxLeaves, int threads)
+{
+  this->Tree = nullptr;
+  this->Level = -1;
+  this->Codes.clear();
+  if (!tree.IsBuilt())
+  {
+    return false;
+  }
+  const int top = tree.NumberOfLevels() - 1;
+  const int leaf = std::clamp(level, 0, top);
+  const auto& cells = tree.Dimensions(0);
+  auto size = [&](int l)
+  {
+    const auto& d = tree.Dimensions(l);
+    return double(d[0]) * double(d[1]) * double(d[2]);
+  };
+  if (size(leaf) > double(maxLeaves))
+  {
+    return false;
+  }
+  // From the top down: for each cell of level l the number of consecutive empty (e) and fully
+  // non-empty (f) ancestors above it, as CellIterator::ClimbShift counts them, and whether the
+  // cell itself is empty or full (for its children).
+  std::vector<std::uint8_t> e, f, empty, full;
+  for (int l = top; l >= leaf; --l)
+  {
+    const auto d = tree.Dimensions(l);
+    const std::size_t n = std::size_t(d[0] * d[1] * d[2]);
+    std::vector<std::uint8_t> ne(n), nf(n), nEmpty(n), nFull(n);
+    const auto pd = l < top ? tree.Dimensions(l + 1) : d;
+    ParallelFor(d[2], n > 32768 ? threads : 1,
+      [&](std::int64_t z)
+      {
+        for (std::int64_t y = 0; y < d[1]; ++y)
+        {
+          for (std::int64_t x = 0; x < d[0]; ++x)
+          {
+            const std::size_t q = std::size_t((z * d[1] + y) * d[0] + x);
+            const std::uint64_t count = tree.Count(l, x, y, z);
+            std::uint64_t inside = 1;
+            const std::int64_t b[3] = { x, y, z };
+            for (int a = 0; a < 3; ++a)
+            {
+              inside *= std::uint64_t(std::min((b[a] + 1) << l, cells[a]) - (b[a] << l));
+            }
+            nEmpty[q] = count == 0 ? 1 : 0;
+            nFull[q] = count == inside ? 1 : 0;
+            if (l < top)
+            {
+              const std::size_t p = std::size_t(((z >> 1) * pd[1] + (y >> 1)) * pd[0] + (x >> 1));
+              ne[q] = empty[p] ? std::uint8_t(e[p] + 1) : 0;
+              nf[q] = full[p] ? std::uint8_t(f[p] + 1) : 0;
+            }
+          }
+        }
+      });
+    e.swap(ne);
+    f.swap(nf);
+    empty.swap(nEmpty);
+    full.swap(nFull);
+  }
+  this->Codes.resize(e.size());
+  for (std::size_t q = 0; q < e.size(); ++q)
+  {
+    this->Codes[q] = empty[q] ? e[q] : std::uint8_t(NonEmpty | f[q]);
+  }
+  this->Tree = &tree;
+  this->Level = leaf;
+  this->Dims = tree.Dimensions(leaf);
+  return true;
 }
 
 } // namespace ov

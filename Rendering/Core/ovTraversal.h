@@ -35,9 +35,41 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 namespace ov
 {
+
+/**
+ * What a CellIterator at one leaf level would climb the octree to learn, per leaf, in one byte:
+ * 0x80 | s for a non-empty leaf whose coarsest fully non-empty ancestor is s levels up
+ * (BlockShift(true)), s for an empty leaf whose coarsest empty ancestor is s levels up
+ * (BlockShift(false)). A frame builds it once for its leaf level (a pure function of the
+ * octree's counts, so a walk with it is the walk without it, bit for bit); the walk then reads
+ * one byte per leaf instead of the pyramid's counts at every level above it.
+ */
+class LeafCodes
+{
+public:
+  /// Codes of every leaf of `level` (clamped to the octree's top, as CellIterator clamps it);
+  /// false (and empty) when the octree is not built or has more than maxLeaves leaves there.
+  bool Build(const Octree& tree, int level, std::int64_t maxLeaves, int threads);
+  bool Matches(const Octree* tree, int level) const
+  {
+    return tree == this->Tree && level == this->Level && !this->Codes.empty();
+  }
+  std::uint8_t At(const std::array<std::int64_t, 3>& i) const
+  {
+    return this->Codes[std::size_t((i[2] * this->Dims[1] + i[1]) * this->Dims[0] + i[0])];
+  }
+  static constexpr std::uint8_t NonEmpty = 0x80;
+
+private:
+  const Octree* Tree = nullptr;
+  int Level = -1;
+  std::array<std::int64_t, 3> Dims{ 0, 0, 0 };
+  std::vector<std::uint8_t> Codes;
+};
 
 struct Segment
 {
@@ -62,10 +94,12 @@ public:
    * @param mergeFull one segment for each fully non-empty octree block the ray crosses (its
    *                  `cell` is then the first leaf of it): for callers that need the non-empty
    *                  stretches of the ray, not the cells (point sampling).
+   * @param codes     the octree's LeafCodes of this leaf level, or nullptr; ignored if they are
+   *                  another octree's or level's. Same segments either way, found cheaper.
    */
   CellIterator(const Octree* octree, const std::array<std::int64_t, 3>& cellDims,
     const std::array<double, 3>& origin, const std::array<double, 3>& dir, double tMin, double tMax,
-    int leafLevel = 0, bool mergeFull = false);
+    int leafLevel = 0, bool mergeFull = false, const LeafCodes* codes = nullptr);
 
   /**
    * The same ray walked the other way: from tMax back to tMin, the cells in reverse order.
@@ -74,7 +108,7 @@ public:
    */
   static CellIterator Reversed(const Octree* octree, const std::array<std::int64_t, 3>& cellDims,
     const std::array<double, 3>& origin, const std::array<double, 3>& dir, double tMin, double tMax,
-    int leafLevel = 0, bool mergeFull = false);
+    int leafLevel = 0, bool mergeFull = false, const LeafCodes* codes = nullptr);
 
   /// The next non-empty cell (or leaf block) along the ray, or nothing once the ray has left.
   std::optional<Segment> Next()
@@ -117,7 +151,7 @@ public:
                                      : Segment{ idx, s0, s1, s1 - s0 };
       for (int a = 0; a < 3; ++a)
       {
-        if (this->NextExit[a] <= tExit && !this->Locate(a, tExit, idx[a] + this->Step[a]))
+        if (this->NextExit[a] <= tExit && !this->Advance(a, tExit))
         {
           this->Done = true;
         }
@@ -157,12 +191,44 @@ private:
       return true;
     }
     const auto& i = this->Index;
+    if (this->Codes)
+    {
+      return (this->Codes->At(i) & LeafCodes::NonEmpty) != 0;
+    }
     return this->Level == 0 ? this->Tree->IsCellNonEmpty(i[0], i[1], i[2])
                             : this->Tree->Count(this->Level, i[0], i[1], i[2]) > 0;
   }
   // Leaves per axis (as a power of two) of the coarsest octree cell around the current leaf that
   // is empty (full = false) or fully non-empty (full = true); 0 if not even the parent is.
-  int BlockShift(bool full) const;
+  int BlockShift(bool full) const
+  {
+    if (this->Codes)
+    {
+      return this->Codes->At(this->Index) & ~LeafCodes::NonEmpty;
+    }
+    return this->ClimbShift(full);
+  }
+  int ClimbShift(bool full) const;
+  // Locate(a, t, Index[a] + Step[a]) for an axis whose exit NextExit[a] is t: the next leaf,
+  // whose own exit lies beyond t unless the rounding of a degenerate ray says otherwise (then
+  // Locate settles it). Locate's search from that estimate stops at once in the first case (its
+  // backward test reads the exit of the leaf just left, which is t), so the result is the same.
+  bool Advance(int a, double t)
+  {
+    const std::int64_t i = this->Index[a] + this->Step[a];
+    if (i < 0 || i >= this->Dims[a])
+    {
+      return this->Locate(a, t, i);
+    }
+    const double e = this->ExitDistance(a, i);
+    if (!(e > t))
+    {
+      return this->Locate(a, t, i);
+    }
+    this->Index[a] = i;
+    this->NextExit[a] = e;
+    return true;
+  }
   // Moves to where the ray leaves the block of 2^shift leaves per axis around the current leaf.
   void JumpOver(int shift);
   // Moves the index on axis a to the cell the ray occupies just after distance t.
@@ -170,7 +236,9 @@ private:
   bool Locate(int a, double t, std::int64_t estimate);
 
   const Octree* Tree;
+  const LeafCodes* Codes = nullptr; // this octree's codes of Level, or nullptr
   int Level = 0;
+  double LeafSize = 1;                  // 2^Level
   std::array<std::int64_t, 3> CellDims; // level-0 cells
   std::array<std::int64_t, 3> Dims;     // leaves
   std::array<std::int64_t, 3> Step{};

@@ -97,10 +97,10 @@ class SampleRuns
 public:
   SampleRuns(const Frame& f, const GridRay& r, const SampleGrid& grid, bool reverse)
     : Grid(grid)
-    , It(reverse ? CellIterator::Reversed(
-                     f.Tree, f.CellDims, r.o, r.d, WalkFrom(r, grid.T0), grid.T1, f.LeafLevel, true)
+    , It(reverse ? CellIterator::Reversed(f.Tree, f.CellDims, r.o, r.d, WalkFrom(r, grid.T0),
+                     grid.T1, f.LeafLevel, true, &f.Leaves)
                  : CellIterator(f.Tree, f.CellDims, r.o, r.d, WalkFrom(r, grid.T0),
-                     WalkTo(r, grid.T1), f.LeafLevel, true))
+                     WalkTo(r, grid.T1), f.LeafLevel, true, &f.Leaves))
     , Reverse(reverse)
     , RunLength(64 * grid.H)
     , Widen(f.FineWiden)

@@ -393,6 +393,64 @@ TEST_P(CellIteratorTest, ReversedWalksTheFlippedRayBackwards)
   }
 }
 
+// The per-leaf codes (LeafCodes) only replace the climb through the pyramid: with them every
+// walk, forward and reversed, merged or not, gives the same segments bit for bit and the same
+// number of steps; codes of another level or octree are ignored.
+TEST_P(CellIteratorTest, LeafCodesWalkAsTheClimb)
+{
+  const auto dims = GetParam();
+  for (unsigned seed = 1; seed <= 2; ++seed)
+  {
+    const OwnedVolume vol = RandomOccupancy(dims, 0.35 * seed, 40 + seed);
+    ov::Octree tree, other;
+    ASSERT_TRUE(tree.Build(vol.view, nullptr, 2));
+    ASSERT_TRUE(other.Build(vol.view, nullptr, 1));
+    for (int level = 0; level <= 4; ++level)
+    {
+      ov::LeafCodes codes, wrong;
+      ASSERT_TRUE(codes.Build(tree, level, std::int64_t(1) << 20, 2));
+      ASSERT_TRUE(wrong.Build(other, level, std::int64_t(1) << 20, 1));
+      EXPECT_FALSE(codes.Build(tree, level, 0, 1)) << "over the leaf limit";
+      ASSERT_TRUE(codes.Build(tree, level, std::int64_t(1) << 20, 2));
+      for (const auto& r : MakeRays(dims, 500 + level + 10 * seed, 300))
+      {
+        for (const bool merge : { false, true })
+        {
+          for (const bool reversed : { false, true })
+          {
+            auto make = [&](const ov::LeafCodes* c)
+            {
+              return reversed
+                ? ov::CellIterator::Reversed(&tree, dims, r.o, r.d, r.t0, r.t1, level, merge, c)
+                : ov::CellIterator(&tree, dims, r.o, r.d, r.t0, r.t1, level, merge, c);
+            };
+            ov::CellIterator plain = make(nullptr), coded = make(&codes), ignored = make(&wrong);
+            std::size_t n = 0;
+            while (true)
+            {
+              const auto a = plain.Next(), b = coded.Next(), c = ignored.Next();
+              ASSERT_EQ(a.has_value(), b.has_value()) << "level " << level << " segment " << n;
+              ASSERT_EQ(a.has_value(), c.has_value());
+              if (!a)
+              {
+                break;
+              }
+              ASSERT_EQ(a->cell, b->cell);
+              ASSERT_EQ(a->t0, b->t0);
+              ASSERT_EQ(a->t1, b->t1);
+              ASSERT_EQ(a->length, b->length);
+              ASSERT_EQ(a->t0, c->t0);
+              ASSERT_EQ(a->t1, c->t1);
+              ASSERT_LT(++n, 100000u);
+            }
+            ASSERT_EQ(plain.Steps(), coded.Steps());
+          }
+        }
+      }
+    }
+  }
+}
+
 TEST(CellIterator, EmptyVolumeIsLeaptInOneStep)
 {
   const std::array<std::int64_t, 3> dims{ 64, 64, 64 };
