@@ -5,7 +5,10 @@
 #include "ovVoxels.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <type_traits>
@@ -89,7 +92,9 @@ void Octree::Allocate(const std::array<std::int64_t, 3>& cellDims, bool withRang
 
   auto cells = [](const std::array<std::int64_t, 3>& v)
   { return static_cast<std::size_t>(v[0] * v[1] * v[2]); };
-  this->Mask.assign(cells(this->LevelDims[1]), 0);
+  // Written in full by the build (uninitialised here: the build's threads touch the pages).
+  this->Mask.clear();
+  this->Mask.resize(cells(this->LevelDims[1]));
   this->Counts.resize(this->LevelDims.size() > 2 ? this->LevelDims.size() - 2 : 0);
   for (std::size_t L = 2; L < this->LevelDims.size(); ++L)
   {
@@ -97,15 +102,20 @@ void Octree::Allocate(const std::array<std::int64_t, 3>& cellDims, bool withRang
     const double maxCount = std::pow(8.0, double(L));
     CountLevel& c = this->Counts[L - 2];
     c.Width = maxCount <= 255 ? 1 : (maxCount <= 65535 ? 2 : 4);
-    c.Bytes.assign(cells(this->LevelDims[L]) * std::size_t(c.Width), 0);
+    c.Bytes.clear();
+    c.Bytes.resize(cells(this->LevelDims[L]) * std::size_t(c.Width));
   }
   if (withRanges)
   {
-    this->RangeLo.assign(this->Mask.size(), 0);
-    this->RangeHi.assign(this->Mask.size(), 0);
-    this->RowNoValue.assign(std::size_t(this->LevelDims[1][1] * this->LevelDims[1][2]), 0);
     this->Coarse = std::max(1, std::min(CoarseLevel, int(this->LevelDims.size()) - 1));
     const std::size_t coarse = cells(this->LevelDims[std::size_t(this->Coarse)]);
+    // Whole bricks (RangeIndex); the entries of a brick beyond the grid are never read.
+    const std::size_t brick = std::size_t(1) << (3 * (this->Coarse - 1));
+    this->RangeLo.clear();
+    this->RangeLo.resize(coarse * brick);
+    this->RangeHi.clear();
+    this->RangeHi.resize(coarse * brick);
+    this->RowNoValue.assign(std::size_t(this->LevelDims[1][1] * this->LevelDims[1][2]), 0);
     this->CoarseLo.assign(coarse, 255);
     this->CoarseHi.assign(coarse, 0);
     this->CoarseDirty.assign(coarse, 0);
@@ -317,8 +327,8 @@ std::uint8_t Octree::ClassifyBlock(const Volume& volume, const TransferFunction*
     });
   if (storeRange && !this->Packed)
   {
-    const std::size_t b = this->MaskIndex(bx, by, bz);
-    this->QuantizeRange(blockLo, blockHi, this->RangeLo[b], this->RangeHi[b]);
+    const std::size_t r = this->RangeIndex(bx, by, bz);
+    this->QuantizeRange(blockLo, blockHi, this->RangeLo[r], this->RangeHi[r]);
   }
   return mask;
 }
@@ -500,12 +510,13 @@ bool Octree::ClassifyRow(const V& vox, bool point, const TransferFunction* tf, s
     // visible or in the transparent part of the function; only the blocks on the edge test each
     // cell.
     const std::size_t b = this->MaskIndex(bx, by, bz);
-    this->QuantizeRange(blockLo, blockHi, this->RangeLo[b], this->RangeHi[b]);
+    const std::size_t rb = this->RangeIndex(bx, by, bz);
+    this->QuantizeRange(blockLo, blockHi, this->RangeLo[rb], this->RangeHi[rb]);
     std::uint8_t mask = 0;
     // The stored range holds the block's: where it is transparent or visible throughout, so is
     // the block's (else each cell decides).
     const int visibility = !tf || !valued ? 0
-      : codeVisibility ? codeVisibility[this->RangeLo[b] * 256 + this->RangeHi[b]]
+      : codeVisibility ? codeVisibility[this->RangeLo[rb] * 256 + this->RangeHi[rb]]
                        : tf->Visibility(blockLo, blockHi);
     if (visibility > 0)
     {
@@ -704,8 +715,12 @@ void Octree::ClassifyRowInt(const V& vox, bool point, std::int64_t row, const Va
   const std::uint8_t* const codeOfHi = t.CodeHi.data();
   const std::size_t b0 = this->MaskIndex(0, by, bz);
   std::uint8_t* const mask = this->Mask.data() + b0;
-  std::uint8_t* const codeLo = this->RangeLo.data() + b0;
-  std::uint8_t* const codeHi = this->RangeHi.data() + b0;
+  // The row's codes: a run of 2^s in each brick along x, bricks 8^s apart (RangeIndex).
+  const std::size_t r0 = this->RangeIndex(0, by, bz);
+  std::uint8_t* const codeLo = this->RangeLo.data() + r0;
+  std::uint8_t* const codeHi = this->RangeHi.data() + r0;
+  const int brickShift = this->Coarse - 1;
+  const std::int64_t brickMask = (std::int64_t(1) << brickShift) - 1;
   // The children inside the grid: all but in the last block of the row (x) and on the grid's
   // far faces (y, z).
   const std::uint8_t insideYZ = this->ChildrenInside(0, by, bz);
@@ -718,8 +733,9 @@ void Octree::ClassifyRowInt(const V& vox, bool point, std::int64_t row, const Va
     const std::int64_t x1 = two ? x0 + 1 : x0;
     const std::int64_t l = std::int64_t(std::min(unionLo[x0], unionLo[x1])) - base;
     const std::int64_t h = std::int64_t(std::max(unionHi[x0], unionHi[x1])) - base;
-    codeLo[bx] = codeOfLo[l];
-    codeHi[bx] = codeOfHi[h];
+    const std::size_t rb = std::size_t(((bx >> brickShift) << (3 * brickShift)) | (bx & brickMask));
+    codeLo[rb] = codeOfLo[l];
+    codeHi[rb] = codeOfHi[h];
     // One test over the block's exact range decides all its cells where it is transparent or
     // visible throughout; only blocks on the edge test each cell.
     const std::uint32_t positive = pEnd[h] - pStart[l];
@@ -886,37 +902,15 @@ void Octree::BuildCounts(int threads, int from)
 }
 
 //------------------------------------------------------------------------------
-void Octree::RecountCoarse(std::int64_t cx, std::int64_t cy, std::int64_t cz)
+void Octree::AddToCoarseCounts(std::int64_t bx, std::int64_t by, std::int64_t bz, int delta)
 {
   for (int L = 2; L <= this->Coarse; ++L)
   {
-    const int sh = this->Coarse - L;
-    const auto& d = this->LevelDims[std::size_t(L)];
-    const auto& c = this->LevelDims[std::size_t(L - 1)];
-    const std::int64_t x0 = cx << sh, x1 = std::min((cx + 1) << sh, d[0]);
-    const std::int64_t y0 = cy << sh, y1 = std::min((cy + 1) << sh, d[1]);
-    const std::int64_t z0 = cz << sh, z1 = std::min((cz + 1) << sh, d[2]);
-    CountLevel& out = this->Counts[std::size_t(L - 2)];
-    for (std::int64_t z = z0; z < z1; ++z)
-    {
-      for (std::int64_t y = y0; y < y1; ++y)
-      {
-        for (std::int64_t x = x0; x < x1; ++x)
-        {
-          std::uint64_t sum = 0;
-          for (int k = 0; k < 8; ++k)
-          {
-            const std::int64_t kx = 2 * x + (k & 1), ky = 2 * y + ((k >> 1) & 1),
-                               kz = 2 * z + (k >> 2);
-            if (kx < c[0] && ky < c[1] && kz < c[2])
-            {
-              sum += this->Count(L - 1, kx, ky, kz);
-            }
-          }
-          out.Set(LinearIndex(d, x, y, z), sum);
-        }
-      }
-    }
+    const int sh = L - 1;
+    CountLevel& level = this->Counts[std::size_t(L - 2)];
+    const std::size_t c =
+      LinearIndex(this->LevelDims[std::size_t(L)], bx >> sh, by >> sh, bz >> sh);
+    level.Set(c, std::uint64_t(std::int64_t(level.Get(c)) + delta));
   }
 }
 
@@ -940,11 +934,12 @@ void Octree::BuildCoarse(int threads)
         {
           for (std::int64_t by = cy << s; by < y1; ++by)
           {
-            const std::size_t b0 = this->MaskIndex(0, by, bz);
+            // The brick's run of this row (RangeIndex): consecutive for consecutive bx.
+            const std::size_t r0 = this->RangeIndex(x0, by, bz);
             for (std::int64_t bx = x0; bx < x1; ++bx)
             {
-              const unsigned l = this->RangeLo[b0 + std::size_t(bx)];
-              const unsigned h = this->RangeHi[b0 + std::size_t(bx)];
+              const unsigned l = this->RangeLo[r0 + std::size_t(bx - x0)];
+              const unsigned h = this->RangeHi[r0 + std::size_t(bx - x0)];
               const bool valued = l <= h;
               lo = valued && l < lo ? l : lo;
               hi = valued && h > hi ? h : hi;
@@ -1008,7 +1003,6 @@ bool Octree::Build(const Volume& volume, const TransferFunction* tf, int threads
   }
   this->Packed = IsPackedRGBA(volume.type);
   this->Allocate(volume.CellDims(), !this->Packed);
-
   if (!this->Packed)
   {
     // The finite value range anchors the quantised per-block ranges.
@@ -1077,37 +1071,50 @@ bool Octree::Build(const Volume& volume, const TransferFunction* tf, int threads
     [&](const auto& vox)
     {
       using Stored = typename std::decay_t<decltype(vox)>::Stored;
-      ChunkedParallelFor(d1[1] * d1[2], threads, progress, 0.3, 0.95,
-        [&](std::int64_t row)
+      auto classifyRow = [&](std::int64_t row)
+      {
+        if constexpr (std::is_integral_v<Stored> && sizeof(Stored) <= 2)
         {
-          if constexpr (std::is_integral_v<Stored> && sizeof(Stored) <= 2)
+          if (byValue)
           {
-            if (byValue)
-            {
-              this->ClassifyRowInt(vox, point, row, values);
-              this->RowNoValue[std::size_t(row)] = 0; // every integer is a value
-              return;
-            }
+            this->ClassifyRowInt(vox, point, row, values);
+            this->RowNoValue[std::size_t(row)] = 0; // every integer is a value
+            return;
           }
-          if constexpr (std::is_arithmetic_v<Stored> && !IsPackedStorage<Stored>)
+        }
+        if constexpr (std::is_arithmetic_v<Stored> && !IsPackedStorage<Stored>)
+        {
+          this->RowNoValue[std::size_t(row)] =
+            this->ClassifyRow(vox, point, tf, row, codes.empty() ? nullptr : codes.data());
+        }
+        else
+        {
+          const std::int64_t by = row % d1[1];
+          const std::int64_t bz = row / d1[1];
+          bool noValue = false;
+          for (std::int64_t bx = 0; bx < d1[0]; ++bx)
           {
-            this->RowNoValue[std::size_t(row)] =
-              this->ClassifyRow(vox, point, tf, row, codes.empty() ? nullptr : codes.data());
+            this->Mask[this->MaskIndex(bx, by, bz)] =
+              this->ClassifyBlock(volume, tf, bx, by, bz, /*storeRange=*/true, &noValue);
           }
-          else
+          if (!this->Packed)
           {
-            const std::int64_t by = row % d1[1];
-            const std::int64_t bz = row / d1[1];
-            bool noValue = false;
-            for (std::int64_t bx = 0; bx < d1[0]; ++bx)
-            {
-              this->Mask[this->MaskIndex(bx, by, bz)] =
-                this->ClassifyBlock(volume, tf, bx, by, bz, /*storeRange=*/true, &noValue);
-            }
-            if (!this->Packed)
-            {
-              this->RowNoValue[std::size_t(row)] = noValue;
-            }
+            this->RowNoValue[std::size_t(row)] = noValue;
+          }
+        }
+      };
+      // Rows in groups of a brick's height (RangeIndex), so that no two threads write the
+      // same cache lines of the range codes.
+      const std::int64_t height = std::int64_t(1) << (this->Coarse - 1);
+      const std::int64_t groups = (d1[1] + height - 1) / height;
+      ChunkedParallelFor(groups * d1[2], threads, progress, 0.3, 0.95,
+        [&](std::int64_t g)
+        {
+          const std::int64_t bz = g / groups, y0 = (g % groups) * height;
+          const std::int64_t y1 = std::min(y0 + height, d1[1]);
+          for (std::int64_t by = y0; by < y1; ++by)
+          {
+            classifyRow(bz * d1[1] + by);
           }
         });
     });
@@ -1246,6 +1253,33 @@ void Octree::Reclassify(const Volume& volume, const TransferFunction& tf, int th
         }
         return this->ClassifyBlock(volume, &tf, bx, by, bz, /*storeRange=*/false);
       };
+      // Asks for the rows of the points block (bx, by, bz) reads, a few blocks ahead of its
+      // read: the blocks read lie scattered along the moved iso-band, and the reads one at a time
+      // would wait on memory for each.
+      auto prefetch = [&](std::int64_t bx, std::int64_t by, std::int64_t bz)
+      {
+        if constexpr (smallInteger)
+        {
+          if (byValue)
+          {
+            const auto& n = vox.Dims();
+            const int span = point ? 3 : 2;
+            const std::int64_t x = std::min(2 * bx, n[0] - 1);
+            for (int dz = 0; dz < span; ++dz)
+            {
+              for (int dy = 0; dy < span; ++dy)
+              {
+                const Stored* r =
+                  vox.Row(std::min(2 * by + dy, n[1] - 1), std::min(2 * bz + dz, n[2] - 1));
+                __builtin_prefetch(r + x);
+              }
+            }
+          }
+        }
+        (void)bx;
+        (void)by;
+        (void)bz;
+      };
       ParallelFor(dK[1] * dK[2], threads,
         [&](std::int64_t row)
         {
@@ -1253,6 +1287,8 @@ void Octree::Reclassify(const Volume& volume, const TransferFunction& tf, int th
           const std::int64_t y1 = std::min((cy + 1) << s, d1[1]);
           const std::int64_t z1 = std::min((cz + 1) << s, d1[2]);
           std::uint64_t nRevisited = 0, nRead = 0;
+          // The blocks of a coarse cell to read from the voxels, read after its walk (prefetch).
+          std::vector<std::array<std::int64_t, 3>> pending;
           for (std::int64_t cx = 0; cx < dK[0]; ++cx)
           {
             const std::size_t c = LinearIndex(dK, cx, cy, cz);
@@ -1270,10 +1306,15 @@ void Octree::Reclassify(const Volume& volume, const TransferFunction& tf, int th
                 // A block whose range is visible throughout holds only non-empty cells, unless
                 // one of them has no value at all (NaN only).
                 const bool full = !this->RowNoValue[std::size_t(bz * d1[1] + by)];
+                // This row's run of the brick's codes (RangeIndex): consecutive in bx.
+                const std::uint8_t* const runLo =
+                  this->RangeLo.data() + this->RangeIndex(x0, by, bz);
+                const std::uint8_t* const runHi =
+                  this->RangeHi.data() + this->RangeIndex(x0, by, bz);
                 for (std::int64_t bx = x0; bx < x1; ++bx)
                 {
                   const std::size_t b = this->MaskIndex(bx, by, bz);
-                  const int j = lookup(this->RangeLo[b], this->RangeHi[b]);
+                  const int j = lookup(runLo[bx - x0], runHi[bx - x0]);
                   if (!dirty && !(j & 4))
                   {
                     continue;
@@ -1297,18 +1338,47 @@ void Octree::Reclassify(const Volume& volume, const TransferFunction& tf, int th
                   }
                   else
                   {
-                    ++nRead;
-                    mask = classify(bx, by, bz);
+                    pending.push_back({ bx, by, bz });
+                    continue;
                   }
-                  changed = changed || mask != was;
-                  this->Mask[b] = mask;
+                  if (mask != was)
+                  {
+                    // The counts of levels 2..Coarse above it lie in this coarse cell.
+                    changed = true;
+                    this->AddToCoarseCounts(bx, by, bz, PopCount8(mask) - PopCount8(was));
+                    this->Mask[b] = mask;
+                  }
                 }
               }
             }
+            constexpr std::size_t Ahead = 4;
+            for (std::size_t i = 0; i < std::min(Ahead, pending.size()); ++i)
+            {
+              prefetch(pending[i][0], pending[i][1], pending[i][2]);
+            }
+            for (std::size_t i = 0; i < pending.size(); ++i)
+            {
+              if (i + Ahead < pending.size())
+              {
+                const auto& a = pending[i + Ahead];
+                prefetch(a[0], a[1], a[2]);
+              }
+              const std::int64_t bx = pending[i][0], by = pending[i][1], bz = pending[i][2];
+              const std::size_t b = this->MaskIndex(bx, by, bz);
+              const std::uint8_t was = this->Mask[b];
+              const std::uint8_t mask = classify(bx, by, bz);
+              if (mask != was)
+              {
+                changed = true;
+                this->AddToCoarseCounts(bx, by, bz, PopCount8(mask) - PopCount8(was));
+                this->Mask[b] = mask;
+              }
+            }
+            nRead += pending.size();
+            pending.clear();
             this->CoarseDirty[c] = 0;
             if (changed)
             {
-              this->RecountCoarse(cx, cy, cz);
               recounted[std::size_t(row)] = 1;
             }
           }
@@ -1368,10 +1438,11 @@ void Octree::UpdateVoxel(
           // coarse cell whatever changed (the block may have been classified with another
           // function than the last Build or Reclassify).
           const std::size_t c = this->CoarseIndexOf(bx, by, bz);
-          if (this->RangeLo[b] <= this->RangeHi[b])
+          const std::size_t r = this->RangeIndex(bx, by, bz);
+          if (this->RangeLo[r] <= this->RangeHi[r])
           {
-            this->CoarseLo[c] = std::min(this->CoarseLo[c], this->RangeLo[b]);
-            this->CoarseHi[c] = std::max(this->CoarseHi[c], this->RangeHi[b]);
+            this->CoarseLo[c] = std::min(this->CoarseLo[c], this->RangeLo[r]);
+            this->CoarseHi[c] = std::max(this->CoarseHi[c], this->RangeHi[r]);
           }
           this->CoarseDirty[c] = 1;
         }

@@ -21,9 +21,11 @@
  *   level-1 count is that byte's population count;
  * - levels >= 2: counts of 1 byte (level 2), 2 bytes (levels 3..5) or 4 bytes, n/64 + ... bytes;
  * - scalar volumes only: the value range of every level-1 cell quantised to two bytes over the
- *   volume's value range (n/4 bytes). It lets Reclassify() decide most cells after a transfer
- *   function change without reading the voxels: a block whose range is transparent is empty, a
- *   block whose range lies where every table entry is visible is full; only blocks that straddle
+ *   volume's value range (n/4 bytes), stored brick by brick: the level-1 cells of one coarse cell
+ *   (below) lie together, so that Reclassify() reads a revisited coarse cell's codes as two
+ *   short runs instead of 64 scattered rows. It lets Reclassify() decide most cells after a
+ * transfer function change without reading the voxels: a block whose range is transparent is empty,
+ * a block whose range lies where every table entry is visible is full; only blocks that straddle
  *   the edge of the visible part are classified from their voxels.
  * - scalar volumes only: per cell of level CoarseLevel (16^3 cells), the union of its level-1
  *   cells' range codes and a mark set by UpdateVoxel (3 bytes per 4096 cells), and a copy of the
@@ -45,10 +47,41 @@
 #include <cstdint>
 #include <cstring>
 #include <functional>
+#include <memory>
+#include <utility>
 #include <vector>
 
 namespace ov
 {
+
+/// An allocator whose containers leave new bytes uninitialised (resize() writes nothing): the
+/// octree's arrays are written in full by the build, in parallel, so their pages are first
+/// touched there, on every thread, instead of zeroed on one thread beforehand (a first touch
+/// costs about 1 ms per MiB on the development machine).
+template <typename T>
+struct UninitializedAllocator : std::allocator<T>
+{
+  template <typename U>
+  struct rebind
+  {
+    using other = UninitializedAllocator<U>;
+  };
+  UninitializedAllocator() = default;
+  template <typename U>
+  UninitializedAllocator(const UninitializedAllocator<U>&) noexcept
+  {
+  }
+  template <typename U>
+  void construct(U* p) noexcept
+  {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args)
+  {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
 
 class Octree
 {
@@ -131,10 +164,11 @@ public:
   std::uint64_t LastReadBlocks() const { return this->ReadBlocks; }
 
 private:
+  using ByteArray = std::vector<std::uint8_t, UninitializedAllocator<std::uint8_t>>;
   struct CountLevel
   {
     int Width = 1; // bytes per count
-    std::vector<std::uint8_t> Bytes;
+    ByteArray Bytes;
     std::uint64_t Get(std::size_t i) const
     {
       const std::uint8_t* p = this->Bytes.data() + i * std::size_t(this->Width);
@@ -176,14 +210,23 @@ private:
   void Allocate(const std::array<std::int64_t, 3>& cellDims, bool withRanges);
   // Counts of levels from..top from the level below.
   void BuildCounts(int threads, int from = 2);
-  // Counts of levels 2..Coarse under coarse cell (cx, cy, cz) from its level-1 cells' masks.
-  void RecountCoarse(std::int64_t cx, std::int64_t cy, std::int64_t cz);
+  // Adds `delta` to the counts of levels 2..Coarse above level-1 cell (bx, by, bz).
+  void AddToCoarseCounts(std::int64_t bx, std::int64_t by, std::int64_t bz, int delta);
   // The coarse cells' ranges (the union of their level-1 cells' codes), marks cleared.
   void BuildCoarse(int threads);
   std::size_t CoarseIndexOf(std::int64_t bx, std::int64_t by, std::int64_t bz) const
   {
     const int s = this->Coarse - 1;
     return LinearIndex(this->LevelDims[this->Coarse], bx >> s, by >> s, bz >> s);
+  }
+  // Where the range codes of level-1 cell (bx, by, bz) lie: brick by brick (one brick of
+  // 2^(Coarse-1) cells per axis per coarse cell, x fastest inside), bricks in coarse-cell order.
+  std::size_t RangeIndex(std::int64_t bx, std::int64_t by, std::int64_t bz) const
+  {
+    const int s = this->Coarse - 1;
+    const std::int64_t m = (std::int64_t(1) << s) - 1;
+    return (this->CoarseIndexOf(bx, by, bz) << (3 * s)) +
+      std::size_t((((bz & m) << s | (by & m)) << s) | (bx & m));
   }
   // Remembers what `tf` makes visible, for the next Reclassify.
   void RememberClassification(const TransferFunction* tf);
@@ -223,9 +266,9 @@ private:
   void DequantizeRange(std::uint8_t qlo, std::uint8_t qhi, double& lo, double& hi) const;
 
   std::vector<std::array<std::int64_t, 3>> LevelDims; // [0] = cells
-  std::vector<std::uint8_t> Mask;                     // level-1 cells, one bit per child
+  ByteArray Mask;                                     // level-1 cells, one bit per child
   std::vector<CountLevel> Counts;                     // levels 2.. (index level-2)
-  std::vector<std::uint8_t> RangeLo, RangeHi;         // per level-1 cell, scalars only
+  ByteArray RangeLo, RangeHi;                         // per level-1 cell (RangeIndex), scalars only
   // Per row of level-1 cells (scalars only): 1 if a cell of the row may have no value but NaN
   // (such a cell is empty whatever the transfer function, so its block's range cannot vouch for
   // it). Set by Build and UpdateVoxel, never cleared by an edit (conservative).
