@@ -775,6 +775,17 @@ std::uint8_t Octree::ClassifyBlockInt(const V& vox, bool point, std::int64_t bx,
 {
   using T = typename V::Stored;
   const auto& n = vox.Dims();
+  if (point)
+  {
+    // The block's centre point is a corner of each of its cells (clamped, as below, on an axis
+    // of one point): where that one value is visible, so is every cell, with no other read.
+    const T centre = vox.Row(std::min(2 * by + 1, n[1] - 1),
+      std::min(2 * bz + 1, n[2] - 1))[std::min(2 * bx + 1, n[0] - 1)];
+    if (t.Visible(std::int64_t(centre), std::int64_t(centre)))
+    {
+      return this->ChildrenInside(bx, by, bz);
+    }
+  }
   // The points (or cell values) the block's cells read, indices clamped to the grid: a clamped
   // cell outside the grid reads a subset of its neighbour's values, so the union over all eight
   // is the block's range, and only the cells inside take a bit.
@@ -1253,9 +1264,10 @@ void Octree::Reclassify(const Volume& volume, const TransferFunction& tf, int th
         }
         return this->ClassifyBlock(volume, &tf, bx, by, bz, /*storeRange=*/false);
       };
-      // Asks for the rows of the points block (bx, by, bz) reads, a few blocks ahead of its
-      // read: the blocks read lie scattered along the moved iso-band, and the reads one at a time
-      // would wait on memory for each.
+      // Asks for the line of the point that ClassifyBlockInt reads first (point data: the
+      // centre, which decides most blocks alone; cell data: the first value) a few blocks ahead
+      // of its read: the blocks read lie scattered along the moved iso-band, and the reads one
+      // at a time would wait on memory for each.
       auto prefetch = [&](std::int64_t bx, std::int64_t by, std::int64_t bz)
       {
         if constexpr (smallInteger)
@@ -1263,17 +1275,10 @@ void Octree::Reclassify(const Volume& volume, const TransferFunction& tf, int th
           if (byValue)
           {
             const auto& n = vox.Dims();
-            const int span = point ? 3 : 2;
-            const std::int64_t x = std::min(2 * bx, n[0] - 1);
-            for (int dz = 0; dz < span; ++dz)
-            {
-              for (int dy = 0; dy < span; ++dy)
-              {
-                const Stored* r =
-                  vox.Row(std::min(2 * by + dy, n[1] - 1), std::min(2 * bz + dz, n[2] - 1));
-                __builtin_prefetch(r + x);
-              }
-            }
+            const int c = point ? 1 : 0;
+            __builtin_prefetch(
+              vox.Row(std::min(2 * by + c, n[1] - 1), std::min(2 * bz + c, n[2] - 1)) +
+              std::min(2 * bx + c, n[0] - 1));
           }
         }
         (void)bx;
