@@ -92,9 +92,7 @@ void Octree::Allocate(const std::array<std::int64_t, 3>& cellDims, bool withRang
 
   auto cells = [](const std::array<std::int64_t, 3>& v)
   { return static_cast<std::size_t>(v[0] * v[1] * v[2]); };
-  // Written in full by the build (uninitialised here: the build's threads touch the pages).
-  this->Mask.clear();
-  this->Mask.resize(cells(this->LevelDims[1]));
+  this->Mask.assign(cells(this->LevelDims[1]), 0);
   this->Counts.resize(this->LevelDims.size() > 2 ? this->LevelDims.size() - 2 : 0);
   for (std::size_t L = 2; L < this->LevelDims.size(); ++L)
   {
@@ -102,8 +100,7 @@ void Octree::Allocate(const std::array<std::int64_t, 3>& cellDims, bool withRang
     const double maxCount = std::pow(8.0, double(L));
     CountLevel& c = this->Counts[L - 2];
     c.Width = maxCount <= 255 ? 1 : (maxCount <= 65535 ? 2 : 4);
-    c.Bytes.clear();
-    c.Bytes.resize(cells(this->LevelDims[L]) * std::size_t(c.Width));
+    c.Bytes.assign(cells(this->LevelDims[L]) * std::size_t(c.Width), 0);
   }
   if (withRanges)
   {
@@ -111,10 +108,8 @@ void Octree::Allocate(const std::array<std::int64_t, 3>& cellDims, bool withRang
     const std::size_t coarse = cells(this->LevelDims[std::size_t(this->Coarse)]);
     // Whole bricks (RangeIndex); the entries of a brick beyond the grid are never read.
     const std::size_t brick = std::size_t(1) << (3 * (this->Coarse - 1));
-    this->RangeLo.clear();
-    this->RangeLo.resize(coarse * brick);
-    this->RangeHi.clear();
-    this->RangeHi.resize(coarse * brick);
+    this->RangeLo.assign(coarse * brick, 0);
+    this->RangeHi.assign(coarse * brick, 0);
     this->RowNoValue.assign(std::size_t(this->LevelDims[1][1] * this->LevelDims[1][2]), 0);
     this->CoarseLo.assign(coarse, 255);
     this->CoarseHi.assign(coarse, 0);

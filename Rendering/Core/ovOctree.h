@@ -47,41 +47,10 @@
 #include <cstdint>
 #include <cstring>
 #include <functional>
-#include <memory>
-#include <utility>
 #include <vector>
 
 namespace ov
 {
-
-/// An allocator whose containers leave new bytes uninitialised (resize() writes nothing): the
-/// octree's arrays are written in full by the build, in parallel, so their pages are first
-/// touched there, on every thread, instead of zeroed on one thread beforehand (a first touch
-/// costs about 1 ms per MiB on the development machine).
-template <typename T>
-struct UninitializedAllocator : std::allocator<T>
-{
-  template <typename U>
-  struct rebind
-  {
-    using other = UninitializedAllocator<U>;
-  };
-  UninitializedAllocator() = default;
-  template <typename U>
-  UninitializedAllocator(const UninitializedAllocator<U>&) noexcept
-  {
-  }
-  template <typename U>
-  void construct(U* p) noexcept
-  {
-    ::new (static_cast<void*>(p)) U;
-  }
-  template <typename U, typename... Args>
-  void construct(U* p, Args&&... args)
-  {
-    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-  }
-};
 
 class Octree
 {
@@ -164,7 +133,7 @@ public:
   std::uint64_t LastReadBlocks() const { return this->ReadBlocks; }
 
 private:
-  using ByteArray = std::vector<std::uint8_t, UninitializedAllocator<std::uint8_t>>;
+  using ByteArray = std::vector<std::uint8_t>;
   struct CountLevel
   {
     int Width = 1; // bytes per count
