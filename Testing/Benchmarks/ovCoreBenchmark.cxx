@@ -4,7 +4,7 @@
 //                        [--scenes blobs,shell,dense,voxels] [--type float32|uint8|uint16]
 //                        [--sample-distance D] [--edits E] [--precision auto|reference]
 //                        [--leaf L] [--shade 0|1] [--pieces P] [--compare 0|1]
-//                        [--termination A] [--adaptive 0|1] [--sharp 0|1]
+//                        [--termination A] [--adaptive 0|1] [--sharp 0|1] [--hash 0|1]
 // --shade 1: Phong shading with one light; --pieces P: the volume cut into P slabs along x with
 // one ghost layer (as MPI ranks hold it; two when shaded with shortened steps), each rendered on
 // the whole volume's sample grid (PieceBox, SampleAnchor) one after another and blended in
@@ -15,7 +15,9 @@
 // --adaptive 1: the mapper's shortened steps (a StepField of the whole volume; pieces: each
 // piece's StepField::BuildPart, combined, as the representation's all-reduce); --sharp 1: the shell
 // through a sharp transfer function (opacity 0 to 0.6 over a fifth of the values, as
-// ShortenedSteps' sharp shell), where steps shorten.
+// ShortenedSteps' sharp shell), where steps shorten; --hash 1: also a 64-bit hash of all frames'
+// bits (colour, opacity and depth), to show that a change to the kernel leaves the images
+// bit-identical (compare the hashes of two builds on the same SIMD target).
 #include "ovBenchmarkScenes.h"
 
 #include "ovFastPath.h"
@@ -27,6 +29,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -51,6 +54,27 @@ double CpuMs()
   timespec ts;
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return 1e3 * double(ts.tv_sec) + 1e-6 * double(ts.tv_nsec);
+}
+
+// FNV-1a over the bits of the image's floats (colour, opacity, depth).
+std::uint64_t ImageHash(const ov::Image& img)
+{
+  std::uint64_t h = 1469598103934665603ull;
+  auto add = [&h](const std::vector<float>& v)
+  {
+    for (const float x : v)
+    {
+      std::uint32_t b;
+      std::memcpy(&b, &x, sizeof(b));
+      for (int i = 0; i < 4; ++i)
+      {
+        h = (h ^ ((b >> (8 * i)) & 0xffu)) * 1099511628211ull;
+      }
+    }
+  };
+  add(img.rgba);
+  add(img.depth);
+  return h;
 }
 
 double Median(std::vector<double> v)
@@ -171,7 +195,7 @@ int main(int argc, char** argv)
 {
   std::int64_t n = 256;
   int image = 512, frames = 5, threads = 0, edits = 20000, leaf = -1, shade = 0, pieces = 0,
-      compare = 0, adaptive = 0, sharp = 0;
+      compare = 0, adaptive = 0, sharp = 0, hash = 0;
   double sampleDistance = 1.0, termination = 0.99;
   std::string scenes = "blobs,shell,dense,voxels", typeName = "float32", precision = "auto";
   for (int i = 1; i + 1 < argc; i += 2)
@@ -209,6 +233,8 @@ int main(int argc, char** argv)
       adaptive = std::atoi(v.c_str());
     else if (k == "--sharp")
       sharp = std::atoi(v.c_str());
+    else if (k == "--hash")
+      hash = std::atoi(v.c_str());
     else
     {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
@@ -227,9 +253,9 @@ int main(int argc, char** argv)
     "| scene | non-empty cells | ms/frame | CPU ms/frame | Mrays/s | Msamples/s | ns/sample/core "
     "| octree build ms | build ns/voxel | TF re-derive ms | re-derive / frame "
     "| voxel update ns | octree memory | step figures ms: all / lazy (share of blocks) |%s\n",
-    compare ? " RMSE vs reference /255 | max /255 |" : "");
-  std::printf(
-    "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|%s\n", compare ? "---|---|" : "");
+    compare ? " RMSE vs reference /255 | max /255 |" : "", hash ? " frames' hash |" : "");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|%s%s\n",
+    compare ? "---|---|" : "", hash ? "---|" : "");
   const char* names[] = { "blobs", "shell", "dense", "voxels" };
   for (int which = 0; which < 4; ++which)
   {
@@ -364,6 +390,7 @@ int main(int argc, char** argv)
     ov::Image img;
     double eyeX = 0;
     ov::Camera cam;
+    std::uint64_t framesHash = 1469598103934665603ull;
     for (int f = 0; f < frames; ++f)
     {
       const double azimuth = 30.0 + 7 * f;
@@ -402,6 +429,10 @@ int main(int argc, char** argv)
       }
       cpu.push_back(CpuMs() - c0);
       times.push_back(Ms(t0, Clock::now()));
+      if (hash)
+      {
+        framesHash = (framesHash ^ ImageHash(img)) * 1099511628211ull;
+      }
     }
     char compareText[96] = "";
     if (compare)
@@ -425,6 +456,12 @@ int main(int argc, char** argv)
       std::snprintf(compareText, sizeof(compareText), " %.4f | %.4f |",
         std::sqrt(sum / double(std::max<std::size_t>(ref.rgba.size(), 1))), worst);
     }
+    char hashText[32] = "";
+    if (hash)
+    {
+      std::snprintf(
+        hashText, sizeof(hashText), " %016llx |", static_cast<unsigned long long>(framesHash));
+    }
     const double ms = Median(times);
     const double cpuMs = Median(cpu);
     const double nsPerSample = stats.samples > 0 ? cpuMs * 1e6 / double(stats.samples) : 0.0;
@@ -439,12 +476,12 @@ int main(int argc, char** argv)
     }
     std::printf(
       "| %s%s | %.2f %% | %.1f | %.1f | %.2f | %.1f | %.1f | %.1f | %.2f | %s | %s | %.0f | %.2f "
-      "%% of 4-byte voxels | %s |%s\n",
+      "%% of 4-byte voxels | %s |%s%s\n",
       s.name.c_str(), stats.fastPath ? "" : " (reference path)",
       100.0 * double(tree.NumberOfNonEmptyCells()) / voxels, ms, cpuMs,
       double(stats.raysCast) / (ms * 1e3), double(stats.samples) / (ms * 1e3), nsPerSample,
       Median(build), Median(build) * 1e6 / voxels, rederiveText, ratioText, updateNs,
-      100.0 * double(tree.MemoryBytes()) / (4.0 * voxels), stepText, compareText);
+      100.0 * double(tree.MemoryBytes()) / (4.0 * voxels), stepText, compareText, hashText);
     std::fflush(stdout);
   }
   return 0;
