@@ -15,16 +15,11 @@
 #include <cstring>
 #include <limits>
 #include <optional>
-#include <type_traits>
 
 // SSSE3 lacks what the path uses cheaply (pmulld, roundps); without SSE4 it falls back to the
 // reference path, as on the scalar target.
 #ifndef HWY_DISABLED_TARGETS
 #define HWY_DISABLED_TARGETS (HWY_SSSE3)
-#endif
-
-#ifndef OV_SCALAR_PAIRS
-#define OV_SCALAR_PAIRS 0
 #endif
 
 #undef HWY_TARGET_INCLUDE
@@ -69,33 +64,20 @@ using DU = hn::RebindToUnsigned<DF>;
 using VF = hn::Vec<DF>;
 using VI = hn::Vec<DI>;
 
-// Loads v[idx] and v[idx + 1] for every lane: lo gets the first, hi the second of each pair.
+// Loads v[idx] and v[idx + 1] for every lane with 64-bit gathers (half as many loads as two
+// 32-bit gathers): lo gets the first, hi the second of each pair.
 template <typename T>
 HWY_INLINE void GatherPairs64(const T* base, VI idx, VF& lo, VF& hi)
 {
   static_assert(sizeof(T) == 4, "pairs of 32-bit values");
   const DF df;
   const hn::Repartition<std::int64_t, DF> d64;
-#if OV_SCALAR_PAIRS
-  constexpr int n = int(HWY_LANES(float));
-  const DI di;
-  alignas(64) std::int32_t at[n];
-  alignas(64) std::int64_t pair[n];
-  hn::Store(idx, di, at);
-  for (int l = 0; l < n; ++l)
-  {
-    std::memcpy(&pair[l], base + at[l], sizeof(std::int64_t));
-  }
-  const auto a = hn::Load(d64, pair);
-  const auto b = hn::Load(d64, pair + n / 2);
-#else
   const hn::Half<DI> dh;
   const auto* p = reinterpret_cast<const std::int64_t*>(base);
   const auto a =
     hn::GatherOffset(d64, p, hn::ShiftLeft<2>(hn::PromoteTo(d64, hn::LowerHalf(dh, idx))));
   const auto b =
     hn::GatherOffset(d64, p, hn::ShiftLeft<2>(hn::PromoteTo(d64, hn::UpperHalf(dh, idx))));
-#endif
   if constexpr (std::is_same_v<T, float>)
   {
     lo = hn::ConcatEven(df, hn::BitCast(df, b), hn::BitCast(df, a));
@@ -209,51 +191,37 @@ struct LaneRay
   }
 };
 
-// Packets in flight: kPackets packets of rays side by side step together, and every stage of a
-// sample (corner gathers, trilinear value, table gathers, blend) is written for all of them in
-// turn, so one packet's dependent chain fills the other's latency (the chain, not bandwidth, bounds
-// one packet: measured, see README "Kernel benchmark"). A lane's samples and arithmetic are the
-// same as with one packet in flight.
-#ifndef OV_PACKETS
-#define OV_PACKETS 2
-#endif
-constexpr int kPackets = OV_PACKETS;
-constexpr int kRays = kPackets * kLanes;
-
 /**
- * Casts kPackets packets of rays (one per lane) through point data in float: every lane takes its
- * own sample k at the same time, so neighbouring rays read neighbouring corners (the gathers hit
- * the first-level cache) and each lane's compositing chain runs beside the others'. A lane takes
+ * Casts a packet of rays (one per lane) through point data in float: every lane takes its own
+ * sample k at the same time, so neighbouring rays read neighbouring corners (the gathers hit the
+ * first-level cache) and each lane's compositing chain runs beside the others'. A lane takes
  * exactly the samples its own walk would (its runs), blends them with the rule of the frame's
  * compositor in double, and stops by its own early termination, so its pixel depends on its ray
  * alone. Partial steps (a stretch's first and last sample) come from the reference classifier.
- * Lane l of packet p is ray p * kLanes + l.
  */
 template <class Compositor, typename T>
-void CastPackets(const Frame& f, const Voxels<T>& vox, const int (&px)[kRays],
-  const int (&py)[kRays], const bool (&cast)[kRays], Image& image, FrameStats& st)
+void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
+  const int (&py)[kLanes], const bool (&cast)[kLanes], Image& image, FrameStats& st)
 {
   constexpr bool rev = Compositor::Reverse;
   constexpr bool firstHit = Compositor::RawOpacity;
-  constexpr int P = kPackets;
   const DF df;
   const DI di;
   const hn::Repartition<double, DF> dd;
   const hn::Half<DF> dh;
   using VD = hn::Vec<decltype(dd)>;
-  using MI = hn::Mask<DI>;
 
-  LaneRay<T> lane[kRays];
-  alignas(64) float base[kRays], anchor[kRays], o[3][kRays], d[3][kRays], eye[3][kRays];
-  alignas(64) std::int32_t lo[kRays], hi[kRays], last[kRays], live[kRays];
+  LaneRay<T> lane[kLanes];
+  alignas(64) float base[kLanes], anchor[kLanes], o[3][kLanes], d[3][kLanes], eye[3][kLanes];
+  alignas(64) std::int32_t lo[kLanes], hi[kLanes], last[kLanes], live[kLanes];
   // Shortened steps: each lane's ray in double (grid coordinates) and the distance of its sample
   // 0 (see fineBlocks), and whether its first / last step is partial (a piece's step at a shared
   // face is whole, as in the whole volume, and is shortened like any other).
-  alignas(64) double oD[3][kRays], dD[3][kRays], tD[kRays];
-  alignas(64) std::int32_t cutLo[kRays], cutHi[kRays];
+  alignas(64) double oD[3][kLanes], dD[3][kLanes], tD[kLanes];
+  alignas(64) std::int32_t cutLo[kLanes], cutHi[kLanes];
   const double h = f.Settings.sampleDistance;
   bool anyLive = false;
-  for (int l = 0; l < kRays; ++l)
+  for (int l = 0; l < kLanes; ++l)
   {
     LaneRay<T>& L = lane[l];
     live[l] = 0;
@@ -323,51 +291,24 @@ void CastPackets(const Frame& f, const Voxels<T>& vox, const int (&px)[kRays],
   {
     return;
   }
-  const VF vH = hn::Set(df, float(h));
-  VF vBase[P], vAnchor[P], vO[P][3], vD[P][3], vEye[P][3];
-  VI vLast[P], vLo[P], vHi[P], vCutLo[P], vCutHi[P];
-  MI liveMask[P];
-  for (int p = 0; p < P; ++p)
+  const VF vBase = hn::Load(df, base), vAnchor = hn::Load(df, anchor), vH = hn::Set(df, float(h));
+  VF vO[3], vD[3], vEye[3];
+  for (int a = 0; a < 3; ++a)
   {
-    const int l0 = p * kLanes;
-    vBase[p] = hn::Load(df, base + l0);
-    vAnchor[p] = hn::Load(df, anchor + l0);
-    for (int a = 0; a < 3; ++a)
-    {
-      vO[p][a] = hn::Load(df, o[a] + l0);
-      vD[p][a] = hn::Load(df, d[a] + l0);
-      vEye[p][a] = hn::Load(df, eye[a] + l0);
-    }
-    vLast[p] = hn::Load(di, last + l0);
-    vLo[p] = hn::Load(di, lo + l0);
-    vHi[p] = hn::Load(di, hi + l0);
-    vCutLo[p] = hn::Load(di, cutLo + l0);
-    vCutHi[p] = hn::Load(di, cutHi + l0);
-    liveMask[p] = hn::Ne(hn::Load(di, live + l0), hn::Zero(di));
+    vO[a] = hn::Load(df, o[a]);
+    vD[a] = hn::Load(df, d[a]);
+    vEye[a] = hn::Load(df, eye[a]);
   }
-  auto anyOf = [&](const MI(&m)[P])
-  {
-    bool any = false;
-    for (int p = 0; p < P; ++p)
-    {
-      any = any || !hn::AllFalse(di, m[p]);
-    }
-    return any;
-  };
-  // Accumulators in double: the two halves of each packet's lanes.
+  const VI vLast = hn::Load(di, last);
+  VI vLo = hn::Load(di, lo), vHi = hn::Load(di, hi);
+  auto liveMask = hn::Ne(hn::Load(di, live), hn::Zero(di));
+  // Accumulators in double: the two halves of the lanes.
   const VD one = hn::Set(dd, 1.0), zero = hn::Zero(dd);
-  VD c[P][2][3], alpha[P][2];
-  VI depthK[P]; // sample index of each lane's depth point
-  for (int p = 0; p < P; ++p)
-  {
-    for (int half = 0; half < 2; ++half)
-    {
-      c[p][half][0] = c[p][half][1] = c[p][half][2] = alpha[p][half] = zero;
-    }
-    depthK[p] = hn::Set(di, -1);
-  }
+  VD c[2][3] = { { zero, zero, zero }, { zero, zero, zero } };
+  VD alpha[2] = { zero, zero };
   const VD stopAt = hn::Set(dd, firstHit ? 2.0 : f.Settings.earlyTerminationOpacity);
   const VF threshold = hn::Set(df, float(f.Settings.firstHitOpacityThreshold));
+  VI depthK = hn::Set(di, -1); // sample index of each lane's depth point
   const auto& cells = f.CellDims;
   const auto& n = vox.Dims();
   const std::int32_t sy = std::int32_t(vox.RowStride()), sz = std::int32_t(vox.SliceStride());
@@ -381,13 +322,14 @@ void CastPackets(const Frame& f, const Voxels<T>& vox, const int (&px)[kRays],
   const int fineLevel = f.StepLevel;
   const std::int32_t fbx = std::int32_t(f.BlockDims[0]), fby = std::int32_t(f.BlockDims[1]);
   const std::int32_t pairs = tb.PairsPerStep;
+  const VI vCutLo = hn::Load(di, cutLo), vCutHi = hn::Load(di, cutHi);
 
-  // The step-field block of every lane of packet p at its nominal sample vk, from its position in
-  // double (the same block, bar ties within ~1e-13 of a cell, wherever the ray starts: in the
-  // whole volume or in a piece of it, whose cell 0 is the whole's cell BlockOffset): the decision
-  // is discontinuous at block faces, so float positions (off by up to ~1e-5 of a cell between a
+  // The step-field block of every lane's nominal sample vk, from its position in double (the
+  // same block, bar ties within ~1e-13 of a cell, wherever the ray starts: in the whole volume
+  // or in a piece of it, whose cell 0 is the whole's cell BlockOffset): the decision is
+  // discontinuous at block faces, so float positions (off by up to ~1e-5 of a cell between a
   // piece and the whole) would split a few steps differently.
-  auto fineBlocks = [&](int p, VI vk)
+  auto fineBlocks = [&](VI vk)
   {
     const hn::Half<DI> dhi;
     VI block = hn::Zero(di);
@@ -396,18 +338,18 @@ void CastPackets(const Frame& f, const Voxels<T>& vox, const int (&px)[kRays],
       hn::PromoteTo(dd, hn::UpperHalf(dhi, vk)) };
     for (int q = 0; q < 3; ++q)
     {
-      hn::Vec<hn::Half<DI>> cq[2];
+      hn::Vec<hn::Half<DI>> c[2];
       for (int half = 0; half < 2; ++half)
       {
-        const int h0 = p * kLanes + half * kLanes / 2;
+        const int h0 = half * kLanes / 2;
         const VD t = hn::MulAdd(kd[half], hn::Set(dd, h), hn::Load(dd, tD + h0));
-        const VD pq = hn::MulAdd(t, hn::Load(dd, dD[q] + h0), hn::Load(dd, oD[q] + h0));
+        const VD p = hn::MulAdd(t, hn::Load(dd, dD[q] + h0), hn::Load(dd, oD[q] + h0));
         const VD pc =
-          hn::Min(hn::Max(hn::Floor(pq), hn::Zero(dd)), hn::Set(dd, double(cells[q] - 1)));
-        cq[half] = hn::DemoteTo(dhi, pc);
+          hn::Min(hn::Max(hn::Floor(p), hn::Zero(dd)), hn::Set(dd, double(cells[q] - 1)));
+        c[half] = hn::DemoteTo(dhi, pc);
       }
       ci[q] = hn::ShiftRightSame(
-        hn::Add(hn::Combine(di, cq[1], cq[0]), hn::Set(di, f.BlockOffset[q])), fineLevel);
+        hn::Add(hn::Combine(di, c[1], c[0]), hn::Set(di, f.BlockOffset[q])), fineLevel);
     }
     block =
       hn::Add(ci[0], hn::Mul(hn::Add(ci[1], hn::Mul(ci[2], hn::Set(di, fby))), hn::Set(di, fbx)));
@@ -417,79 +359,59 @@ void CastPackets(const Frame& f, const Voxels<T>& vox, const int (&px)[kRays],
   // no active lane lies within 2^-8 of a cell of a block face (float positions are off by at
   // most 2^-11 of a cell, FastPathApplies: there the float block is the exact one), else from
   // fineBlocks.
-  auto stepBlocks = [&](int p, VF t, VI vk, MI active)
+  auto stepBlocks = [&](VF t, VI vk, decltype(hn::Eq(vk, vk)) active)
   {
     VI ci[3];
     auto near = hn::Lt(vk, hn::Set(di, std::numeric_limits<std::int32_t>::min())); // none
     for (int q = 0; q < 3; ++q)
     {
-      const VF pq = hn::MulAdd(t, vD[p][q], vO[p][q]);
-      const VF fl = hn::Floor(pq);
-      const VF w = hn::Sub(pq, fl);
-      const VI cq = hn::Add(hn::Min(hn::Max(hn::ConvertTo(di, fl), hn::Zero(di)),
-                              hn::Set(di, std::int32_t(cells[q] - 1))),
+      const VF p = hn::MulAdd(t, vD[q], vO[q]);
+      const VF fl = hn::Floor(p);
+      const VF w = hn::Sub(p, fl);
+      const VI c = hn::Add(hn::Min(hn::Max(hn::ConvertTo(di, fl), hn::Zero(di)),
+                             hn::Set(di, std::int32_t(cells[q] - 1))),
         hn::Set(di, f.BlockOffset[q]));
-      const VI m = hn::And(cq, hn::Set(di, (1 << fineLevel) - 1));
-      const auto atLo =
+      const VI m = hn::And(c, hn::Set(di, (1 << fineLevel) - 1));
+      const auto lo =
         hn::And(hn::Eq(m, hn::Zero(di)), hn::RebindMask(di, hn::Lt(w, hn::Set(df, 0x1p-8f))));
-      const auto atHi = hn::And(hn::Eq(m, hn::Set(di, (1 << fineLevel) - 1)),
+      const auto hi = hn::And(hn::Eq(m, hn::Set(di, (1 << fineLevel) - 1)),
         hn::RebindMask(di, hn::Gt(w, hn::Set(df, 1.f - 0x1p-8f))));
-      near = hn::Or(near, hn::Or(atLo, atHi));
-      ci[q] = hn::ShiftRightSame(cq, fineLevel);
+      near = hn::Or(near, hn::Or(lo, hi));
+      ci[q] = hn::ShiftRightSame(c, fineLevel);
     }
     if (!hn::AllFalse(di, hn::And(near, active)))
     {
-      return fineBlocks(p, vk);
+      return fineBlocks(vk);
     }
     return hn::Add(
       ci[0], hn::Mul(hn::Add(ci[1], hn::Mul(ci[2], hn::Set(di, fby))), hn::Set(di, fbx)));
   };
 
-  // Trilinear value of every lane of N packets at cells ci with weights w; the nearest corner's
-  // value (as PointField's nearest interpolation: the corner on the side of each weight >= 1/2)
-  // if `nearest`. Each stage runs for all N packets before the next.
-  auto interpolate = [&](auto count, const VI(*ci)[3], const VF(*w)[3], bool nearest, VF* s)
-                       OV_INLINE_LAMBDA
+  // Trilinear value of every lane at cells ci with weights w; the nearest corner's value (as
+  // PointField's nearest interpolation: the corner on the side of each weight >= 1/2) if
+  // `nearest`.
+  auto interpolate = [&](const VI ci[3], const VF w[3], bool nearest) OV_INLINE_LAMBDA
   {
-    constexpr int N = decltype(count)::value;
-    VI off[N];
-    for (int p = 0; p < N; ++p)
-    {
-      off[p] = hn::Add(
-        hn::Add(ci[p][0], hn::Mul(ci[p][1], hn::Set(di, sy))), hn::Mul(ci[p][2], hn::Set(di, sz)));
-    }
-    VF v[N][8];
-    for (int p = 0; p < N; ++p)
-    {
-      GatherPair(vox, off[p], thinX, v[p][0], v[p][1]);
-      GatherPair(vox, hn::Add(off[p], dy), thinX, v[p][2], v[p][3]);
-    }
-    for (int p = 0; p < N; ++p)
-    {
-      GatherPair(vox, hn::Add(off[p], dz), thinX, v[p][4], v[p][5]);
-      GatherPair(vox, hn::Add(hn::Add(off[p], dy), dz), thinX, v[p][6], v[p][7]);
-    }
+    const VI off =
+      hn::Add(hn::Add(ci[0], hn::Mul(ci[1], hn::Set(di, sy))), hn::Mul(ci[2], hn::Set(di, sz)));
+    VF v[8];
+    GatherPair(vox, off, thinX, v[0], v[1]);
+    GatherPair(vox, hn::Add(off, dy), thinX, v[2], v[3]);
+    GatherPair(vox, hn::Add(off, dz), thinX, v[4], v[5]);
+    GatherPair(vox, hn::Add(hn::Add(off, dy), dz), thinX, v[6], v[7]);
     if (nearest)
     {
       const VF half = hn::Set(df, 0.5f);
-      for (int p = 0; p < N; ++p)
-      {
-        const auto ux = hn::Ge(w[p][0], half), uy = hn::Ge(w[p][1], half),
-                   uz = hn::Ge(w[p][2], half);
-        const VF y0 = hn::IfThenElse(
-          uy, hn::IfThenElse(ux, v[p][3], v[p][2]), hn::IfThenElse(ux, v[p][1], v[p][0]));
-        const VF y1 = hn::IfThenElse(
-          uy, hn::IfThenElse(ux, v[p][7], v[p][6]), hn::IfThenElse(ux, v[p][5], v[p][4]));
-        s[p] = hn::IfThenElse(uz, y1, y0);
-      }
-      return;
+      const auto ux = hn::Ge(w[0], half), uy = hn::Ge(w[1], half), uz = hn::Ge(w[2], half);
+      const VF y0 =
+        hn::IfThenElse(uy, hn::IfThenElse(ux, v[3], v[2]), hn::IfThenElse(ux, v[1], v[0]));
+      const VF y1 =
+        hn::IfThenElse(uy, hn::IfThenElse(ux, v[7], v[6]), hn::IfThenElse(ux, v[5], v[4]));
+      return hn::IfThenElse(uz, y1, y0);
     }
-    for (int p = 0; p < N; ++p)
-    {
-      const VF x00 = Lerp(v[p][0], v[p][1], w[p][0]), x10 = Lerp(v[p][2], v[p][3], w[p][0]);
-      const VF x01 = Lerp(v[p][4], v[p][5], w[p][0]), x11 = Lerp(v[p][6], v[p][7], w[p][0]);
-      s[p] = Lerp(Lerp(x00, x10, w[p][1]), Lerp(x01, x11, w[p][1]), w[p][2]);
-    }
+    const VF x00 = Lerp(v[0], v[1], w[0]), x10 = Lerp(v[2], v[3], w[0]);
+    const VF x01 = Lerp(v[4], v[5], w[0]), x11 = Lerp(v[6], v[7], w[0]);
+    return Lerp(Lerp(x00, x10, w[1]), Lerp(x01, x11, w[1]), w[2]);
   };
 
   // Lighting (Frame::NeedGradient): the gradient by central differences one voxel apart,
@@ -501,37 +423,34 @@ void CastPackets(const Frame& f, const Voxels<T>& vox, const int (&px)[kRays],
   const Shading& shade = rset.shading;
   const bool gradOpacity = rset.gradientOpacity.enabled && !f.GradientTable.empty();
   const std::int32_t gradLast = std::int32_t(f.GradientTable.size()) - 1;
-  auto valueAt = [&](const VF pos[3])
+  auto valueAt = [&](const VF p[3])
   {
-    VI ci[1][3];
-    VF w[1][3];
+    VI ci[3];
+    VF w[3];
     for (int q = 0; q < 3; ++q)
     {
-      const VF pa = hn::Min(hn::Max(pos[q], hn::Zero(df)), hn::Set(df, float(f.Extent[q])));
-      ci[0][q] = hn::Min(hn::ConvertTo(di, pa), hn::Set(di, std::int32_t(cells[q] - 1)));
-      w[0][q] =
-        hn::Min(hn::Max(hn::Sub(pa, hn::ConvertTo(df, ci[0][q])), hn::Zero(df)), hn::Set(df, 1.f));
+      const VF pa = hn::Min(hn::Max(p[q], hn::Zero(df)), hn::Set(df, float(f.Extent[q])));
+      ci[q] = hn::Min(hn::ConvertTo(di, pa), hn::Set(di, std::int32_t(cells[q] - 1)));
+      w[q] =
+        hn::Min(hn::Max(hn::Sub(pa, hn::ConvertTo(df, ci[q])), hn::Zero(df)), hn::Set(df, 1.f));
     }
-    VF s[1];
-    // Gradients from trilinear values, as PointField's.
-    interpolate(std::integral_constant<int, 1>(), ci, w, false, s);
-    return s[0];
+    return interpolate(ci, w, false); // gradients from trilinear values, as PointField's
   };
-  auto lightUp = [&](int p, const VF pos[3], VF rgb[3], VF& op)
+  auto lightUp = [&](const VF p[3], VF rgb[3], VF& op)
   {
     VF g[3];
     for (int q = 0; q < 3; ++q)
     {
-      VF at[3] = { pos[0], pos[1], pos[2] };
-      const VF below = hn::Max(hn::Sub(pos[q], hn::Set(df, 1.f)), hn::Zero(df));
-      const VF above = hn::Min(hn::Add(pos[q], hn::Set(df, 1.f)), hn::Set(df, float(f.Extent[q])));
-      at[q] = above;
-      const VF vAbove = valueAt(at);
-      at[q] = below;
-      const VF vBelow = valueAt(at);
-      const VF span = hn::Sub(above, below);
+      VF at[3] = { p[0], p[1], p[2] };
+      const VF lo = hn::Max(hn::Sub(p[q], hn::Set(df, 1.f)), hn::Zero(df));
+      const VF hi = hn::Min(hn::Add(p[q], hn::Set(df, 1.f)), hn::Set(df, float(f.Extent[q])));
+      at[q] = hi;
+      const VF vHi = valueAt(at);
+      at[q] = lo;
+      const VF vLo = valueAt(at);
+      const VF span = hn::Sub(hi, lo);
       g[q] = hn::IfThenElseZero(hn::Gt(span, hn::Zero(df)),
-        hn::Div(hn::Sub(vAbove, vBelow), hn::Mul(span, hn::Set(df, float(f.Vol->spacing[q])))));
+        hn::Div(hn::Sub(vHi, vLo), hn::Mul(span, hn::Set(df, float(f.Vol->spacing[q])))));
     }
     const VF mag = hn::Sqrt(hn::MulAdd(g[0], g[0], hn::MulAdd(g[1], g[1], hn::Mul(g[2], g[2]))));
     if (gradOpacity)
@@ -569,8 +488,7 @@ void CastPackets(const Frame& f, const Voxels<T>& vox, const int (&px)[kRays],
       VF spec = hn::Zero(df);
       if (shade.specular > 0)
       {
-        const VF hx = hn::Add(lx, vEye[p][0]), hy = hn::Add(ly, vEye[p][1]),
-                 hz = hn::Add(lz, vEye[p][2]);
+        const VF hx = hn::Add(lx, vEye[0]), hy = hn::Add(ly, vEye[1]), hz = hn::Add(lz, vEye[2]);
         const VF hl = hn::Sqrt(hn::MulAdd(hx, hx, hn::MulAdd(hy, hy, hn::Mul(hz, hz))));
         const VF nh = hn::IfThenElseZero(hn::Gt(hl, hn::Zero(df)),
           hn::Div(hn::MulAdd(nx, hx, hn::MulAdd(ny, hy, hn::Mul(nz, hz))), hl));
@@ -601,91 +519,66 @@ void CastPackets(const Frame& f, const Voxels<T>& vox, const int (&px)[kRays],
   };
   const float invUnit = float(1.0 / f.UnitDistance);
 
-  // Value, colour and opacity at distances t of every lane of all packets (opacities from the
-  // table at offset aOff, unlit; lit: from the opacity per unit distance over a step of
-  // `length`). Each stage runs for all packets before the next.
-  auto classify = [&](const VF(&t)[P], const VI(&aOff)[P], const VF(&length)[P], VF(&rgb)[P][3],
-                    VF(&a)[P]) OV_INLINE_LAMBDA
+  // Value, colour and opacity at distance t of every lane (opacities from the table at offset
+  // aOff, unlit; lit: from the opacity per unit distance over a step of `length`).
+  auto classify = [&](VF t, VI aOff, VF length, VF rgb[3], VF& a) OV_INLINE_LAMBDA
   {
-    VI ci[P][3];
-    VF w[P][3], pos[P][3];
-    for (int p = 0; p < P; ++p)
+    VI ci[3];
+    VF w[3], p[3];
+    for (int q = 0; q < 3; ++q)
     {
-      for (int q = 0; q < 3; ++q)
-      {
-        pos[p][q] = hn::MulAdd(t[p], vD[p][q], vO[p][q]);
-        ci[p][q] = hn::Min(hn::Max(hn::ConvertTo(di, hn::Floor(pos[p][q])), hn::Zero(di)),
-          hn::Set(di, std::int32_t(cells[q] - 1)));
-        w[p][q] = hn::Min(
-          hn::Max(hn::Sub(pos[p][q], hn::ConvertTo(df, ci[p][q])), hn::Zero(df)), hn::Set(df, 1.f));
-      }
+      p[q] = hn::MulAdd(t, vD[q], vO[q]);
+      ci[q] = hn::Min(hn::Max(hn::ConvertTo(di, hn::Floor(p[q])), hn::Zero(di)),
+        hn::Set(di, std::int32_t(cells[q] - 1)));
+      w[q] =
+        hn::Min(hn::Max(hn::Sub(p[q], hn::ConvertTo(df, ci[q])), hn::Zero(df)), hn::Set(df, 1.f));
     }
-    VF s[P];
-    interpolate(std::integral_constant<int, P>(), ci, w, nearestValues, s);
+    const VF s = interpolate(ci, w, nearestValues);
     // Table position as StepTable::Lookup; NaN is transparent.
-    VI i2[P];
-    VF u[P];
-    for (int p = 0; p < P; ++p)
-    {
-      VF x = hn::Mul(hn::Sub(s[p], hn::Set(df, tb.Min)), hn::Set(df, tb.Scale));
-      x = hn::Min(hn::Max(x, hn::Zero(df)), hn::Set(df, tb.Last));
-      const VI i = hn::Min(hn::ConvertTo(di, x), hn::Set(di, tb.LastPair));
-      i2[p] = hn::ShiftLeft<1>(i);
-      u[p] = hn::Sub(x, hn::ConvertTo(df, i));
-    }
-    auto entry = [&](const float* table, int p, VI at) OV_INLINE_LAMBDA
+    VF x = hn::Mul(hn::Sub(s, hn::Set(df, tb.Min)), hn::Set(df, tb.Scale));
+    x = hn::Min(hn::Max(x, hn::Zero(df)), hn::Set(df, tb.Last));
+    const VI i = hn::Min(hn::ConvertTo(di, x), hn::Set(di, tb.LastPair));
+    const VI i2 = hn::ShiftLeft<1>(i);
+    const VF u = hn::Sub(x, hn::ConvertTo(df, i));
+    auto entry = [&](const float* table, VI at) OV_INLINE_LAMBDA
     {
       VF e0, e1;
       GatherPairs64(table, at, e0, e1);
-      return Lerp(e0, e1, u[p]);
+      return Lerp(e0, e1, u);
     };
+    rgb[0] = entry(tb.R.data(), i2);
+    rgb[1] = entry(tb.G.data(), i2);
+    rgb[2] = entry(tb.B.data(), i2);
     if (!lit)
     {
-      for (int p = 0; p < P; ++p)
-      {
-        a[p] =
-          hn::IfThenElseZero(hn::Eq(s[p], s[p]), entry(opacityTable, p, hn::Add(i2[p], aOff[p])));
-      }
-      for (int p = 0; p < P; ++p)
-      {
-        rgb[p][0] = entry(tb.R.data(), p, i2[p]);
-        rgb[p][1] = entry(tb.G.data(), p, i2[p]);
-        rgb[p][2] = entry(tb.B.data(), p, i2[p]);
-      }
+      a = hn::IfThenElseZero(hn::Eq(s, s), entry(opacityTable, hn::Add(i2, aOff)));
       return;
     }
-    for (int p = 0; p < P; ++p)
+    // Lit: the opacity per unit distance, lit, then corrected for the step's length
+    // (PathAlpha); first hits take it uncorrected.
+    VF op = hn::IfThenElseZero(hn::Eq(s, s), entry(tb.O.data(), i2));
+    const auto visible = hn::Gt(op, hn::Zero(df));
+    if (hn::AllFalse(df, visible))
     {
-      rgb[p][0] = entry(tb.R.data(), p, i2[p]);
-      rgb[p][1] = entry(tb.G.data(), p, i2[p]);
-      rgb[p][2] = entry(tb.B.data(), p, i2[p]);
-      // Lit: the opacity per unit distance, lit, then corrected for the step's length
-      // (PathAlpha); first hits take it uncorrected.
-      VF op = hn::IfThenElseZero(hn::Eq(s[p], s[p]), entry(tb.O.data(), p, i2[p]));
-      const auto visible = hn::Gt(op, hn::Zero(df));
-      if (hn::AllFalse(df, visible))
-      {
-        a[p] = hn::Zero(df);
-        continue;
-      }
-      lightUp(p, pos[p], rgb[p], op);
-      op = hn::IfThenElseZero(hn::And(visible, hn::Gt(op, hn::Zero(df))), op);
-      if (firstHit)
-      {
-        a[p] = op;
-        continue;
-      }
-      const VF opc = hn::Min(op, hn::Set(df, 1.f));
-      const auto opaque = hn::Ge(opc, hn::Set(df, 1.f));
-      const VF logT = hn::Log1p(df, hn::Neg(hn::IfThenElseZero(hn::Not(opaque), opc)));
-      a[p] = hn::IfThenElse(opaque, hn::Set(df, 1.f),
-        hn::Neg(hn::Expm1(df, hn::Mul(hn::Mul(length[p], hn::Set(df, invUnit)), logT))));
+      a = hn::Zero(df);
+      return;
     }
+    lightUp(p, rgb, op);
+    op = hn::IfThenElseZero(hn::And(visible, hn::Gt(op, hn::Zero(df))), op);
+    if (firstHit)
+    {
+      a = op;
+      return;
+    }
+    const VF opc = hn::Min(op, hn::Set(df, 1.f));
+    const auto opaque = hn::Ge(opc, hn::Set(df, 1.f));
+    const VF logT = hn::Log1p(df, hn::Neg(hn::IfThenElseZero(hn::Not(opaque), opc)));
+    a = hn::IfThenElse(opaque, hn::Set(df, 1.f),
+      hn::Neg(hn::Expm1(df, hn::Mul(hn::Mul(length, hn::Set(df, invUnit)), logT))));
   };
 
-  // Blends a sample of the lanes of packet p in `mask` (their sample index vk), with early
-  // termination.
-  auto blend = [&](int p, const VF(&rgb)[3], VF a, MI mask, VI vk) OV_INLINE_LAMBDA
+  // Blends a sample of the lanes in `mask` (their sample index vk), with early termination.
+  auto blend = [&](VF rgb[3], VF a, decltype(hn::Eq(vLast, vLast)) mask, VI vk) OV_INLINE_LAMBDA
   {
     const auto fActive = hn::RebindMask(df, mask);
     auto contributes = hn::And(fActive, hn::Gt(a, hn::Zero(df)));
@@ -703,9 +596,9 @@ void CastPackets(const Frame& f, const Voxels<T>& vox, const int (&px)[kRays],
     auto depthMask = hn::RebindMask(di, contributes);
     if (!rev)
     {
-      depthMask = hn::And(depthMask, hn::Lt(depthK[p], hn::Zero(di))); // the first one
+      depthMask = hn::And(depthMask, hn::Lt(depthK, hn::Zero(di))); // the first one
     }
-    depthK[p] = hn::IfThenElse(depthMask, vk, depthK[p]);
+    depthK = hn::IfThenElse(depthMask, vk, depthK);
     for (int half = 0; half < 2; ++half)
     {
       VD rgbh[3];
@@ -718,32 +611,32 @@ void CastPackets(const Frame& f, const Voxels<T>& vox, const int (&px)[kRays],
         const auto m = hn::Gt(ah[half], zero);
         for (int q = 0; q < 3; ++q)
         {
-          c[p][half][q] = hn::IfThenElse(m, rgbh[q], c[p][half][q]);
+          c[half][q] = hn::IfThenElse(m, rgbh[q], c[half][q]);
         }
-        alpha[p][half] = hn::IfThenElse(m, one, alpha[p][half]);
+        alpha[half] = hn::IfThenElse(m, one, alpha[half]);
       }
       else if constexpr (rev)
       {
-        BlendBackToFront(c[p][half], alpha[p][half], rgbh, ah[half], one);
+        BlendBackToFront(c[half], alpha[half], rgbh, ah[half], one);
       }
       else
       {
-        BlendFrontToBack(c[p][half], alpha[p][half], rgbh, ah[half], one);
+        BlendFrontToBack(c[half], alpha[half], rgbh, ah[half], one);
       }
     }
     if (!rev)
     {
       // Early termination (first hit: the hit itself) per lane.
-      const auto stopLo = firstHit ? hn::Ge(alpha[p][0], one) : hn::Ge(alpha[p][0], stopAt);
-      const auto stopHi = firstHit ? hn::Ge(alpha[p][1], one) : hn::Ge(alpha[p][1], stopAt);
+      const auto stopLo = firstHit ? hn::Ge(alpha[0], one) : hn::Ge(alpha[0], stopAt);
+      const auto stopHi = firstHit ? hn::Ge(alpha[1], one) : hn::Ge(alpha[1], stopAt);
       const VF flags = hn::Combine(df, hn::DemoteTo(dh, hn::IfThenElseZero(stopHi, one)),
         hn::DemoteTo(dh, hn::IfThenElseZero(stopLo, one)));
-      liveMask[p] = hn::AndNot(hn::RebindMask(di, hn::Gt(flags, hn::Zero(df))), liveMask[p]);
-      hn::Store(hn::IfThenElseZero(liveMask[p], hn::Set(di, 1)), di, live + p * kLanes);
+      liveMask = hn::AndNot(hn::RebindMask(di, hn::Gt(flags, hn::Zero(df))), liveMask);
+      hn::Store(hn::IfThenElseZero(liveMask, hn::Set(di, 1)), di, live);
     }
   };
 
-  // Latency hiding: the voxel rows that each packet's corner lanes (their cells span the
+  // Latency hiding: the voxel rows that the packet's corner lanes (their cells span the
   // packet's footprint) read kAhead samples on are requested now, so the misses of a volume
   // beyond the caches overlap the samples between (gathers are not followed by the hardware
   // prefetchers). Reads nothing, changes no value.
@@ -751,32 +644,25 @@ void CastPackets(const Frame& f, const Voxels<T>& vox, const int (&px)[kRays],
   const auto* voxelBytes = reinterpret_cast<const char*>(vox.Base());
   auto prefetch = [&](std::int32_t k) OV_INLINE_LAMBDA
   {
-    alignas(64) std::int32_t at[kRays];
-    for (int p = 0; p < P; ++p)
+    const VF t = hn::MulAdd(
+      hn::Add(vBase, hn::ConvertTo(df, hn::Set(di, rev ? k - kAhead : k + kAhead))), vH, vAnchor);
+    VI ci[3];
+    for (int q = 0; q < 3; ++q)
     {
-      const VF t =
-        hn::MulAdd(hn::Add(vBase[p], hn::ConvertTo(df, hn::Set(di, rev ? k - kAhead : k + kAhead))),
-          vH, vAnchor[p]);
-      VI ci[3];
-      for (int q = 0; q < 3; ++q)
-      {
-        ci[q] = hn::Min(hn::Max(hn::ConvertTo(di, hn::MulAdd(t, vD[p][q], vO[p][q])), hn::Zero(di)),
-          hn::Set(di, std::int32_t(cells[q] - 1)));
-      }
-      const VI off =
-        hn::Add(hn::Add(ci[0], hn::Mul(ci[1], hn::Set(di, sy))), hn::Mul(ci[2], hn::Set(di, sz)));
-      hn::Store(off, di, at + p * kLanes);
+      ci[q] = hn::Min(hn::Max(hn::ConvertTo(di, hn::MulAdd(t, vD[q], vO[q])), hn::Zero(di)),
+        hn::Set(di, std::int32_t(cells[q] - 1)));
     }
-    for (int p = 0; p < P; ++p)
+    const VI off =
+      hn::Add(hn::Add(ci[0], hn::Mul(ci[1], hn::Set(di, sy))), hn::Mul(ci[2], hn::Set(di, sz)));
+    alignas(64) std::int32_t at[kLanes];
+    hn::Store(off, di, at);
+    for (const int l : { 0, kLanes - 1 })
     {
-      for (const int l : { 0, kLanes - 1 })
-      {
-        const char* q = voxelBytes + std::ptrdiff_t(at[p * kLanes + l]) * std::ptrdiff_t(sizeof(T));
-        hwy::Prefetch(q);
-        hwy::Prefetch(q + std::ptrdiff_t(sy) * std::ptrdiff_t(sizeof(T)));
-        hwy::Prefetch(q + std::ptrdiff_t(sz) * std::ptrdiff_t(sizeof(T)));
-        hwy::Prefetch(q + std::ptrdiff_t(sy + sz) * std::ptrdiff_t(sizeof(T)));
-      }
+      const char* p = voxelBytes + std::ptrdiff_t(at[l]) * std::ptrdiff_t(sizeof(T));
+      hwy::Prefetch(p);
+      hwy::Prefetch(p + std::ptrdiff_t(sy) * std::ptrdiff_t(sizeof(T)));
+      hwy::Prefetch(p + std::ptrdiff_t(sz) * std::ptrdiff_t(sizeof(T)));
+      hwy::Prefetch(p + std::ptrdiff_t(sy + sz) * std::ptrdiff_t(sizeof(T)));
     }
   };
 
@@ -784,7 +670,7 @@ void CastPackets(const Frame& f, const Voxels<T>& vox, const int (&px)[kRays],
   auto start = [&]()
   {
     std::int32_t k = rev ? -1 : std::numeric_limits<std::int32_t>::max();
-    for (int l = 0; l < kRays; ++l)
+    for (int l = 0; l < kLanes; ++l)
     {
       if (live[l])
       {
@@ -799,76 +685,51 @@ void CastPackets(const Frame& f, const Voxels<T>& vox, const int (&px)[kRays],
   // (opacities from the tables of 2 h and 4 h). The choice depends on the ray and the blocks
   // only (not on the octree's runs or the thread); the first of the group's samples a lane meets
   // in its runs takes the merged sample, the others none. Every lane's group is the same at a
-  // sample index k (the packets' lanes step together), so the merged samples of the packets fall
+  // sample index k (the packet's lanes step together), so the merged samples of the packet fall
   // on the same k and the samples in between cost nothing.
   std::int32_t group = std::numeric_limits<std::int32_t>::min(); // quad of `member`, `merge`
-  const MI none = hn::FirstN(di, 0);
-  VI member[P][4]; // FineSteps of each sample
-  MI merge4[P], merge2[P][2], done4[P], done2[P][2];
-  for (int p = 0; p < P; ++p)
-  {
-    merge4[p] = merge2[p][0] = merge2[p][1] = done4[p] = done2[p][0] = done2[p][1] = none;
-  }
+  VI member[4];                                                  // FineSteps of each sample
+  auto merge4 = hn::FirstN(di, 0);                               // none
+  decltype(merge4) merge2[2] = { merge4, merge4 }, done4 = merge4, done2[2] = { merge4, merge4 };
   auto groupSteps = [&](std::int32_t q)
   {
-    for (int p = 0; p < P; ++p)
+    for (int j = 0; j < 4; ++j)
     {
-      for (int j = 0; j < 4; ++j)
-      {
-        const VI kj = hn::Set(di, q + j);
-        const VF tj = hn::MulAdd(hn::Add(vBase[p], hn::ConvertTo(df, kj)), vH, vAnchor[p]);
-        // The sample's block as the shortened steps find it (exact at block faces, on the
-        // whole's grid in a piece).
-        const VI b = stepBlocks(p, tj, kj, liveMask[p]);
-        // Whole steps only (not the partial first and last ones: a piece's first and last steps
-        // at a face shared with another piece are whole).
-        const auto partial =
-          hn::Or(hn::And(hn::Eq(kj, hn::Zero(di)), hn::Ne(vCutLo[p], hn::Zero(di))),
-            hn::And(hn::Eq(kj, vLast[p]), hn::Ne(vCutHi[p], hn::Zero(di))));
-        const auto whole = hn::AndNot(
-          partial, hn::And(hn::Not(hn::Lt(kj, hn::Zero(di))), hn::Not(hn::Gt(kj, vLast[p]))));
-        member[p][j] = hn::IfThenElse(whole, hn::GatherIndex(di, fine, b), hn::Set(di, 1));
-      }
-      auto allows = [&](int j, int m) { return hn::Lt(member[p][j], hn::Set(di, 1 - m)); };
-      merge4[p] = hn::And(hn::And(allows(0, 4), allows(1, 4)), hn::And(allows(2, 4), allows(3, 4)));
-      merge2[p][0] = hn::AndNot(merge4[p], hn::And(allows(0, 2), allows(1, 2)));
-      merge2[p][1] = hn::AndNot(merge4[p], hn::And(allows(2, 2), allows(3, 2)));
-      done4[p] = done2[p][0] = done2[p][1] = none;
+      const VI kj = hn::Set(di, q + j);
+      const VF tj = hn::MulAdd(hn::Add(vBase, hn::ConvertTo(df, kj)), vH, vAnchor);
+      // The sample's block as the shortened steps find it (exact at block faces, on the whole's
+      // grid in a piece).
+      const VI b = stepBlocks(tj, kj, liveMask);
+      // Whole steps only (not the partial first and last ones: a piece's first and last steps at
+      // a face shared with another piece are whole).
+      const auto partial = hn::Or(hn::And(hn::Eq(kj, hn::Zero(di)), hn::Ne(vCutLo, hn::Zero(di))),
+        hn::And(hn::Eq(kj, vLast), hn::Ne(vCutHi, hn::Zero(di))));
+      const auto whole =
+        hn::AndNot(partial, hn::And(hn::Not(hn::Lt(kj, hn::Zero(di))), hn::Not(hn::Gt(kj, vLast))));
+      member[j] = hn::IfThenElse(whole, hn::GatherIndex(di, fine, b), hn::Set(di, 1));
     }
+    auto allows = [&](int j, int n) { return hn::Lt(member[j], hn::Set(di, 1 - n)); };
+    merge4 = hn::And(hn::And(allows(0, 4), allows(1, 4)), hn::And(allows(2, 4), allows(3, 4)));
+    merge2[0] = hn::AndNot(merge4, hn::And(allows(0, 2), allows(1, 2)));
+    merge2[1] = hn::AndNot(merge4, hn::And(allows(2, 2), allows(3, 2)));
+    done4 = done2[0] = done2[1] = hn::FirstN(di, 0);
   };
   std::int32_t k = start();
   while (true)
   {
     const VI vk = hn::Set(di, k);
-    MI active[P];
-    for (int p = 0; p < P; ++p)
-    {
-      active[p] = hn::And(liveMask[p], hn::AndNot(hn::Gt(vLo[p], vk), hn::Lt(vk, vHi[p])));
-    }
-    if (anyOf(active))
+    auto active = hn::And(liveMask, hn::AndNot(hn::Gt(vLo, vk), hn::Lt(vk, vHi)));
+    if (!hn::AllFalse(di, active))
     {
       // Positions A + (J0 + k -+ 1/2) H, cells, weights, corners, trilinear value.
-      VF t[P];
-      for (int p = 0; p < P; ++p)
-      {
-        t[p] = hn::MulAdd(hn::Add(vBase[p], hn::ConvertTo(df, vk)), vH, vAnchor[p]);
-      }
+      const VF t = hn::MulAdd(hn::Add(vBase, hn::ConvertTo(df, vk)), vH, vAnchor);
       prefetch(k);
-      VF rgb[P][3], a[P];
-      VI nSub[P], aOff[P], vkAt[P];
+      VF rgb[3] = { hn::Zero(df), hn::Zero(df), hn::Zero(df) }, a = hn::Zero(df);
+      VI nSub = hn::Set(di, 1);
       // Lanes of a merged group: `merged` take no sample of their own at k, `lead` the group's.
-      MI merged[P], lead[P], sampled[P];
-      VF tAt[P], len[P];
-      for (int p = 0; p < P; ++p)
-      {
-        rgb[p][0] = rgb[p][1] = rgb[p][2] = a[p] = hn::Zero(df);
-        nSub[p] = hn::Set(di, 1);
-        merged[p] = lead[p] = none;
-        tAt[p] = t[p];
-        len[p] = vH;
-        aOff[p] = hn::Zero(di);
-        vkAt[p] = vk;
-      }
+      auto merged = hn::Lt(vk, hn::Zero(di)), lead = merged; // none
+      VF tAt = t, len = vH;
+      VI aOff = hn::Zero(di), vkAt = vk;
       if (fine)
       {
         const std::int32_t q = k & ~3;
@@ -878,153 +739,111 @@ void CastPackets(const Frame& f, const Voxels<T>& vox, const int (&px)[kRays],
           group = q;
         }
         const int j = k - q;
-        const std::int32_t pq = q + 2 * (j >> 1);
-        for (int p = 0; p < P; ++p)
+        nSub = hn::Max(member[j], hn::Set(di, 1));
+        const auto& m2 = merge2[j >> 1];
+        auto& d2 = done2[j >> 1];
+        const auto in4 = hn::And(active, merge4), in2 = hn::And(active, m2);
+        merged = hn::Or(in4, in2);
+        const auto lead4 = hn::AndNot(done4, in4), lead2 = hn::AndNot(d2, in2);
+        lead = hn::Or(lead4, lead2);
+        done4 = hn::Or(done4, lead4);
+        d2 = hn::Or(d2, lead2);
+        if (!hn::AllFalse(di, lead))
         {
-          nSub[p] = hn::Max(member[p][j], hn::Set(di, 1));
-          const auto& m2 = merge2[p][j >> 1];
-          auto& d2 = done2[p][j >> 1];
-          const auto in4 = hn::And(active[p], merge4[p]), in2 = hn::And(active[p], m2);
-          merged[p] = hn::Or(in4, in2);
-          const auto lead4 = hn::AndNot(done4[p], in4), lead2 = hn::AndNot(d2, in2);
-          lead[p] = hn::Or(lead4, lead2);
-          done4[p] = hn::Or(done4[p], lead4);
-          d2 = hn::Or(d2, lead2);
-          if (!hn::AllFalse(di, lead[p]))
-          {
-            // Centres q + 3/2 (quad) and q + 2 (j / 2) + 1/2 (pair) of the group's steps, their
-            // lengths 4 h and 2 h; the group's first step is its depth.
-            const VF c4 = hn::Add(vBase[p], hn::Set(df, float(q) + 1.5f));
-            const VF c2 = hn::Add(vBase[p], hn::Set(df, float(pq) + 0.5f));
-            const auto f4 = hn::RebindMask(df, lead4), f2 = hn::RebindMask(df, lead2);
-            tAt[p] = hn::IfThenElse(f4, hn::MulAdd(c4, vH, vAnchor[p]),
-              hn::IfThenElse(f2, hn::MulAdd(c2, vH, vAnchor[p]), t[p]));
-            len[p] = hn::IfThenElse(
-              f4, hn::Mul(vH, hn::Set(df, 4.f)), hn::IfThenElse(f2, hn::Add(vH, vH), vH));
-            aOff[p] = hn::IfThenElse(lead4, hn::Set(di, 4 * pairs),
-              hn::IfThenElse(lead2, hn::Set(di, 3 * pairs), aOff[p]));
-            vkAt[p] =
-              hn::IfThenElse(lead4, hn::Set(di, q), hn::IfThenElse(lead2, hn::Set(di, pq), vk));
-          }
+          // Centres q + 3/2 (quad) and q + 2 (j / 2) + 1/2 (pair) of the group's steps, their
+          // lengths 4 h and 2 h; the group's first step is its depth.
+          const std::int32_t p = q + 2 * (j >> 1);
+          const VF c4 = hn::Add(vBase, hn::Set(df, float(q) + 1.5f));
+          const VF c2 = hn::Add(vBase, hn::Set(df, float(p) + 0.5f));
+          const auto f4 = hn::RebindMask(df, lead4), f2 = hn::RebindMask(df, lead2);
+          tAt = hn::IfThenElse(
+            f4, hn::MulAdd(c4, vH, vAnchor), hn::IfThenElse(f2, hn::MulAdd(c2, vH, vAnchor), t));
+          len = hn::IfThenElse(
+            f4, hn::Mul(vH, hn::Set(df, 4.f)), hn::IfThenElse(f2, hn::Add(vH, vH), vH));
+          aOff = hn::IfThenElse(
+            lead4, hn::Set(di, 4 * pairs), hn::IfThenElse(lead2, hn::Set(di, 3 * pairs), aOff));
+          vkAt = hn::IfThenElse(lead4, hn::Set(di, q), hn::IfThenElse(lead2, hn::Set(di, p), vk));
         }
       }
       // Lanes that sample at k (their own sample, or a merged group's).
-      for (int p = 0; p < P; ++p)
-      {
-        sampled[p] = hn::Or(hn::AndNot(merged[p], active[p]), lead[p]);
-      }
-      if (anyOf(sampled))
+      const auto sampled = hn::Or(hn::AndNot(merged, active), lead);
+      if (!hn::AllFalse(di, sampled))
       {
         classify(tAt, aOff, len, rgb, a);
         if (!firstHit)
         {
           // Partial steps from the reference classifier (never in a merged group).
-          for (int p = 0; p < P; ++p)
+          for (const bool end : { false, true })
           {
-            for (const bool end : { false, true })
+            const auto at = hn::RebindMask(
+              df, hn::And(active, end ? hn::Eq(vk, vLast) : hn::Eq(vk, hn::Zero(di))));
+            if (!hn::AllFalse(df, at))
             {
-              const auto at = hn::RebindMask(
-                df, hn::And(active[p], end ? hn::Eq(vk, vLast[p]) : hn::Eq(vk, hn::Zero(di))));
-              if (!hn::AllFalse(df, at))
+              alignas(64) float pr[4][kLanes] = {};
+              for (int l = 0; l < kLanes; ++l)
               {
-                alignas(64) float pr[4][kLanes] = {};
-                for (int l = 0; l < kLanes; ++l)
+                if (live[l] && k >= lo[l] && k < hi[l] && k == (end ? last[l] : 0))
                 {
-                  const int r = p * kLanes + l;
-                  if (live[r] && k >= lo[r] && k < hi[r] && k == (end ? last[r] : 0))
+                  float rgba[4] = { 0, 0, 0, 0 };
+                  lane[l].Partial(f, vox, k, rgba);
+                  for (int q = 0; q < 4; ++q)
                   {
-                    float rgba[4] = { 0, 0, 0, 0 };
-                    lane[r].Partial(f, vox, k, rgba);
-                    for (int q = 0; q < 4; ++q)
-                    {
-                      pr[q][l] = rgba[q];
-                    }
+                    pr[q][l] = rgba[q];
                   }
                 }
-                for (int q = 0; q < 3; ++q)
-                {
-                  rgb[p][q] = hn::IfThenElse(at, hn::Load(df, pr[q]), rgb[p][q]);
-                }
-                a[p] = hn::IfThenElse(at, hn::Load(df, pr[3]), a[p]);
               }
+              for (int q = 0; q < 3; ++q)
+              {
+                rgb[q] = hn::IfThenElse(at, hn::Load(df, pr[q]), rgb[q]);
+              }
+              a = hn::IfThenElse(at, hn::Load(df, pr[3]), a);
             }
           }
         }
       }
       // Lanes whose sample lies in a block of shortened steps take n samples of h / n centred
       // in their nominal step instead (whole steps only: partial steps stay single).
-      MI sub[P];
-      for (int p = 0; p < P; ++p)
+      auto sub = hn::And(active, hn::Lt(vk, hn::Zero(di))); // none
+      if (fine)
       {
-        sub[p] = none;
-        if (fine)
-        {
-          const auto partial =
-            hn::Or(hn::And(hn::Eq(vk, hn::Zero(di)), hn::Ne(vCutLo[p], hn::Zero(di))),
-              hn::And(hn::Eq(vk, vLast[p]), hn::Ne(vCutHi[p], hn::Zero(di))));
-          sub[p] = hn::AndNot(
-            partial, hn::AndNot(merged[p], hn::And(active[p], hn::Gt(nSub[p], hn::Set(di, 1)))));
-        }
-        const auto single = hn::AndNot(sub[p], sampled[p]);
-        st.samples += hn::CountTrue(di, single);
-        blend(p, rgb[p], a[p], single, vkAt[p]);
+        const auto partial = hn::Or(hn::And(hn::Eq(vk, hn::Zero(di)), hn::Ne(vCutLo, hn::Zero(di))),
+          hn::And(hn::Eq(vk, vLast), hn::Ne(vCutHi, hn::Zero(di))));
+        sub =
+          hn::AndNot(partial, hn::AndNot(merged, hn::And(active, hn::Gt(nSub, hn::Set(di, 1)))));
       }
-      if (anyOf(sub))
+      const auto single = hn::AndNot(sub, sampled);
+      st.samples += hn::CountTrue(di, single);
+      blend(rgb, a, single, vkAt);
+      if (!hn::AllFalse(di, sub))
       {
-        VF tSub[P], lenSub[P];
-        VI aSub[P];
-        for (int p = 0; p < P; ++p)
-        {
-          const VF invN = hn::Div(hn::Set(df, 1.f), hn::ConvertTo(df, nSub[p]));
-          lenSub[p] = hn::Mul(vH, invN);
-          aSub[p] = hn::IfThenElse(
-            hn::Eq(nSub[p], hn::Set(di, 2)), hn::Set(di, pairs), hn::Set(di, 2 * pairs));
-        }
+        const VF invN = hn::Div(hn::Set(df, 1.f), hn::ConvertTo(df, nSub));
+        const VI aSub =
+          hn::IfThenElse(hn::Eq(nSub, hn::Set(di, 2)), hn::Set(di, pairs), hn::Set(di, 2 * pairs));
         for (int jj = 0; jj < 4; ++jj)
         {
           const int j = rev ? 3 - jj : jj;
-          MI m[P];
-          for (int p = 0; p < P; ++p)
-          {
-            m[p] = hn::And(hn::And(sub[p], liveMask[p]), hn::Gt(nSub[p], hn::Set(di, j)));
-          }
-          if (!anyOf(m))
+          const auto m = hn::And(hn::And(sub, liveMask), hn::Gt(nSub, hn::Set(di, j)));
+          if (hn::AllFalse(di, m))
           {
             continue;
           }
-          for (int p = 0; p < P; ++p)
-          {
-            st.samples += hn::CountTrue(di, m[p]);
-            // The centre of part j of the nominal step [t - h/2, t + h/2].
-            const VF invN = hn::Div(hn::Set(df, 1.f), hn::ConvertTo(df, nSub[p]));
-            const VF frac = hn::MulSub(hn::Set(df, float(j) + 0.5f), invN, hn::Set(df, 0.5f));
-            tSub[p] = hn::MulAdd(frac, vH, t[p]);
-          }
-          classify(tSub, aSub, lenSub, rgb, a);
-          for (int p = 0; p < P; ++p)
-          {
-            blend(p, rgb[p], a[p], m[p], vk);
-          }
+          st.samples += hn::CountTrue(di, m);
+          // The centre of part j of the nominal step [t - h/2, t + h/2].
+          const VF frac = hn::MulSub(hn::Set(df, float(j) + 0.5f), invN, hn::Set(df, 0.5f));
+          classify(hn::MulAdd(frac, vH, t), aSub, hn::Mul(vH, invN), rgb, a);
+          blend(rgb, a, m, vk);
         }
       }
     }
     // Next sample index; lanes that left their run fetch the next one.
     k += rev ? -1 : 1;
     const VI vNext = hn::Set(di, k);
-    MI refill[P];
-    for (int p = 0; p < P; ++p)
+    const auto refill = hn::And(liveMask, rev ? hn::Lt(vNext, vLo) : hn::Not(hn::Gt(vHi, vNext)));
+    if (!hn::AllFalse(di, refill))
     {
-      refill[p] =
-        hn::And(liveMask[p], rev ? hn::Lt(vNext, vLo[p]) : hn::Not(hn::Gt(vHi[p], vNext)));
-    }
-    if (anyOf(refill))
-    {
-      for (int p = 0; p < P; ++p)
-      {
-        hn::Store(vLo[p], di, lo + p * kLanes);
-        hn::Store(vHi[p], di, hi + p * kLanes);
-      }
-      for (int l = 0; l < kRays; ++l)
+      hn::Store(vLo, di, lo);
+      hn::Store(vHi, di, hi);
+      for (int l = 0; l < kLanes; ++l)
       {
         if (!live[l] || (rev ? k >= lo[l] : k < hi[l]))
         {
@@ -1038,13 +857,10 @@ void CastPackets(const Frame& f, const Voxels<T>& vox, const int (&px)[kRays],
           live[l] = 0;
         }
       }
-      for (int p = 0; p < P; ++p)
-      {
-        vLo[p] = hn::Load(di, lo + p * kLanes);
-        vHi[p] = hn::Load(di, hi + p * kLanes);
-        liveMask[p] = hn::Ne(hn::Load(di, live + p * kLanes), hn::Zero(di));
-      }
-      if (!anyOf(liveMask))
+      vLo = hn::Load(di, lo);
+      vHi = hn::Load(di, hi);
+      liveMask = hn::Ne(hn::Load(di, live), hn::Zero(di));
+      if (hn::AllFalse(di, liveMask))
       {
         break;
       }
@@ -1052,29 +868,26 @@ void CastPackets(const Frame& f, const Voxels<T>& vox, const int (&px)[kRays],
       const std::int32_t next = start();
       k = rev ? std::min(k, next) : std::max(k, next);
     }
-    else if (!anyOf(liveMask))
+    else if (hn::AllFalse(di, liveMask))
     {
       break;
     }
   }
 
   // Pixels: premultiplied colour, opacity and depth of each lane.
-  alignas(64) double out[4][kRays];
-  alignas(64) std::int32_t dk[kRays];
-  for (int p = 0; p < P; ++p)
+  alignas(64) double out[4][kLanes];
+  for (int half = 0; half < 2; ++half)
   {
-    for (int half = 0; half < 2; ++half)
+    const int h0 = half * kLanes / 2;
+    for (int q = 0; q < 3; ++q)
     {
-      const int h0 = p * kLanes + half * kLanes / 2;
-      for (int q = 0; q < 3; ++q)
-      {
-        hn::Store(c[p][half][q], dd, out[q] + h0);
-      }
-      hn::Store(alpha[p][half], dd, out[3] + h0);
+      hn::Store(c[half][q], dd, out[q] + h0);
     }
-    hn::Store(depthK[p], di, dk + p * kLanes);
+    hn::Store(alpha[half], dd, out[3] + h0);
   }
-  for (int l = 0; l < kRays; ++l)
+  alignas(64) std::int32_t dk[kLanes];
+  hn::Store(depthK, di, dk);
+  for (int l = 0; l < kLanes; ++l)
   {
     const LaneRay<T>& L = lane[l];
     if (!L.Runs)
@@ -1083,8 +896,8 @@ void CastPackets(const Frame& f, const Voxels<T>& vox, const int (&px)[kRays],
     }
     st.segments += L.Runs->Segments;
     st.steps += L.Runs->Steps();
-    const std::size_t pix = std::size_t(py[l]) * f.Width + px[l];
-    float* rgba = &image.rgba[4 * pix];
+    const std::size_t p = std::size_t(py[l]) * f.Width + px[l];
+    float* rgba = &image.rgba[4 * p];
     rgba[3] = float(out[3][l]);
     for (int q = 0; q < 3; ++q)
     {
@@ -1094,12 +907,12 @@ void CastPackets(const Frame& f, const Voxels<T>& vox, const int (&px)[kRays],
     }
     if (dk[l] >= 0 && rgba[3] > 0)
     {
-      image.depth[pix] = WindowDepth(f, L.NearP, L.Dir, L.Ray.tEntry + L.Grid->At(dk[l]));
+      image.depth[p] = WindowDepth(f, L.NearP, L.Dir, L.Ray.tEntry + L.Grid->At(dk[l]));
     }
   }
 }
 
-// One tile in groups of kPackets packets of PacketW x PacketH pixels, side by side in x.
+// One tile in packets of PacketW x PacketH pixels.
 template <class Compositor, typename T>
 void FastTile(const Frame& f, const Voxels<T>& voxels, const TileGrid& g, Image& image,
   FrameStats& st, std::int64_t tile)
@@ -1111,18 +924,17 @@ void FastTile(const Frame& f, const Voxels<T>& voxels, const TileGrid& g, Image&
   }
   for (int y = tp.y0; y < tp.y1; y += PacketH)
   {
-    for (int x = tp.x0; x < tp.x1; x += PacketW * kPackets)
+    for (int x = tp.x0; x < tp.x1; x += PacketW)
     {
-      int px[kRays], py[kRays];
-      bool cast[kRays];
-      for (int r = 0; r < kRays; ++r)
+      int px[kLanes], py[kLanes];
+      bool cast[kLanes];
+      for (int l = 0; l < kLanes; ++l)
       {
-        const int l = r % kLanes;
-        px[r] = x + (r / kLanes) * PacketW + l % PacketW;
-        py[r] = y + l / PacketW;
-        cast[r] = px[r] < tp.x1 && py[r] < tp.y1 && tp.Casts(px[r], py[r]);
+        px[l] = x + l % PacketW;
+        py[l] = y + l / PacketW;
+        cast[l] = px[l] < tp.x1 && py[l] < tp.y1 && tp.Casts(px[l], py[l]);
       }
-      CastPackets<Compositor>(f, voxels, px, py, cast, image, st);
+      CastPacket<Compositor>(f, voxels, px, py, cast, image, st);
     }
   }
 }
