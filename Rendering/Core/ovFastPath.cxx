@@ -64,20 +64,37 @@ using DU = hn::RebindToUnsigned<DF>;
 using VF = hn::Vec<DF>;
 using VI = hn::Vec<DI>;
 
-// Loads v[idx] and v[idx + 1] for every lane with 64-bit gathers (half as many loads as two
-// 32-bit gathers): lo gets the first, hi the second of each pair.
+// Loads v[idx] and v[idx + 1] for every lane: lo gets the first, hi the second of each pair.
+// AVX-512: one 64-bit load per lane into a stack buffer, read back as two vectors (measured on
+// Zen 4: the microcoded 512-bit gathers were most of the dense sample loop's cycles; these loads
+// took it from 38.6 to 35.3 cycles per sample, same values, README "Kernel benchmark"). Other
+// targets: two 64-bit gathers (half as many loads as two 32-bit gathers).
 template <typename T>
 HWY_INLINE void GatherPairs64(const T* base, VI idx, VF& lo, VF& hi)
 {
   static_assert(sizeof(T) == 4, "pairs of 32-bit values");
   const DF df;
   const hn::Repartition<std::int64_t, DF> d64;
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3
+  constexpr int n = int(HWY_LANES(float));
+  const DI di;
+  alignas(64) std::int32_t at[n];
+  alignas(64) std::int64_t pair[n];
+  hn::Store(idx, di, at);
+  for (int l = 0; l < n; ++l)
+  {
+    std::memcpy(&pair[l], base + at[l], sizeof(std::int64_t));
+  }
+  const auto a = hn::Load(d64, pair);
+  const auto b = hn::Load(d64, pair + n / 2);
+#else
   const hn::Half<DI> dh;
   const auto* p = reinterpret_cast<const std::int64_t*>(base);
   const auto a =
     hn::GatherOffset(d64, p, hn::ShiftLeft<2>(hn::PromoteTo(d64, hn::LowerHalf(dh, idx))));
   const auto b =
     hn::GatherOffset(d64, p, hn::ShiftLeft<2>(hn::PromoteTo(d64, hn::UpperHalf(dh, idx))));
+#endif
   if constexpr (std::is_same_v<T, float>)
   {
     lo = hn::ConcatEven(df, hn::BitCast(df, b), hn::BitCast(df, a));
