@@ -219,13 +219,21 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
   // face is whole, as in the whole volume, and is shortened like any other).
   alignas(64) double oD[3][kLanes], dD[3][kLanes], tD[kLanes];
   alignas(64) std::int32_t cutLo[kLanes], cutHi[kLanes];
+  // Sample indices are the steps' indices on the ray's grid (from the anchor: the whole's entry
+  // in a piece, the box's otherwise), so a lane's sample k is its own sample k - first; the
+  // whole's ray has its (partial) first and last steps at wFirst and wLast. Lengthened steps
+  // group the steps by these indices, as the whole volume does.
+  alignas(64) std::int32_t first[kLanes], wFirst[kLanes], wLast[kLanes];
   const double h = f.Settings.sampleDistance;
+  const bool fineAny = !f.FineSteps.empty();
   bool anyLive = false;
   for (int l = 0; l < kLanes; ++l)
   {
     LaneRay<T>& L = lane[l];
     live[l] = 0;
     lo[l] = hi[l] = last[l] = -1;
+    first[l] = wFirst[l] = 0;
+    wLast[l] = -1;
     cutLo[l] = cutHi[l] = 1;
     base[l] = anchor[l] = 0;
     tD[l] = 0;
@@ -261,6 +269,24 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
     {
       continue; // nothing to sample (k must stay exact in float: 2^22)
     }
+    // The stretch's first step is step J0 - 1 of the grid (midpoint grids, first hits, have no
+    // lengthened steps and keep their own indices).
+    const std::int64_t g0 = Compositor::MidpointGrid ? 0 : g.J0 - 1;
+    std::int64_t w0 = g0, w1 = g0 + g.Count - 1;
+    if (fineAny && f.Settings.sampleAnchor.enabled)
+    {
+      // The whole's ray on the same grid (the same anchor, hence the same indices).
+      const SampleGrid whole(L.Ray.wholeStart, L.Ray.wholeEnd, h, L.Ray.anchor);
+      if (whole.Count > 0 && whole.A == g.A)
+      {
+        w0 = std::min(whole.J0 - 1, g0);
+        w1 = std::max(whole.J0 - 1 + whole.Count - 1, g0 + g.Count - 1);
+      }
+    }
+    if (double(w1) + 8 > 4194304.0)
+    {
+      continue;
+    }
     L.Runs.emplace(f, L.Ray, g, rev);
     L.NextRun();
     if (L.Exhausted)
@@ -269,15 +295,18 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
     }
     live[l] = 1;
     anyLive = true;
-    // Sample k at A + (J0 + k -+ 1/2) H: the first in double, the others k steps on in float
-    // (distances from this stretch's first sample, not from a far anchor, keep float's error
-    // relative to the ray's length inside the volume).
-    base[l] = 0.f;
+    // Sample k at A + (J0 + k - first -+ 1/2) H: the first in double, the others k - first
+    // steps on in float (distances from this stretch's first sample, not from a far anchor,
+    // keep float's error relative to the ray's length inside the volume; k - first is exact).
+    first[l] = std::int32_t(g0);
+    wFirst[l] = std::int32_t(w0);
+    wLast[l] = std::int32_t(w1);
+    base[l] = float(-g0);
     anchor[l] = float(g.A + (double(g.J0) + (Compositor::MidpointGrid ? 0.5 : -0.5)) * h);
-    lo[l] = std::int32_t(L.Lo);
-    hi[l] = std::int32_t(L.Hi);
-    last[l] = std::int32_t(g.Count - 1);
-    tD[l] = g.A + (double(g.J0) + (Compositor::MidpointGrid ? 0.5 : -0.5)) * h;
+    lo[l] = std::int32_t(L.Lo + g0);
+    hi[l] = std::int32_t(L.Hi + g0);
+    last[l] = std::int32_t(g0 + g.Count - 1);
+    tD[l] = g.A + (double(g.J0 - g0) + (Compositor::MidpointGrid ? 0.5 : -0.5)) * h;
     for (int a = 0; a < 3; ++a)
     {
       oD[a][l] = L.Ray.o[a];
@@ -299,7 +328,8 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
     vD[a] = hn::Load(df, d[a]);
     vEye[a] = hn::Load(df, eye[a]);
   }
-  const VI vLast = hn::Load(di, last);
+  const VI vLast = hn::Load(di, last), vFirst = hn::Load(di, first);
+  const VI vWFirst = hn::Load(di, wFirst), vWLast = hn::Load(di, wLast);
   VI vLo = hn::Load(di, lo), vHi = hn::Load(di, hi);
   auto liveMask = hn::Ne(hn::Load(di, live), hn::Zero(di));
   // Accumulators in double: the two halves of the lanes.
@@ -344,12 +374,13 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
         const int h0 = half * kLanes / 2;
         const VD t = hn::MulAdd(kd[half], hn::Set(dd, h), hn::Load(dd, tD + h0));
         const VD p = hn::MulAdd(t, hn::Load(dd, dD[q] + h0), hn::Load(dd, oD[q] + h0));
+        // The cell on the whole's grid (BlockCells), also beyond the piece.
         const VD pc =
-          hn::Min(hn::Max(hn::Floor(p), hn::Zero(dd)), hn::Set(dd, double(cells[q] - 1)));
+          hn::Min(hn::Max(hn::Add(hn::Floor(p), hn::Set(dd, f.BlockOffset[q])), hn::Zero(dd)),
+            hn::Set(dd, double(f.BlockCells[q] - 1)));
         c[half] = hn::DemoteTo(dhi, pc);
       }
-      ci[q] = hn::ShiftRightSame(
-        hn::Add(hn::Combine(di, c[1], c[0]), hn::Set(di, f.BlockOffset[q])), fineLevel);
+      ci[q] = hn::ShiftRightSame(hn::Combine(di, c[1], c[0]), fineLevel);
     }
     block =
       hn::Add(ci[0], hn::Mul(hn::Add(ci[1], hn::Mul(ci[2], hn::Set(di, fby))), hn::Set(di, fbx)));
@@ -368,9 +399,9 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
       const VF p = hn::MulAdd(t, vD[q], vO[q]);
       const VF fl = hn::Floor(p);
       const VF w = hn::Sub(p, fl);
-      const VI c = hn::Add(hn::Min(hn::Max(hn::ConvertTo(di, fl), hn::Zero(di)),
-                             hn::Set(di, std::int32_t(cells[q] - 1))),
-        hn::Set(di, f.BlockOffset[q]));
+      const VI c = hn::Min(
+        hn::Max(hn::Add(hn::ConvertTo(di, fl), hn::Set(di, f.BlockOffset[q])), hn::Zero(di)),
+        hn::Set(di, f.BlockCells[q] - 1));
       const VI m = hn::And(c, hn::Set(di, (1 << fineLevel) - 1));
       const auto lo =
         hn::And(hn::Eq(m, hn::Zero(di)), hn::RebindMask(di, hn::Lt(w, hn::Set(df, 0x1p-8f))));
@@ -679,18 +710,27 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
     }
     return k;
   };
-  // Lengthened steps (Frame::FineSteps -2, -4): the steps of a ray are grouped by its own
-  // sample index, in quads [4q, 4q + 4) and their pairs; a group whose whole steps' samples all
-  // lie in blocks that allow it merges into one sample at its centre, of the group's length
-  // (opacities from the tables of 2 h and 4 h). The choice depends on the ray and the blocks
-  // only (not on the octree's runs or the thread); the first of the group's samples a lane meets
-  // in its runs takes the merged sample, the others none. Every lane's group is the same at a
-  // sample index k (the packet's lanes step together), so the merged samples of the packet fall
-  // on the same k and the samples in between cost nothing.
+  // Lengthened steps (Frame::FineSteps -2, -4): the steps of a ray are grouped by their index
+  // on the ray's grid (first..last here; the whole volume's ray has the same indices), in quads
+  // [4q, 4q + 4) and their pairs; a group whose whole steps' samples all lie in blocks that allow
+  // it merges into one sample at its centre, of the group's length (opacities from the tables of
+  // 2 h and 4 h). The choice depends on the ray and the blocks only (not on the octree's runs,
+  // the thread or the piece): in a piece, a group's steps beyond it find their blocks on the
+  // whole's grid, and only the whole's first and last steps are partial there. One lane takes
+  // a merged sample: the one whose stretch holds the group's owner step (a quad's second, a
+  // pair's first: the centre is where that step ends, inside the owner's stretch), at the first
+  // of the group's samples it meets in its runs; the others take none (in a piece whose
+  // neighbour owns the group, none of its samples). The packet's lanes step together on these
+  // indices, so the merged samples of the packet fall on the same k and the samples in between
+  // cost nothing.
   std::int32_t group = std::numeric_limits<std::int32_t>::min(); // quad of `member`, `merge`
   VI member[4];                                                  // FineSteps of each sample
   auto merge4 = hn::FirstN(di, 0);                               // none
   decltype(merge4) merge2[2] = { merge4, merge4 }, done4 = merge4, done2[2] = { merge4, merge4 };
+  decltype(merge4) own4 = merge4, own2[2] = { merge4, merge4 };
+  // Lanes whose stretch holds index kk.
+  auto holds = [&](const VI& kk)
+  { return hn::AndNot(hn::Lt(kk, vFirst), hn::Not(hn::Gt(kk, vLast))); };
   auto groupSteps = [&](std::int32_t q)
   {
     for (int j = 0; j < 4; ++j)
@@ -700,18 +740,20 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
       // The sample's block as the shortened steps find it (exact at block faces, on the whole's
       // grid in a piece).
       const VI b = stepBlocks(tj, kj, liveMask);
-      // Whole steps only (not the partial first and last ones: a piece's first and last steps at
-      // a face shared with another piece are whole).
-      const auto partial = hn::Or(hn::And(hn::Eq(kj, hn::Zero(di)), hn::Ne(vCutLo, hn::Zero(di))),
+      // Whole steps only: inside the whole's ray, and not this stretch's partial first or last
+      // step (a piece's first and last steps at a face shared with another piece are whole).
+      const auto partial = hn::Or(hn::And(hn::Eq(kj, vFirst), hn::Ne(vCutLo, hn::Zero(di))),
         hn::And(hn::Eq(kj, vLast), hn::Ne(vCutHi, hn::Zero(di))));
-      const auto whole =
-        hn::AndNot(partial, hn::And(hn::Not(hn::Lt(kj, hn::Zero(di))), hn::Not(hn::Gt(kj, vLast))));
+      const auto whole = hn::AndNot(partial, hn::And(hn::Gt(kj, vWFirst), hn::Lt(kj, vWLast)));
       member[j] = hn::IfThenElse(whole, hn::GatherIndex(di, fine, b), hn::Set(di, 1));
     }
     auto allows = [&](int j, int n) { return hn::Lt(member[j], hn::Set(di, 1 - n)); };
     merge4 = hn::And(hn::And(allows(0, 4), allows(1, 4)), hn::And(allows(2, 4), allows(3, 4)));
     merge2[0] = hn::AndNot(merge4, hn::And(allows(0, 2), allows(1, 2)));
     merge2[1] = hn::AndNot(merge4, hn::And(allows(2, 2), allows(3, 2)));
+    own4 = holds(hn::Set(di, q + 1));
+    own2[0] = holds(hn::Set(di, q));
+    own2[1] = holds(hn::Set(di, q + 2));
     done4 = done2[0] = done2[1] = hn::FirstN(di, 0);
   };
   std::int32_t k = start();
@@ -744,14 +786,15 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
         auto& d2 = done2[j >> 1];
         const auto in4 = hn::And(active, merge4), in2 = hn::And(active, m2);
         merged = hn::Or(in4, in2);
-        const auto lead4 = hn::AndNot(done4, in4), lead2 = hn::AndNot(d2, in2);
+        const auto lead4 = hn::And(own4, hn::AndNot(done4, in4));
+        const auto lead2 = hn::And(own2[j >> 1], hn::AndNot(d2, in2));
         lead = hn::Or(lead4, lead2);
         done4 = hn::Or(done4, lead4);
         d2 = hn::Or(d2, lead2);
         if (!hn::AllFalse(di, lead))
         {
           // Centres q + 3/2 (quad) and q + 2 (j / 2) + 1/2 (pair) of the group's steps, their
-          // lengths 4 h and 2 h; the group's first step is its depth.
+          // lengths 4 h and 2 h; the group's first step (in this stretch) is its depth.
           const std::int32_t p = q + 2 * (j >> 1);
           const VF c4 = hn::Add(vBase, hn::Set(df, float(q) + 1.5f));
           const VF c2 = hn::Add(vBase, hn::Set(df, float(p) + 0.5f));
@@ -762,7 +805,8 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
             f4, hn::Mul(vH, hn::Set(df, 4.f)), hn::IfThenElse(f2, hn::Add(vH, vH), vH));
           aOff = hn::IfThenElse(
             lead4, hn::Set(di, 4 * pairs), hn::IfThenElse(lead2, hn::Set(di, 3 * pairs), aOff));
-          vkAt = hn::IfThenElse(lead4, hn::Set(di, q), hn::IfThenElse(lead2, hn::Set(di, p), vk));
+          vkAt = hn::IfThenElse(
+            lead4, hn::Max(hn::Set(di, q), vFirst), hn::IfThenElse(lead2, hn::Set(di, p), vk));
         }
       }
       // Lanes that sample at k (their own sample, or a merged group's).
@@ -772,20 +816,24 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
         classify(tAt, aOff, len, rgb, a);
         if (!firstHit)
         {
-          // Partial steps from the reference classifier (never in a merged group).
+          // A stretch's first and last steps from the reference classifier, unless a merged
+          // group takes them (a piece's whole step at a shared face may lead one).
           for (const bool end : { false, true })
           {
-            const auto at = hn::RebindMask(
-              df, hn::And(active, end ? hn::Eq(vk, vLast) : hn::Eq(vk, hn::Zero(di))));
+            const auto atI =
+              hn::AndNot(merged, hn::And(active, end ? hn::Eq(vk, vLast) : hn::Eq(vk, vFirst)));
+            const auto at = hn::RebindMask(df, atI);
             if (!hn::AllFalse(df, at))
             {
               alignas(64) float pr[4][kLanes] = {};
+              alignas(64) std::int32_t atLane[kLanes];
+              hn::Store(hn::IfThenElseZero(atI, hn::Set(di, 1)), di, atLane);
               for (int l = 0; l < kLanes; ++l)
               {
-                if (live[l] && k >= lo[l] && k < hi[l] && k == (end ? last[l] : 0))
+                if (atLane[l])
                 {
                   float rgba[4] = { 0, 0, 0, 0 };
-                  lane[l].Partial(f, vox, k, rgba);
+                  lane[l].Partial(f, vox, k - first[l], rgba);
                   for (int q = 0; q < 4; ++q)
                   {
                     pr[q][l] = rgba[q];
@@ -806,7 +854,7 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
       auto sub = hn::And(active, hn::Lt(vk, hn::Zero(di))); // none
       if (fine)
       {
-        const auto partial = hn::Or(hn::And(hn::Eq(vk, hn::Zero(di)), hn::Ne(vCutLo, hn::Zero(di))),
+        const auto partial = hn::Or(hn::And(hn::Eq(vk, vFirst), hn::Ne(vCutLo, hn::Zero(di))),
           hn::And(hn::Eq(vk, vLast), hn::Ne(vCutHi, hn::Zero(di))));
         sub =
           hn::AndNot(partial, hn::AndNot(merged, hn::And(active, hn::Gt(nSub, hn::Set(di, 1)))));
@@ -850,8 +898,8 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
           continue;
         }
         lane[l].NextRun();
-        lo[l] = std::int32_t(lane[l].Lo);
-        hi[l] = std::int32_t(lane[l].Hi);
+        lo[l] = std::int32_t(lane[l].Lo + first[l]);
+        hi[l] = std::int32_t(lane[l].Hi + first[l]);
         if (lane[l].Exhausted)
         {
           live[l] = 0;
@@ -907,7 +955,7 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
     }
     if (dk[l] >= 0 && rgba[3] > 0)
     {
-      image.depth[p] = WindowDepth(f, L.NearP, L.Dir, L.Ray.tEntry + L.Grid->At(dk[l]));
+      image.depth[p] = WindowDepth(f, L.NearP, L.Dir, L.Ray.tEntry + L.Grid->At(dk[l] - first[l]));
     }
   }
 }

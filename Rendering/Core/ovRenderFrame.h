@@ -119,6 +119,10 @@ struct Frame
   // either side: a sample whose parts reach a non-empty cell is never skipped. 0 otherwise.
   std::array<std::int32_t, 3> BlockOffset{ 0, 0, 0 };
   double FineWiden = 0;
+  // Cells the blocks of FineSteps cover (the whole's in a piece): a step's cell, offset by
+  // BlockOffset, is clamped to them, so a lengthened group's step beyond the piece finds the
+  // whole's block.
+  std::array<std::int32_t, 3> BlockCells{ 0, 0, 0 };
 };
 
 /// A ray in grid coordinates, clipped to the box and re-based to its entry point.
@@ -142,6 +146,13 @@ struct GridRay
   double pieceEnd = std::numeric_limits<double>::infinity();
   double freeStart = 0;
   double freeEnd = 0;
+  // Where the anchor box ends along the ray (the opaque depth included; the box's own end without
+  // sampleAnchor), and the stretch the whole dataset's ray has (that box and the clip planes): a
+  // piece's lengthened steps (ovFastPath.cxx) treat the whole's first and last steps, which are
+  // partial there, as the whole volume does.
+  double anchorEnd = 0;
+  double wholeStart = 0;
+  double wholeEnd = 0;
 
   std::array<double, 3> At(double t) const
   {

@@ -359,18 +359,22 @@ void PrepareFineSteps(Frame& f, const Octree& octree, double minSpacing)
     f.StepLevel = level;
     f.BlockDims = dims;
     f.FineSteps = std::move(fine);
+    for (int a = 0; a < 3; ++a)
+    {
+      f.BlockCells[a] = std::int32_t(f.CellDims[a]);
+    }
   }
 }
 
-// Shortened steps of a piece of a larger volume (sampleAnchor, the whole's box): from a step
-// field of the whole's blocks whose figures are the whole's (StepField::BuildPart of every piece,
-// combined), so every piece takes the steps the whole volume takes. The piece's place in the whole
-// comes from the anchor box (whole cells = its size / spacing, offset = the piece's origin from
-// its corner, both integral). A block is empty where its value range is transparent (the whole's
-// octree decides alike: a block's value range is the union of its cells', and MayBeVisible of a
-// union of overlapping ranges is the union of theirs). False (fixed steps) if the field is not
-// such a field (a piece's own field, StepField::Build or Allocate: its blocks are not the
-// whole's) or does not fit.
+// Shortened and lengthened steps of a piece of a larger volume (sampleAnchor, the whole's box):
+// from a step field of the whole's blocks whose figures are the whole's (StepField::BuildPart of
+// every piece, combined), so every piece takes the steps the whole volume takes. The piece's place
+// in the whole comes from the anchor box (whole cells = its size / spacing, offset = the piece's
+// origin from its corner, both integral). A block is empty where its value range is transparent
+// (the whole's octree decides alike: a block's value range is the union of its cells', and
+// MayBeVisible of a union of overlapping ranges is the union of theirs). False (fixed steps) if the
+// field is not such a field (a piece's own field, StepField::Build or Allocate: its blocks are not
+// the whole's) or does not fit.
 bool PreparePieceFineSteps(Frame& f, double minSpacing)
 {
   const StepField* field = f.Settings.adaptiveSteps;
@@ -408,8 +412,14 @@ bool PreparePieceFineSteps(Frame& f, double minSpacing)
           const std::size_t b = field->Index(i, j, k);
           if (field->Has(b) && f.TF->MayBeVisible(field->Min(b), field->Max(b)))
           {
+            // As PrepareFineSteps: shortened, else lengthened (-2, -4) where allowed.
             fine[b] = 1 << -field->FineShiftFor(b, pi, h, minSpacing);
-            rowAny = rowAny || fine[b] > 1;
+            if (fine[b] == 1)
+            {
+              const int coarse = field->CoarseShiftFor(b, pi, h, minSpacing);
+              fine[b] = coarse > 0 ? -(1 << coarse) : 1;
+            }
+            rowAny = rowAny || fine[b] != 1;
           }
         }
       }
@@ -426,6 +436,12 @@ bool PreparePieceFineSteps(Frame& f, double minSpacing)
   f.BlockDims = dims;
   f.FineSteps = std::move(fine);
   f.BlockOffset = offset;
+  for (int a = 0; a < 3; ++a)
+  {
+    f.BlockCells[a] = std::int32_t(field->CellDims()[a]);
+  }
+  // Half a step: a sample whose step reaches a non-empty cell is in a run, and so is the owner of
+  // a lengthened group whose centre (the end of the owner's step, see ovFastPath.cxx) lies in one.
   f.FineWiden = 0.5 * h;
   return true;
 }
@@ -549,7 +565,10 @@ bool ClipToPiece(const Frame& f, GridRay& r, double& a, double& b)
 //------------------------------------------------------------------------------
 int RayIntervals(const Frame& f, GridRay& r, RayStretches& out)
 {
-  double a = 0, b = r.length;
+  // The clip planes' interval along the whole line, then the box's part of it (and the whole
+  // dataset's, the anchor box's).
+  double a = -std::numeric_limits<double>::infinity();
+  double b = std::numeric_limits<double>::infinity();
   for (const auto& p : f.GridPlanes)
   {
     const double s0 = p.normal[0] * r.o[0] + p.normal[1] * r.o[1] + p.normal[2] * r.o[2] + p.offset;
@@ -572,6 +591,10 @@ int RayIntervals(const Frame& f, GridRay& r, RayStretches& out)
       b = std::min(b, t);
     }
   }
+  r.wholeStart = std::max(a, r.anchor);
+  r.wholeEnd = std::min(b, r.anchorEnd);
+  a = std::max(a, 0.0);
+  b = std::min(b, r.length);
   if (!(b > a) || (f.Piece && !ClipToPiece(f, r, a, b)))
   {
     return 0;
@@ -701,6 +724,7 @@ bool MakeRay(const Frame& f, int px, int py, GridRay& r, Vec3& nearP, Vec3& dir)
   r.tEntry = t0;
   r.length = t1 - t0;
   r.anchor = 0.0;
+  r.anchorEnd = r.length;
   r.walkFrom = 0.0;
   r.walkTo = r.length;
   if (!f.CoverNear.empty())
@@ -725,9 +749,11 @@ bool MakeRay(const Frame& f, int px, int py, GridRay& r, Vec3& nearP, Vec3& dir)
   {
     // Samples on the grid of the anchor box (the whole dataset when this volume is one piece).
     double a0 = 0.0, a1 = worldLen;
-    if (ClipRay(og, dg, f.GridAnchorLo, f.GridAnchorHi, a0, a1) && a0 <= t0)
+    if (ClipRay(og, dg, f.GridAnchorLo, f.GridAnchorHi, a0, a1))
     {
-      r.anchor = a0 - t0;
+      // (An entry rounded past this box's, on the anchor box's face, keeps anchor 0.)
+      r.anchor = a0 <= t0 ? a0 - t0 : 0.0;
+      r.anchorEnd = std::max(std::min(a1, tEnd) - t0, r.anchor);
     }
   }
 

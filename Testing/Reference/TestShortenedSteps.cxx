@@ -502,6 +502,209 @@ TEST(ShortenedSteps, PiecesTakeTheWholesShortenedSteps)
   }
 }
 
+// Lengthened steps of pieces: on the dense smooth field (a gentle ramp, where nearly every block
+// allows steps of 4) and on a plateau of the transfer function, MPI-style pieces (one piece
+// that is the whole, as ParaView's one rank renders; 2 x slabs; 2 x 2 in x and z, split at
+// points that do not lie on the 8^3 blocks' faces, so groups of steps straddle the faces) with
+// the whole's combined figures take the whole's lengthened steps: blended in visibility order
+// they give the whole volume's adaptive image within the rounding fixed-step pieces meet, in
+// both orders, unlit and shaded, with exactly the whole's samples (every merged group taken by one
+// piece), far fewer than fixed-step pieces take. Fixed steps, against the same adaptive image,
+// differ by much more (except unlit on the plateau, where lengthened steps are exact).
+TEST(ShortenedSteps, PiecesTakeTheWholesLengthenedSteps)
+{
+  const std::array<std::int64_t, 3> d{ 40, 36, 32 };
+  const std::array<double, 3> spacing{ 1.0, 0.8, 1.2 }, origin{ -3, 5, 11 };
+  ov::Shading shading;
+  shading.ambient = 0.2f;
+  shading.diffuse = 0.7f;
+  shading.specular = 0.2f;
+  shading.specularPower = 10.f;
+  shading.lights = { { { 0.3, 0.5, 1.0 }, { 1.f, 1.f, 1.f }, 0.9f } };
+  const ovtest::ValueFn fn = ovtest::SmoothField(d);
+  const ovtest::OwnedVolume whole =
+    ovtest::MakeVolume(d, ov::VoxelType::Float32, ov::Centering::Point, fn, spacing, origin);
+  const ov::Volume& v = whole.view;
+  const auto bmin = v.BoundsMin(), bmax = v.BoundsMax();
+  ov::StepField wholeField;
+  ASSERT_TRUE(wholeField.Build(v));
+  struct Tf
+  {
+    const char* name;
+    std::vector<ovref::Node> nodes;
+  };
+  const std::vector<Tf> tfs{ { "dense", Ramp(0.0, 0.06) },
+    { "plateau",
+      { { 0, 0.1, 0.2, 0.9, 0 }, { 0.35, 1.0, 0.6, 0.2, 0.08 }, { 1, 1.0, 0.6, 0.2, 0.08 } } } };
+  for (const Tf& t : tfs)
+  {
+    std::vector<ov::TransferFunction::Node> tn(t.nodes.begin(), t.nodes.end());
+    const ov::TransferFunction tf = ov::TransferFunction::FromNodes(tn, 4096, 1.0);
+    ov::Octree wholeTree;
+    ASSERT_TRUE(wholeTree.Build(v, &tf));
+    for (int view = 0; view < 2; ++view)
+    {
+      const ov::Camera cam =
+        ovtest::OrbitCamera(v, 35.0 + 80 * view, 25.0 - 17 * view, 48, 48, view == 0);
+      ov::Mat4 inv;
+      ASSERT_TRUE(ov::Invert(cam.viewProjection, inv));
+      ov::Vec3 eye, nearP, farP;
+      const bool perspective = ov::TransformPoint(inv, { 0, 0, 1 }, 0.0, eye);
+      ASSERT_TRUE(ov::TransformPoint(inv, { 0, 0, -1 }, 1, nearP));
+      ASSERT_TRUE(ov::TransformPoint(inv, { 0, 0, 1 }, 1, farP));
+      auto hiInFront = [&](int a, double c)
+      { return perspective ? eye[a] > c : farP[a] < nearP[a]; };
+      for (const bool shaded : { false, true })
+      {
+        for (const ov::CompositingMode mode :
+          { ov::CompositingMode::FrontToBack, ov::CompositingMode::BackToFront })
+        {
+          ov::RenderSettings rs;
+          rs.mode = mode;
+          rs.earlyTerminationOpacity = 1.0; // pieces blend to the whole exactly
+          rs.shading = shading;
+          rs.shading.enabled = shaded;
+          ov::Image wholeImg;
+          rs.adaptiveSteps = &wholeField;
+          const ov::FrameStats wst = ov::Render(v, wholeTree, &tf, cam, rs, wholeImg);
+          ASSERT_EQ(wst.error, "");
+          ASSERT_TRUE(wst.fastPath);
+          for (const int count : { 1, 2, 4 })
+          {
+            const std::int64_t ghost = shaded ? 2 : 1;
+            // Split points 21 (x) and 13 (z): inside blocks, not on their faces.
+            std::vector<std::array<std::int64_t, 2>> xs{ { 0, d[0] - 1 } }, zs{ { 0, d[2] - 1 } };
+            if (count > 1)
+            {
+              xs = { { 0, 21 }, { 21, d[0] - 1 } };
+            }
+            if (count > 2)
+            {
+              zs = { { 0, 13 }, { 13, d[2] - 1 } };
+            }
+            struct Piece
+            {
+              ovtest::OwnedVolume vol;
+              std::array<double, 6> owned;
+              std::size_t ix, iz;
+            };
+            std::vector<Piece> pieces;
+            ov::StepField combined;
+            for (std::size_t iz = 0; iz < zs.size(); ++iz)
+            {
+              for (std::size_t ix = 0; ix < xs.size(); ++ix)
+              {
+                const auto [x0, x1] = xs[ix];
+                const auto [z0, z1] = zs[iz];
+                const std::int64_t gx0 = std::max<std::int64_t>(x0 - ghost, 0);
+                const std::int64_t gx1 = std::min(x1 + ghost, d[0] - 1);
+                const std::int64_t gz0 = std::max<std::int64_t>(z0 - ghost, 0);
+                const std::int64_t gz1 = std::min(z1 + ghost, d[2] - 1);
+                Piece p;
+                p.ix = ix;
+                p.iz = iz;
+                p.vol = ovtest::MakeVolume({ gx1 - gx0 + 1, d[1], gz1 - gz0 + 1 },
+                  ov::VoxelType::Float32, ov::Centering::Point,
+                  [&](std::int64_t i, std::int64_t j, std::int64_t k)
+                  { return fn(i + gx0, j, k + gz0); },
+                  spacing,
+                  { origin[0] + double(gx0) * spacing[0], origin[1],
+                    origin[2] + double(gz0) * spacing[2] });
+                p.owned = { origin[0] + double(x0) * spacing[0],
+                  origin[0] + double(x1) * spacing[0], bmin[1], bmax[1],
+                  origin[2] + double(z0) * spacing[2], origin[2] + double(z1) * spacing[2] };
+                ov::StepField part;
+                ASSERT_TRUE(part.BuildPart(p.vol.view, { gx0, 0, gz0 }, v.CellDims()));
+                if (!combined.IsBuilt())
+                {
+                  combined = part;
+                }
+                else
+                {
+                  ASSERT_TRUE(combined.Combine(part));
+                }
+                pieces.push_back(std::move(p));
+              }
+            }
+            ASSERT_TRUE(combined.IsComplete());
+            const bool xHi = hiInFront(0, origin[0] + double(xs[0][1]) * spacing[0]);
+            const bool zHi = hiInFront(2, origin[2] + double(zs[0][1]) * spacing[2]);
+            std::sort(pieces.begin(), pieces.end(),
+              [&](const Piece& a, const Piece& b)
+              {
+                const std::size_t nx = xs.size(), nz = zs.size();
+                const std::size_t ax = xHi ? nx - 1 - a.ix : a.ix, bx = xHi ? nx - 1 - b.ix : b.ix;
+                const std::size_t az = zHi ? nz - 1 - a.iz : a.iz, bz = zHi ? nz - 1 - b.iz : b.iz;
+                return ax != bx ? ax < bx : az < bz;
+              });
+            float worst[2] = { 0, 0 };
+            std::uint64_t samples[2] = { 0, 0 };
+            for (const bool adaptive : { false, true })
+            {
+              ov::Image blended;
+              for (const Piece& p : pieces)
+              {
+                ov::RenderSettings rp = rs;
+                rp.adaptiveSteps = adaptive ? &combined : nullptr;
+                rp.sampleAnchor.enabled = true;
+                rp.sampleAnchor.bounds = { bmin[0], bmax[0], bmin[1], bmax[1], bmin[2], bmax[2] };
+                rp.piece.enabled = true;
+                rp.piece.bounds = p.owned;
+                ov::Octree tree;
+                ASSERT_TRUE(tree.Build(p.vol.view, &tf));
+                ov::Image img;
+                const ov::FrameStats st = ov::Render(p.vol.view, tree, &tf, cam, rp, img);
+                ASSERT_EQ(st.error, "");
+                EXPECT_TRUE(st.fastPath);
+                samples[adaptive] += st.samples;
+                if (blended.rgba.empty())
+                {
+                  blended = img;
+                  continue;
+                }
+                for (std::size_t i = 0; i < blended.rgba.size(); i += 4)
+                {
+                  const float tr = 1.f - blended.rgba[i + 3];
+                  for (int ch = 0; ch < 4; ++ch)
+                  {
+                    blended.rgba[i + ch] += tr * img.rgba[i + ch];
+                  }
+                }
+              }
+              for (std::size_t i = 0; i < blended.rgba.size(); ++i)
+              {
+                worst[adaptive] =
+                  std::max(worst[adaptive], std::fabs(blended.rgba[i] - wholeImg.rgba[i]));
+              }
+            }
+            const double share = double(samples[1]) / double(samples[0]);
+            std::printf("%s view %d %s %s, %d pieces: largest difference to the whole's adaptive "
+                        "image %.3g (fixed-step pieces %.3g) x 255; samples %llu, %.2fx the "
+                        "fixed-step pieces' (whole %llu)\n",
+              t.name, view, shaded ? "shaded" : "unlit",
+              mode == ov::CompositingMode::FrontToBack ? "front to back" : "back to front", count,
+              255.0 * double(worst[1]), 255.0 * double(worst[0]),
+              static_cast<unsigned long long>(samples[1]), share,
+              static_cast<unsigned long long>(wst.samples));
+            const std::string what = std::string(t.name) + " view " + std::to_string(view) +
+              (shaded ? " shaded " : " unlit ") + std::to_string(int(mode)) + " " +
+              std::to_string(count) + " pieces";
+            EXPECT_LT(worst[1], 3e-5f) << what << ": the whole's lengthened steps";
+            // Every merged group taken once: the pieces' samples are the whole's.
+            EXPECT_EQ(samples[1], wst.samples) << what;
+            EXPECT_LT(share, 0.8) << what << ": lengthened steps in the pieces";
+            if (t.name == std::string("dense") || shaded)
+            {
+              // (Unlit on the plateau, lengthened steps are exact: the fixed image is the same.)
+              EXPECT_GT(worst[0], 10 * worst[1] + 1e-4f) << what << ": fixed steps differ more";
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
 // Shortened steps are chosen per block from the data and the transfer function alone: the
 // octree on and off, every leaf level and any thread count give bit-identical images, in both
 // orders; back to front equals front to back up to rounding.
