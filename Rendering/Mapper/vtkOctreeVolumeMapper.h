@@ -212,10 +212,12 @@ public:
    * changes over the block's values (shorter on thin features, longer on smooth fields).
    * Without it (point sampling on the SIMD path, the default): the step of a block shortened
    * to a half or a quarter of SampleDistance where the transfer function is steep over the
-   * block's values and the data crosses them fast, SampleDistance elsewhere. SampleDistance
-   * keeps scaling every step. Default on. Off, or with a sample grid shared between pieces of
-   * a dataset (SetSampleGridBounds), every step is SampleDistance, except for point sampling
-   * with the whole dataset's figures given (ComputePieceSteps / SetCombinedPieceSteps).
+   * block's values and the data crosses them fast, lengthened to 2 or 4 times SampleDistance
+   * where the classification hardly changes along a step there, SampleDistance elsewhere.
+   * SampleDistance keeps scaling every step. Default on. Off, or with a sample grid shared
+   * between pieces of a dataset (SetSampleGridBounds), every step is SampleDistance, except for
+   * point sampling with the whole dataset's figures given (ComputePieceSteps /
+   * SetCombinedPieceSteps: the whole's shortened and lengthened steps).
    */
   vtkSetMacro(AdaptiveSteps, bool);
   vtkGetMacro(AdaptiveSteps, bool);
@@ -419,7 +421,8 @@ public:
     int tileWidth, int tileHeight, const float* opaqueDepth, CastImage& image);
 
   /**
-   * Shortened steps for the pieces of a larger dataset (SampleGridBounds set), in two halves
+   * Adaptive (shortened and lengthened) steps for the pieces of a larger dataset
+   * (SampleGridBounds set), in two halves
    * that the holders of the pieces join with an element-wise maximum (an MPI all-reduce with
    * MAX; one holder: nothing in between):
    * - ComputePieceSteps(): the step figures of the piece `image` (this mapper's array selection

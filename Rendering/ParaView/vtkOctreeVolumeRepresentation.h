@@ -144,9 +144,10 @@ protected:
   /// generated across the ranks where the source delivered none) and the piece's own box to
   /// render. Collective over the ranks.
   void KeepGhostLayers(vtkImageData* input);
-  /// Shortened steps (AdaptiveSteps, point sampling): the mapper's step figures of this rank's
-  /// piece on the whole dataset's block grid, joined over the ranks by an all-reduce with MAX
-  /// (one rank: as they are) and handed back, so that every piece takes the whole's steps.
+  /// Adaptive steps (AdaptiveSteps, point sampling: shortened and lengthened ones): the mapper's
+  /// step figures of this rank's piece on the whole dataset's block grid, joined over the ranks
+  /// by an all-reduce with MAX (one rank: as they are) and handed back, so that every piece takes
+  /// the whole's steps.
   /// Ranks without a piece contribute the identity. Image input only (composite leaves keep
   /// fixed steps). Collective over the ranks.
   void GatherPieceSteps(vtkDataObject* input);

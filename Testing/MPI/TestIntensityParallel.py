@@ -12,7 +12,8 @@ blends (the one frame allowed to depend on the rank count); then a 2-D transfer 
 the scalar and its gradient magnitude, and over the scalar and a second point array (a
 Calculator's, computed per piece), whose axes must span the whole data's ranges on every rank;
 then shortened steps (AdaptiveSteps) on a sharp opacity peak, unlit and shaded, and the same with
-fixed steps. The blend modes are set past the property's domain, as ParaView
+fixed steps; then lengthened steps on a dense field (a gentle opacity ramp over the whole range),
+and the same with fixed steps. The blend modes are set past the property's domain, as ParaView
 5.11 offers only Composite, Isosurface and Slice in its panel.
 Any failure exits non-zero at once (an uncaught exception would hang the MPI job).
 """
@@ -148,12 +149,18 @@ try:
     d.GetProperty("BlendMode").SetElement(0, 0)
     d.ReplicationGroupSize = 1
     d.ExactParallelCompositing = 1
-    otf.Points = [37, 0, 0.5, 0, 180, 0, 0.5, 0, 185, 1, 0.5, 0, 190, 0, 0.5, 0, 277, 0, 0.5, 0]
-    # One camera for the four (ovtest.frame turns the camera from where it is), so that the
-    # shortened and the fixed images differ by their steps only.
+    peak = [37, 0, 0.5, 0, 180, 0, 0.5, 0, 185, 1, 0.5, 0, 190, 0, 0.5, 0, 277, 0, 0.5, 0]
+    # Lengthened steps: a dense field (a gentle ramp over the whole range), where every block's
+    # steps may be 2 or 4 nominal ones.
+    dense = [37, 0, 0.5, 0, 277, 0.05, 0.5, 0]
+    # One camera for all (ovtest.frame turns the camera from where it is), so that the adaptive
+    # and the fixed images differ by their steps only.
     ovtest.frame(v, 35, 25)
-    for name, adaptive, shade in (("steps", 1, 0), ("steps_fixed", 0, 0),
-                                  ("steps_shaded", 1, 1), ("steps_shaded_fixed", 0, 1)):
+    for name, adaptive, shade, points in (
+            ("steps", 1, 0, peak), ("steps_fixed", 0, 0, peak), ("steps_shaded", 1, 1, peak),
+            ("steps_shaded_fixed", 0, 1, peak), ("steps_dense", 1, 0, dense),
+            ("steps_dense_fixed", 0, 0, dense)):
+        otf.Points = points
         d.AdaptiveSteps = adaptive
         d.Shade = shade
         d.UpdateVTKObjects()

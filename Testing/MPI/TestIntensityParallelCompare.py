@@ -20,11 +20,17 @@ from ovtest import check, finish  # noqa: E402
 
 out, counts = sys.argv[1], [int(n) for n in sys.argv[2:]]
 scenes = ("max", "min", "max_sphere", "max_cells", "min_groups", "tf2d_gradient", "tf2d_array",
-          "steps", "steps_fixed", "steps_shaded", "steps_shaded_fixed")
+          "steps", "steps_fixed", "steps_shaded", "steps_shaded_fixed", "steps_dense",
+          "steps_dense_fixed")
 # Shortened steps: the fixed-step image differs from the shortened one by at least this RMSE
 # (measured 13.6 unlit, 10.7 shaded on one rank, same camera), so that a rank keeping fixed
 # steps would be seen.
 MIN_FIXED_RMSE = 3.0
+# Lengthened steps on the dense field: rank 0 takes at most this share of its fixed steps' samples
+# (measured 0.59-0.60x on 1, 2 and 4 ranks; 1.00x before pieces took lengthened steps), and the
+# image stays within this RMSE of the fixed-step one (measured 0.124; 1, 2, 4 ranks identical).
+MAX_DENSE_SHARE = 0.7
+MAX_DENSE_RMSE = 1.0
 for n in counts:
     with open(os.path.join(out, "np%d_frames.json" % n)) as f:
         frames = json.load(f)
@@ -71,7 +77,20 @@ for n in counts:
             shortened = not scene.endswith("fixed")
             check(frame["piece_steps"] == shortened, "%s, %d ranks: rank 0 took piece steps %s"
                   % (scene, n, frame["piece_steps"]))
-            if shortened:
+            if scene == "steps_dense":
+                # Lengthened: fewer samples than fixed steps, the image close to theirs.
+                fixed = frames[scene + "_fixed"]
+                share = frame["samples"] / max(fixed["samples"], 1)
+                other = ovtest.read_png(os.path.join(out, "np1_%s_fixed.png" % scene))
+                e_fixed = ovtest.rmse(img, other)
+                print("%s, %d ranks: rank 0 samples %d lengthened, %d fixed (%.2fx); RMSE vs "
+                      "fixed steps on 1: %.3f" % (scene, n, frame["samples"], fixed["samples"],
+                                                  share, e_fixed))
+                check(share <= MAX_DENSE_SHARE, "%s, %d ranks: rank 0 took %.2fx the fixed "
+                      "steps' samples" % (scene, n, share))
+                check(e_fixed <= MAX_DENSE_RMSE, "%s, %d ranks: RMSE %.3f from the fixed steps"
+                      % (scene, n, e_fixed))
+            elif shortened:
                 fixed = frames[scene + "_fixed"]
                 print("%s, %d ranks: rank 0 samples %d shortened, %d fixed (%.2fx)"
                       % (scene, n, frame["samples"], fixed["samples"],

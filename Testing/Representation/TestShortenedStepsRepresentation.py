@@ -3,7 +3,9 @@
 (vtkOctreeVolumeRepresentation::GatherPieceSteps; one rank here). A wavelet with a sharp opacity
 peak, unlit and shaded: AdaptiveSteps on must take more samples than off and draw the image the
 plain vtkOctreeVolumeMapper draws with its own shortened steps (same data, property and camera),
-while fixed steps differ from it.
+while fixed steps differ from it. Then a gentle opacity ramp over the whole range (a dense field):
+AdaptiveSteps on must take the lengthened steps, far fewer samples than off and about as many as
+the plain mapper's, and draw the plain mapper's image.
 
 Usage: pvpython TestShortenedStepsRepresentation.py <plugin.so> <out dir>
 """
@@ -21,6 +23,10 @@ SIZE = 300
 # (the sharp peak's aliasing that the shortened steps remove); samples 3.55x the fixed steps'.
 MAX_SAME = 1.0
 MIN_FIXED = 3.0
+# Dense field, measured (one rank, 300^2): lengthened steps 0.44x the fixed steps' samples, the
+# plain mapper's count exactly (830142), RMSE 0.000 against its image (fixed steps 0.202); before
+# pieces took lengthened steps, 1.00x.
+MAX_DENSE_SHARE = 0.7
 
 try:
     from paraview.simple import *  # noqa: F401,F403
@@ -49,7 +55,7 @@ try:
     mapper = rep.GetOctreeMapper()
     image = servermanager.Fetch(w)
 
-    def plain(prop, adaptive):
+    def plain(prop, adaptive, tag="plain"):
         """The plain mapper's image of the same data, property and camera (RGB array)."""
         ren, rw = ovtest.render_window(SIZE, background=(0.1, 0.1, 0.15))
         m = vtkOctreeVolumeMapper()
@@ -72,7 +78,7 @@ try:
             light.DeepCopy(lights.GetNextItem())
             ren.AddLight(light)
         arr, w2i = ovtest.capture(rw)
-        ovtest.save_png(w2i, os.path.join(out, "plain_%d.png" % adaptive))
+        ovtest.save_png(w2i, os.path.join(out, "%s_%d.png" % (tag, adaptive)))
         return arr, m.GetLastSamples()
 
     for shade in (0, 1):
@@ -110,6 +116,32 @@ try:
         check(e_fixed >= MIN_FIXED,
               "shade %d: fixed steps equal the shortened ones (RMSE %.3f): scene too smooth" %
               (shade, e_fixed))
+    # Lengthened steps: the dense field, unlit.
+    d.Shade = 0
+    GetOpacityTransferFunction("RTData").Points = [37, 0, 0.5, 0, 277, 0.05, 0.5, 0]
+    samples = {}
+    for adaptive in (0, 1):
+        d.AdaptiveSteps = adaptive
+        Render(v)
+        path = os.path.join(out, "dense_adaptive%d.png" % adaptive)
+        SaveScreenshot(path, v)
+        shots[adaptive] = ovtest.read_png(path)
+        samples[adaptive] = mapper.GetLastSamples()
+        check(bool(mapper.GetLastUsedPieceSteps()) == bool(adaptive),
+              "dense adaptive %d: piece steps used %d" % (adaptive, mapper.GetLastUsedPieceSteps()))
+    check(ovtest.visible(shots[1]) > 0.1, "dense: nothing visible")
+    ref, ref_samples = plain(rep.GetActor().GetProperty(), 1, "plain_dense")
+    e_long, e_fixed = ovtest.rmse(shots[1], ref), ovtest.rmse(shots[0], ref)
+    share = samples[1] / max(samples[0], 1)
+    print("dense: samples fixed %d, lengthened %d (%.2fx), plain mapper %d; RMSE vs plain mapper: "
+          "lengthened %.3f, fixed %.3f" % (samples[0], samples[1], share, ref_samples, e_long,
+                                           e_fixed))
+    check(share <= MAX_DENSE_SHARE, "dense: AdaptiveSteps took %.2fx the fixed steps' samples: no "
+          "lengthened steps" % share)
+    check(abs(samples[1] - ref_samples) <= 0.05 * ref_samples,
+          "dense: %d samples, the plain mapper %d" % (samples[1], ref_samples))
+    check(e_long <= MAX_SAME, "dense: lengthened steps differ from the plain mapper's (RMSE %.3f)"
+          % e_long)
     ovtest.close_views()
     check(not messages.gl_errors(), "OpenGL errors: %s" % messages.gl_errors())
     check(not messages.errors, "errors: %s" % messages.errors)
