@@ -883,6 +883,14 @@ void CastPacket(const Frame& f, const Voxels<T>& vox, const int (&px)[kLanes],
         }
       }
     }
+    if (fine && group == (k & ~3) &&
+      hn::AllFalse(di, hn::AndNot(hn::And(merge4, hn::Or(done4, hn::Not(own4))), liveMask)))
+    {
+      // Every live lane's quad is merged and taken (or another piece's): the rest of the quad
+      // takes no sample of any lane. Go on from its last index (lanes whose run ends inside it
+      // fetch their next run below, whose samples in the quad are merged too).
+      k = rev ? group : group + 3;
+    }
     // Next sample index; lanes that left their run fetch the next one.
     k += rev ? -1 : 1;
     const VI vNext = hn::Set(di, k);
