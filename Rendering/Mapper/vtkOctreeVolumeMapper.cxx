@@ -1104,7 +1104,15 @@ bool vtkOctreeVolumeMapper::UpdateOctree()
     }
     changed = true;
   }
-  if (!packed && this->AdaptiveSteps && !in.Steps.Matches(in.Volume))
+  // Under a sample grid (a piece or leaf of a larger dataset) the volume's own figures are never
+  // used (its steps are the whole's, from SetCombinedPieceSteps, or fixed): none are made.
+  const double* grid = this->SampleGridBounds;
+  const bool anchored = grid[0] <= grid[1] && grid[2] <= grid[3] && grid[4] <= grid[5];
+  if (anchored && in.Steps.IsBuilt())
+  {
+    in.Steps = ov::StepField(); // its memory too
+  }
+  if (!anchored && !packed && this->AdaptiveSteps && !in.Steps.Matches(in.Volume))
   {
     // Sized only (point data only: false for cells); the figures come lazily below.
     in.Steps.Allocate(in.Volume);
