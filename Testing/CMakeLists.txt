@@ -132,6 +132,15 @@ foreach (_example IN ITEMS mapper_latency edit_latency multiblock_cost)
   octreevolume_rendering_test(${_example}_quick)
 endforeach ()
 
+# Adaptive steps of "Octree Volume" in ParaView on a dense field, quick mode (pvpython, one rank;
+# timings unchecked): fails unless AdaptiveSteps takes the piece steps, fewer samples than fixed
+# steps and the plain mapper's image. Full run: pvbatch --symmetric Benchmarks/piece_steps.py.
+add_test(NAME piece_steps_quick
+  COMMAND "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks/piece_steps.py"
+          "${OCTREEVOLUME_PLUGIN}" --quick --out "${OCTREEVOLUME_TEST_OUTPUT}/piece-steps-quick")
+set_tests_properties(piece_steps_quick PROPERTIES LABELS benchmark TIMEOUT 120)
+octreevolume_rendering_test(piece_steps_quick)
+
 add_subdirectory(Mapper)
 add_subdirectory(Representation)
 add_subdirectory(MPI)

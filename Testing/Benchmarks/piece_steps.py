@@ -3,7 +3,7 @@ the samples all ranks took, the frame time, and the image against the plain
 vtkOctreeVolumeMapper's adaptive image of the whole dataset (same data, property and camera).
 
 Usage: [mpirun -np N] pvbatch --symmetric piece_steps.py <plugin.so> [--size 128] [--image 400]
-       [--frames 5] [--opacity 0.05] [--out DIR]
+       [--frames 5] [--opacity 0.05] [--out DIR] [--quick]
 (--symmetric: every rank runs the script, so that the samples can be summed over the ranks.)
 
 A wavelet of size^3 points (RTData 37-277 at size 128) through a gentle opacity ramp (0 to
@@ -11,7 +11,10 @@ A wavelet of size^3 points (RTData 37-277 at size 128) through a gentle opacity 
 For AdaptiveSteps off and on: one frame to settle, then `frames` frames with the camera turned 3
 degrees before each (median wall time on rank 0, rank 0's CPU time, every rank's samples
 summed; rank 0's mapper stages, median ms); then the first camera again for the RMSE against the plain mapper (rank 0 renders the
-whole wavelet itself). Prints one line per setting.
+whole wavelet itself). Prints one line per setting. `--quick` (CTest, label benchmark; pvpython,
+one rank) renders 40^3 into 96^2 with 2 frames and fails unless AdaptiveSteps takes the piece
+steps, fewer samples than fixed steps, and the plain mapper's image within 1/255 RMSE (timings
+unchecked).
 """
 import argparse
 import os
@@ -25,7 +28,10 @@ parser.add_argument("--image", type=int, default=400)
 parser.add_argument("--frames", type=int, default=5)
 parser.add_argument("--opacity", type=float, default=0.05)
 parser.add_argument("--out", default="")
+parser.add_argument("--quick", action="store_true")
 args = parser.parse_args()
+if args.quick:
+    args.size, args.image, args.frames = 40, 96, 2
 
 from paraview.simple import *  # noqa: E402,F401,F403
 from paraview import servermanager  # noqa: E402
@@ -101,7 +107,9 @@ def plain(prop):
 rep = d.GetClientSideObject().GetActiveRepresentation()
 mapper = rep.GetOctreeMapper()
 out = args.out or os.getcwd()
+os.makedirs(out, exist_ok=True)
 reference = None
+results = {}
 for adaptive in (0, 1):
     d.AdaptiveSteps = adaptive
     camera.SetPosition(start[0])
@@ -131,6 +139,7 @@ for adaptive in (0, 1):
         shot = ovtest.read_png(path)
         if reference is None:
             reference, ref_samples = plain(rep.GetActor().GetProperty())
+        results[adaptive] = (first, ovtest.rmse(shot, reference), mapper.GetLastUsedPieceSteps())
         walls.sort()
         cpus.sort()
         print("%d ranks, AdaptiveSteps %d: samples %.2fM (all ranks, first camera; plain mapper "
@@ -145,3 +154,10 @@ for adaptive in (0, 1):
             "%s %.1f" % (vtkOctreeVolumeMapper.GetStageName(s), sorted(t)[len(t) // 2])
             for s, t in enumerate(stages)))
         sys.stdout.flush()
+if rank == 0 and args.quick:
+    ok = (results[1][2] and results[1][0] < results[0][0] and results[1][1] <= 1.0
+          and ovtest.visible(ovtest.read_png(path)) > 0.05)
+    print("quick check: %s" % ("ok" if ok else "FAILED"))
+    sys.stdout.flush()
+    if not ok:
+        os._exit(1)
