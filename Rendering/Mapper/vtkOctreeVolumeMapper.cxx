@@ -435,6 +435,13 @@ ov::GradientOpacity GradientOpacityTable(vtkVolumeProperty* prop)
   g.rangeMax = range[1] > range[0] ? range[1] : range[0] + 1;
   g.table.resize(256);
   go->GetTable(g.rangeMin, g.rangeMax, 256, g.table.data());
+  // A function that is 1 everywhere (vtkVolumeProperty::GetGradientOpacity makes one when the
+  // property has none, e.g. after a DeepCopy) multiplies every sample by 1: no gradients needed,
+  // which would cost a gradient per sample (2-4x the frame).
+  if (std::all_of(g.table.begin(), g.table.end(), [](float v) { return v == 1.0f; }))
+  {
+    return ov::GradientOpacity{};
+  }
   return g;
 }
 } // namespace

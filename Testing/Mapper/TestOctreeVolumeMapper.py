@@ -293,6 +293,20 @@ def case_shading():
     check(visible(graded) > 0.02 and rmse(graded, plain) > 2.0,
           "gradient opacity has no effect (RMSE %.2f)" % rmse(graded, plain))
     compare_baseline("gradient_opacity", graded, w2i)
+    # A gradient-opacity function of 1 everywhere (what vtkVolumeProperty::GetGradientOpacity
+    # makes for a property without one, e.g. after DeepCopy) is no gradient opacity: the same
+    # image as the property without it, and a non-constant function still applies.
+    copied = vtkVolumeProperty()
+    copied.DeepCopy(scalar_property(0, 1, opacity=0.9, threshold=0.1))
+    copied.GetGradientOpacity()
+    check(copied.HasGradientOpacity(), "DeepCopy made no gradient-opacity function")
+    ones, *_ = render_case(data, copied)
+    check(np.array_equal(ones, plain), "a gradient opacity of 1 changes the image (RMSE %.3f)"
+          % rmse(ones, plain))
+    copied.GetGradientOpacity().AddPoint(0.5, 0.0)
+    halved, *_ = render_case(data, copied)
+    check(rmse(halved, plain) > 0.5, "a non-constant gradient opacity has no effect (RMSE %.3f)"
+          % rmse(halved, plain))
 
 
 def case_anisotropic():
