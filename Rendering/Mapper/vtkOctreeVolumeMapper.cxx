@@ -49,6 +49,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <map>
@@ -536,8 +537,14 @@ public:
   {
     vtkSmartPointer<vtkImageData> Image;
     vtkImageData* Leaf = nullptr;
+    vtkDataArray* Array = nullptr;
     vtkMTimeType Time = 0;
+    int Layers = 0;
   };
+  // Composite input's adaptive steps: what the leaves' combined figures were computed from (the
+  // leaves' rendered inputs, their arrays and times, the whole's grid, the settings read); empty
+  // when the leaves keep fixed steps.
+  std::vector<double> LeafStepsKey;
   std::map<unsigned int, Ghosted> GhostedLeaves;
   std::vector<vtkOctreeVolumeMapper*> DeferredLeaves;
   bool DrawingOtherImage = false; // DrawImage(): Image holds an image given from outside
@@ -2125,12 +2132,14 @@ std::array<double, 6> DataBox(vtkImageData* image)
 }
 
 // Shading needs central differences across a face two leaves share, which a leaf alone cannot
-// take. A copy of `leaf` grown by one point layer on each face beyond which another leaf (of the
-// same spacing, on the same point lattice) has points, filled from it (points of the layer no
-// leaf has repeat the leaf's own boundary), holding only the array `scalars` as its point
-// scalars; nullptr when no face is shared or the array is not point data of one type.
+// take, and the whole's adaptive-step figures need the terms across it (one layer unlit, two
+// shaded: ov::StepField::BuildPart). A copy of `leaf` grown by `layers` point layers on each face
+// beyond which another leaf (of the same spacing, on the same point lattice) has points, filled
+// from it (points of the layers no leaf has repeat the leaf's own boundary), holding only the
+// array `scalars` as its point scalars; nullptr when no face is shared or the array is not point
+// data of one type.
 vtkSmartPointer<vtkImageData> GhostedLeaf(vtkImageData* leaf, vtkDataArray* scalars,
-  const std::vector<std::pair<vtkImageData*, vtkDataArray*>>& all)
+  const std::vector<std::pair<vtkImageData*, vtkDataArray*>>& all, int layers)
 {
   const int* e = leaf->GetExtent();
   const double* o = leaf->GetOrigin();
@@ -2179,7 +2188,7 @@ vtkSmartPointer<vtkImageData> GhostedLeaf(vtkImageData* leaf, vtkDataArray* scal
     vtkDataArray* unused = nullptr;
     if (e[q / 2 * 2] < e[q / 2 * 2 + 1] && find(p[0], p[1], p[2], unused) >= 0)
     {
-      g[q] += q % 2 ? 1 : -1;
+      g[q] += q % 2 ? layers : -layers;
       grown = true;
     }
   }
@@ -2224,6 +2233,29 @@ vtkSmartPointer<vtkImageData> GhostedLeaf(vtkImageData* leaf, vtkDataArray* scal
   }
   out->GetPointData()->SetScalars(values);
   return out;
+}
+
+// Whether two ghosted copies (GhostedLeaf) hold the same points and values.
+bool SameImage(vtkImageData* a, vtkImageData* b)
+{
+  if (!a || !b)
+  {
+    return false;
+  }
+  vtkDataArray* va = a->GetPointData()->GetScalars();
+  vtkDataArray* vb = b->GetPointData()->GetScalars();
+  if (!va || !vb || !std::equal(a->GetExtent(), a->GetExtent() + 6, b->GetExtent()) ||
+    !std::equal(a->GetOrigin(), a->GetOrigin() + 3, b->GetOrigin()) ||
+    !std::equal(a->GetSpacing(), a->GetSpacing() + 3, b->GetSpacing()) ||
+    va->GetDataType() != vb->GetDataType() ||
+    va->GetNumberOfComponents() != vb->GetNumberOfComponents() ||
+    va->GetNumberOfTuples() != vb->GetNumberOfTuples())
+  {
+    return false;
+  }
+  const std::size_t bytes =
+    std::size_t(va->GetNumberOfValues()) * std::size_t(va->GetDataTypeSize());
+  return std::memcmp(va->GetVoidPointer(0), vb->GetVoidPointer(0), bytes) == 0;
 }
 } // namespace
 
@@ -2368,37 +2400,79 @@ void vtkOctreeVolumeMapper::RenderLeaves(vtkRenderer* ren, vtkVolume* vol, vtkDa
   const bool shareGrid = sameDirection && (gridGiven || leaves.size() > 1);
   const double noGrid[6] = { 0, -1, 0, -1, 0, -1 };
 
+  // The selected array of each leaf (nullptr: cell data or none).
+  std::vector<std::pair<vtkImageData*, vtkDataArray*>> arrays;
+  vtkMTimeType time = 0;
+  for (const auto& leaf : leaves)
+  {
+    int cells = 0;
+    vtkDataArray* a = vtkAbstractMapper::GetScalars(
+      leaf.second, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cells);
+    arrays.emplace_back(leaf.second, cells ? nullptr : a);
+    time = std::max({ time, leaf.second->GetMTime(), a ? a->GetMTime() : 0 });
+  }
+
+  // Adaptive steps: the leaves take the whole's shortened and lengthened steps, as the pieces of
+  // an MPI dataset do (ComputePieceSteps / SetCombinedPieceSteps, joined here by a maximum over
+  // the leaves instead of over the ranks). Needs point data on one lattice (one spacing, origins
+  // on the whole's grid; ComputePieceSteps checks the latter) and the whole here: under MPI the
+  // representation's grid is larger than this rank's leaves, whose figures alone are not the
+  // whole's, and they keep fixed steps.
+  bool leafSteps = shareGrid && leaves.size() > 1 && this->AdaptiveSteps && !this->PreIntegration &&
+    this->CompositingMode != FirstHit && this->BlendMode == vtkVolumeMapper::COMPOSITE_BLEND;
+  const double* sp0 = leaves.front().second->GetSpacing();
+  for (std::size_t i = 0; i < leaves.size() && leafSteps; ++i)
+  {
+    leafSteps = arrays[i].second && std::equal(sp0, sp0 + 3, leaves[i].second->GetSpacing());
+  }
+  if (leafSteps)
+  {
+    double box[6];
+    all.GetBounds(box);
+    for (int q = 0; q < 6 && leafSteps; ++q)
+    {
+      leafSteps = std::fabs(box[q] - grid[q]) <= 1e-6 * sp0[q / 2];
+    }
+  }
+
   // Shading: the leaves get ghost layers from their neighbours (a copy of the selected point
   // array, made again when any leaf changes) and render their own box only, so that gradients
-  // at shared faces are central differences as in the uncut volume.
+  // at shared faces are central differences as in the uncut volume. Adaptive steps: the same
+  // (two layers shaded, one unlit), so that the leaves' step figures are the whole's and each
+  // step across a shared face is taken whole by one leaf, as the whole volume takes it, its
+  // shortened samples up to half a step beyond the face shaded from central differences there.
+  // (Rendering the leaves themselves unlit, with the figures from grown copies, measured 0.6/255
+  // RMSE, max 56/255, and -0.7 to +6 % of the whole's samples: partial steps at the faces.)
+  const int layers = f.Property->GetShade(0) ? (leafSteps ? 2 : 1) : (leafSteps ? 1 : 0);
   std::map<unsigned int, vtkInternals::Ghosted> ghosted;
-  if (shareGrid && leaves.size() > 1 && f.Property->GetShade(0))
+  if (shareGrid && leaves.size() > 1 && layers > 0)
   {
-    std::vector<std::pair<vtkImageData*, vtkDataArray*>> arrays;
-    vtkMTimeType time = 0;
-    for (const auto& leaf : leaves)
-    {
-      int cells = 0;
-      vtkDataArray* a = vtkAbstractMapper::GetScalars(leaf.second, this->ScalarMode,
-        this->ArrayAccessMode, this->ArrayId, this->ArrayName, cells);
-      arrays.emplace_back(leaf.second, cells ? nullptr : a);
-      time = std::max({ time, leaf.second->GetMTime(), a ? a->GetMTime() : 0 });
-    }
     for (std::size_t i = 0; i < leaves.size(); ++i)
     {
       auto found = in.GhostedLeaves.find(leaves[i].first);
       if (found != in.GhostedLeaves.end() && found->second.Leaf == leaves[i].second &&
-        found->second.Time == time)
+        found->second.Array == arrays[i].second && found->second.Time == time &&
+        found->second.Layers == layers)
       {
         ghosted[leaves[i].first] = found->second;
         continue;
       }
       vtkInternals::Ghosted& gl = ghosted[leaves[i].first];
       gl.Leaf = leaves[i].second;
+      gl.Array = arrays[i].second;
       gl.Time = time;
+      gl.Layers = layers;
       if (arrays[i].second)
       {
-        gl.Image = GhostedLeaf(leaves[i].second, arrays[i].second, arrays);
+        gl.Image = GhostedLeaf(leaves[i].second, arrays[i].second, arrays, layers);
+      }
+      // A copy equal to the one kept (another leaf changed, not this one's points or ghost
+      // layers) keeps the kept one, and with it the leaf's octree and figures.
+      if (found != in.GhostedLeaves.end() && found->second.Leaf == gl.Leaf &&
+        found->second.Array == gl.Array && found->second.Layers == gl.Layers &&
+        SameImage(found->second.Image, gl.Image))
+      {
+        gl.Image = found->second.Image;
       }
     }
   }
@@ -2429,6 +2503,7 @@ void vtkOctreeVolumeMapper::RenderLeaves(vtkRenderer* ren, vtkVolume* vol, vtkDa
   // Each leaf's mapper prepares its frame (volume view, tables, octree, settings) without casting.
   std::map<unsigned int, vtkSmartPointer<vtkOctreeVolumeMapper>> kept;
   std::vector<vtkOctreeVolumeMapper*> prepared;
+  std::vector<std::pair<vtkOctreeVolumeMapper*, vtkImageData*>> order; // with its input
   int builds = 0, reclassifications = 0, updates = 0;
   for (const auto& leaf : leaves)
   {
@@ -2491,7 +2566,12 @@ void vtkOctreeVolumeMapper::RenderLeaves(vtkRenderer* ren, vtkVolume* vol, vtkDa
     m->SetCroppingRegionFlags(this->CroppingRegionFlags);
     m->SetClippingPlanes(this->ClippingPlanes);
     m->SetSampleGridBounds(shareGrid ? grid : noGrid);
-
+    order.emplace_back(m, input);
+  }
+  this->CombineLeafSteps(leafSteps, grid, order);
+  for (const auto& mi : order)
+  {
+    vtkOctreeVolumeMapper* m = mi.first;
     const int b0 = m->NumberOfOctreeBuilds, r0 = m->NumberOfOctreeReclassifications,
               u0 = m->NumberOfOctreeUpdates;
     m->ClearDeferredFrame();
@@ -2593,6 +2673,106 @@ void vtkOctreeVolumeMapper::RenderLeaves(vtkRenderer* ren, vtkVolume* vol, vtkDa
     in.DrawnFrame = in.FrameNumber;
   }
   this->TimeToDraw = in.StageTime[CastStage] + in.StageTime[DrawStage];
+}
+
+//------------------------------------------------------------------------------
+void vtkOctreeVolumeMapper::CombineLeafSteps(bool use, const double grid[6],
+  const std::vector<std::pair<vtkOctreeVolumeMapper*, vtkImageData*>>& leaves)
+{
+  vtkInternals& in = *this->Internals;
+  vtkVolumeProperty* prop = in.Frame.Property;
+  if (!use || !prop)
+  {
+    if (!in.LeafStepsKey.empty())
+    {
+      for (const auto& leaf : leaves)
+      {
+        leaf.first->ClearPieceSteps();
+        leaf.first->Modified(); // a cached image may hold the whole's steps
+      }
+      in.LeafStepsKey.clear();
+    }
+    return;
+  }
+  // What the figures depend on: the whole's grid, the array selection and how it is read, and
+  // every leaf's rendered input (the leaf or its ghosted copy) and selected array, with times.
+  std::vector<double> key(grid, grid + 6);
+  const auto addPointer = [&key](const void* p)
+  {
+    const auto v = reinterpret_cast<std::uintptr_t>(p);
+    key.push_back(double(v & 0xffffffffu));
+    key.push_back(double(std::uint64_t(v) >> 32));
+  };
+  key.insert(key.end(),
+    { double(this->ScalarMode), double(this->ArrayAccessMode), double(this->ArrayId),
+      double(this->VectorMode), double(this->VectorComponent),
+      double(prop->GetIndependentComponents()) });
+  for (const char* c = this->ArrayName ? this->ArrayName : ""; *c; ++c)
+  {
+    key.push_back(double(*c));
+  }
+  for (const auto& leaf : leaves)
+  {
+    vtkOctreeVolumeMapper* m = leaf.first;
+    int cells = 0;
+    vtkDataArray* a = vtkAbstractMapper::GetScalars(
+      leaf.second, m->ScalarMode, m->ArrayAccessMode, m->ArrayId, m->ArrayName, cells);
+    addPointer(m);
+    addPointer(leaf.second);
+    addPointer(a);
+    key.push_back(double(leaf.second->GetMTime()));
+    key.push_back(double(a ? a->GetMTime() : 0));
+    key.push_back(double(cells));
+  }
+  if (key == in.LeafStepsKey)
+  {
+    return; // the leaves hold the figures (or, where they could not be made, fixed steps)
+  }
+  in.LeafStepsKey = key;
+  ++this->NumberOfLeafStepComputations;
+  // Each leaf's part on the whole's block grid, joined by an element-wise maximum. The terms
+  // across a shared face need the neighbours' points beyond it (one layer unlit, two shaded:
+  // ov::StepField::BuildPart): the leaves' ghosted copies (RenderLeaves) hold them.
+  const double* sp = leaves.front().second->GetSpacing();
+  const double origin[3] = { grid[0], grid[2], grid[4] };
+  int cells[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    cells[a] = std::max(int(std::llround((grid[2 * a + 1] - grid[2 * a]) / sp[a])), 1);
+  }
+  std::vector<float> combined, part;
+  bool all = true;
+  for (std::size_t i = 0; i < leaves.size(); ++i)
+  {
+    all = leaves[i].first->ComputePieceSteps(leaves[i].second, prop, origin, cells, part) && all;
+    if (combined.empty())
+    {
+      combined.swap(part);
+      continue;
+    }
+    all = all && part.size() == combined.size();
+    for (std::size_t j = 0; all && j < part.size(); ++j)
+    {
+      combined[j] = std::max(combined[j], part[j]);
+    }
+  }
+  for (const auto& leaf : leaves)
+  {
+    // Every leaf or none: leaves of fixed steps beside leaves of the whole's would not split
+    // the steps across their faces alike.
+    if (!all || !leaf.first->SetCombinedPieceSteps(combined))
+    {
+      all = false;
+    }
+  }
+  if (!all)
+  {
+    for (const auto& leaf : leaves)
+    {
+      leaf.first->ClearPieceSteps();
+      leaf.first->Modified();
+    }
+  }
 }
 
 //------------------------------------------------------------------------------

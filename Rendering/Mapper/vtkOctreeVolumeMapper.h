@@ -65,10 +65,16 @@
  * not overlap (blocks of one grid, also sharing a face) that is exact: along a ray their stretches
  * are disjoint. All leaves sample point data on one grid of steps laid from the ray's entry into
  * their common box. With Shade on, a leaf sharing a face with another gets a copy of its selected
- * point array grown by one ghost layer from its neighbours (made again when a leaf changes) and
- * renders only its own box, so gradients across shared faces are central differences as in the
- * uncut volume. Leaves that are not image data are skipped with one warning; empty leaves are
- * skipped silently. In FirstHit mode the nearest leaf's hit (and depth) wins.
+ * point array grown by one ghost layer from its neighbours (made again when a leaf changes; a copy
+ * equal to the kept one keeps it) and renders only its own box, so gradients across shared faces
+ * are central differences as in the uncut volume. With AdaptiveSteps (point data, composited
+ * modes, leaves of one spacing, all of the whole here: not a rank's leaves under MPI) every leaf
+ * renders such a copy (one layer unlit, two shaded) and takes the whole's shortened and
+ * lengthened steps: each leaf's step figures on the whole's block grid (ComputePieceSteps),
+ * joined by a maximum over the leaves and handed to all (SetCombinedPieceSteps), made again only
+ * when a leaf's data, the leaf set, the grid or the array selection changes. Leaves that are not
+ * image data are skipped with one warning; empty leaves are skipped silently. In FirstHit mode the
+ * nearest leaf's hit (and depth) wins.
  *
  * Cropping and clipping planes of vtkVolumeMapper are honoured, in the volume's data coordinates
  * and world coordinates respectively. The vtkVolume's matrix and the image's direction matrix
@@ -81,9 +87,10 @@
 #include "OctreeVolumeRenderingModule.h" // for export macro
 #include "vtkVolumeMapper.h"
 
-#include <memory> // for std::unique_ptr
-#include <string> // for std::string
-#include <vector> // for std::vector
+#include <memory>  // for std::unique_ptr
+#include <string>  // for std::string
+#include <utility> // for std::pair
+#include <vector>  // for std::vector
 
 class vtkDataObjectTree;
 class vtkImageData;
@@ -217,7 +224,8 @@ public:
    * SampleDistance keeps scaling every step. Default on. Off, or with a sample grid shared
    * between pieces of a dataset (SetSampleGridBounds), every step is SampleDistance, except for
    * point sampling with the whole dataset's figures given (ComputePieceSteps /
-   * SetCombinedPieceSteps: the whole's shortened and lengthened steps).
+   * SetCombinedPieceSteps: the whole's shortened and lengthened steps; composite input's leaves
+   * get them from this mapper when it holds all of them).
    */
   vtkSetMacro(AdaptiveSteps, bool);
   vtkGetMacro(AdaptiveSteps, bool);
@@ -483,6 +491,14 @@ public:
    */
   vtkGetMacro(LastNumberOfLeaves, int);
 
+  /**
+   * Composite input: how many times the leaves' combined adaptive-step figures were computed
+   * (each leaf's part on the whole's block grid, joined by an element-wise maximum, handed to
+   * every leaf), for tests. They are computed again only when a leaf's data, the leaf set, the
+   * whole's grid or the array selection changes, not per frame.
+   */
+  vtkGetMacro(NumberOfLeafStepComputations, int);
+
   ///@{
   /**
    * What the last Render() did, for tests and benchmarks: rays cast and samples taken (both 0
@@ -612,6 +628,7 @@ protected:
   int NumberOfOctreeUpdates = 0;
   vtkIdType NumberOfUpdatedVoxels = 0;
   int LastNumberOfLeaves = 0;
+  int NumberOfLeafStepComputations = 0;
   bool LastUsedPieceSteps = false;
 
   /// vtkImageData as the superclass takes it, and composite data whose leaves are image data.
@@ -622,6 +639,12 @@ protected:
   void RenderLeaves(vtkRenderer* ren, vtkVolume* vol, vtkDataObjectTree* tree);
 
 #ifndef __VTK_WRAP__
+  /// Composite input's adaptive steps: when `use`, each leaf's step figures (its mapper and the
+  /// input it renders: its ghosted copy, one layer unlit, two shaded) on the block grid of the
+  /// whole `grid`, joined by an element-wise maximum and handed to every leaf, again only when
+  /// what they depend on changed; else every leaf's dropped.
+  void CombineLeafSteps(bool use, const double grid[6],
+    const std::vector<std::pair<vtkOctreeVolumeMapper*, vtkImageData*>>& leaves);
   /// Casts the leaves' prepared frames (as CastDeferredFrame) and composites them per pixel in
   /// visibility order into `image`.
   bool CastLeaves(const double worldToClip[16], int viewportWidth, int viewportHeight,

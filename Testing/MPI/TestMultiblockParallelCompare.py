@@ -1,5 +1,7 @@
 """Compares the images TestMultiblockParallel.py rendered on 1 and on N ranks: every pixel
-within 1/255 (measured: identical), the blocks spread over the ranks (the first rank holds fewer
+within 1/255 (measured: 0.056/255 RMSE, at most 1/255, as one rank holding every leaf takes
+the whole's adaptive steps on them and ranks holding some keep fixed steps; identical before, and
+First Hit), the blocks spread over the ranks (the first rank holds fewer
 than all 6) and the translucent frames composited exactly.
 
 Usage: pvpython TestMultiblockParallelCompare.py <out dir> <rank count>...

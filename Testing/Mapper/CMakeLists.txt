@@ -17,8 +17,8 @@ endforeach ()
 
 # Composite input whose leaves are image data (TestMultiblock.py): a volume split into blocks
 # renders like the unsplit one (also its intensity projections), gaps, empty and non-image
-# leaves, per-leaf caching.
-foreach (_case IN ITEMS split split_intensity gap_empty_nonimage caching)
+# leaves, per-leaf caching, the whole's adaptive steps on the leaves.
+foreach (_case IN ITEMS split split_intensity gap_empty_nonimage caching adaptive_steps)
   add_test(NAME TestMultiblock.${_case}
     COMMAND "${OCTREEVOLUME_PVPYTHON}" "${CMAKE_CURRENT_SOURCE_DIR}/TestMultiblock.py"
             --case ${_case}

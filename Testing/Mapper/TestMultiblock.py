@@ -220,9 +220,13 @@ def case_caching():
     rw.Render()
     check(not m.GetLastFrameWasCached() and m.GetNumberOfOctreeBuilds() == 4,
           "camera change casts again without rebuilding")
-    # One leaf's data changes: that leaf's octree alone is rebuilt.
+    # One leaf's data changes: that leaf's octree alone is rebuilt. (Its interior: the leaves
+    # render ghosted copies for the adaptive steps, and a neighbour whose ghost layers change is
+    # rebuilt too.)
     scalars = leaves[1].GetPointData().GetScalars()
-    vtk_to_numpy(scalars)[:] *= 0.9
+    le = leaves[1].GetExtent()
+    view = vtk_to_numpy(scalars).reshape(le[5] - le[4] + 1, le[3] - le[2] + 1, le[1] - le[0] + 1)
+    view[:, :-2, 2:] *= 0.9
     scalars.Modified()
     edited, _ = capture(rw)
     check(m.GetNumberOfOctreeBuilds() == 5, "one leaf changed: builds %d, 5 expected"
@@ -287,7 +291,151 @@ def case_split_intensity():
         compare(name, arr, ref, 0.05, 1, 0.0)
 
 
+def split_x(data):
+    """Two blocks of `data` cut at the middle of x (not on an 8^3 block face), sharing a point
+    layer."""
+    e = data.GetExtent()
+    mx = (e[0] + e[1]) // 2
+    return [sub_image(data, (e[0], mx) + tuple(e[2:])), sub_image(data, (mx, e[1]) + tuple(e[2:]))]
+
+
+def steps_property(scene, shade):
+    """The sharp scene: an opacity peak 180-185-190 over the wavelet's 37-277 (the whole takes
+    shortened steps there); the dense one: a gentle ramp 0 -> 0.05 over the whole range, flat
+    enough for lengthened steps."""
+    from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
+    prop = scalar_property(37, 277, opacity=0.3, shade=shade)
+    otf = vtkPiecewiseFunction()
+    points = ((37, 0), (180, 0), (185, 1), (190, 0), (277, 0)) if scene == "sharp" else \
+        ((37, 0), (277, 0.05))
+    for x, y in points:
+        otf.AddPoint(x, y)
+    prop.SetScalarOpacity(otf)
+    return prop
+
+
+# Leaves with the whole's adaptive steps, against the whole image. Octree off, back to front (no
+# early termination): exactly the whole's samples (measured: every scene and split). Front to back
+# each leaf stops on its own opacity, so the leaves take more samples than the whole where a ray's
+# front leaf is opaque (measured +2.1 to +2.9 % on the sharp scene; bound 5 %). With the octree
+# (default) each leaf skips the empty space of its own octree, whose cells are not the whole's:
+# measured -7 to +13 % of the whole's samples on the sharp scene (bound 20 %), images unchanged.
+# Fixed steps on the leaves (main before this): 0.31x (sharp) or 1.79x (dense) the whole's.
+STEPS_RMSE, STEPS_MAX = 0.1, 2
+STEPS_RUNS = ((1, False, 0.0, 0.0), (0, False, 0.0, 0.05), (0, True, -0.2, 0.2))
+
+
+def case_adaptive_steps():
+    """The leaves of a split volume take the whole's adaptive (shortened and lengthened) steps:
+    the same image and the same samples as the uncut volume, unlit and shaded, 2 and 2x2x1
+    leaves, a multiblock and a partitioned dataset; the figures are made once, not per frame."""
+    data = wavelet()
+    splits = {"2": split_x(data), "2x2x1": split_2x2x1(data)}
+    for scene in ("sharp", "dense"):
+        for shade in (False, True):
+            prop = steps_property(scene, shade)
+            for mode, octree, below, above in STEPS_RUNS:
+                mode_name = ("front_to_back", "back_to_front")[mode] + ("_octree" if octree else "")
+
+                def conf(m, mode=mode, octree=octree):
+                    m.SetCompositingMode(mode)
+                    m.SetUseOctree(octree)
+
+                def conf_fixed(m, mode=mode):
+                    conf(m)
+                    m.SetAdaptiveSteps(False)
+                ref, w2i, m0, ren0, _ = render(data, prop, configure=conf)
+                whole = m0.GetLastSamples()
+                fixed = render(data, prop, ren0.GetActiveCamera(), conf_fixed)[2].GetLastSamples()
+                tag = scene + ("_shaded" if shade else "")
+                label0 = tag + " " + mode_name
+                if mode == 1 and not octree:
+                    save("multiblock_steps_whole_" + tag, w2i)
+                print("%s: whole %d samples adaptive, %d fixed (%.2fx)"
+                      % (label0, whole, fixed, whole / max(fixed, 1)))
+                check(visible(ref) > 0.1, label0 + ": whole not visible")
+                # The scene must need adaptive steps, else the test shows nothing.
+                check(abs(whole - fixed) > 0.25 * fixed, "%s: adaptive steps change the samples "
+                      "by less than 25%% (%d against %d)" % (label0, whole, fixed))
+                for split, leaves in splits.items():
+                    if mode == 0 and not octree and split != "2x2x1":
+                        continue  # (time) front to back without the octree: 2x2x1 only
+                    kinds = [("multiblock", multiblock(leaves))]
+                    if split == "2x2x1" and not shade and mode == 1 and not octree:
+                        pds = vtkPartitionedDataSet()
+                        for i, leaf in enumerate(leaves):
+                            pds.SetPartition(i, leaf)
+                        kinds.append(("partitioned", pds))
+                    for kind, composite in kinds:
+                        label = "%s %s %s" % (label0, split, kind)
+                        arr, w2i_mb, m, _, _ = render(composite, prop, ren0.GetActiveCamera(),
+                                                      conf)
+                        if kind == "multiblock" and mode == 1 and not octree:
+                            save("multiblock_steps_%s_%s" % (split, tag), w2i_mb)
+                        samples = m.GetLastSamples()
+                        check(m.GetLastNumberOfLeaves() == len(leaves), "%s: %d leaves drawn"
+                              % (label, m.GetLastNumberOfLeaves()))
+                        print("%s: %d samples (%.4fx the whole's)"
+                              % (label, samples, samples / max(whole, 1)))
+                        compare(label, arr, ref, STEPS_RMSE, STEPS_MAX, 0.0)
+                        check((1 + below) * whole <= samples <= (1 + above) * whole,
+                              "%s: %d samples, the "
+                              "whole takes %d (fixed steps %d)" % (label, samples, whole, fixed))
+    # The figures are made once per change of the data, not per frame.
+    leaves = split_2x2x1(data)
+    prop = steps_property("sharp", False)
+    back = lambda mm: (mm.SetCompositingMode(1), mm.SetUseOctree(False))  # noqa: E731
+    arr, _, m, ren, rw = render(multiblock(leaves), prop, configure=back)
+    def computations():  # -1 on a build without the count (main before this change)
+        return m.GetNumberOfLeafStepComputations() if hasattr(
+            m, "GetNumberOfLeafStepComputations") else -1
+    count = computations()
+    check(count == 1, "first frame: the figures computed %d times, once expected" % count)
+    for _ in range(3):
+        ren.GetActiveCamera().Azimuth(5)
+        rw.Render()
+    prop.GetScalarOpacity().AddPoint(200, 0.5)  # steps follow the function, figures stay
+    rw.Render()
+    check(computations() == 1 and not m.GetLastFrameWasCached(),
+          "camera and transfer-function changes computed the figures again (%d)" % computations())
+    # One leaf's interior changes (its shared faces stay the neighbours' values): the figures are
+    # made again, and the leaves draw what the edited whole volume draws. The neighbours whose
+    # ghost layers hold changed points rebuild their octrees (here all: each touches leaf 1).
+    scalars = leaves[1].GetPointData().GetScalars()
+    le = leaves[1].GetExtent()
+    view = vtk_to_numpy(scalars).reshape(le[5] - le[4] + 1, le[3] - le[2] + 1, le[1] - le[0] + 1)
+    view[:, :-1, 1:] *= 0.9
+    scalars.Modified()
+    builds = m.GetNumberOfOctreeBuilds()
+    now, _ = capture(rw)
+    check(m.GetNumberOfOctreeBuilds() == builds + 4, "edit next to every leaf: %d octree builds, "
+          "4 expected" % (m.GetNumberOfOctreeBuilds() - builds))
+    check(computations() == 2, "a leaf's data changed: figures computed %d times, 2 expected"
+          % computations())
+    edited = vtkImageData()
+    edited.DeepCopy(data)
+    e = data.GetExtent()
+    values = vtk_to_numpy(edited.GetPointData().GetScalars()).reshape(
+        e[5] - e[4] + 1, e[3] - e[2] + 1, e[1] - e[0] + 1)
+    values[:, le[2] - e[2]:le[3] - e[2], le[0] - e[0] + 1:le[1] - e[0] + 1] *= 0.9
+    ref, _, m1, _, _ = render(edited, prop, ren.GetActiveCamera(), back)
+    compare("sharp 2x2x1 after an edit", now, ref, STEPS_RMSE, STEPS_MAX, 0.0)
+    check(m.GetLastSamples() == m1.GetLastSamples(), "after an edit: %d samples, the whole %d"
+          % (m.GetLastSamples(), m1.GetLastSamples()))
+    # AdaptiveSteps off: the leaves take the whole's fixed steps, but for the steps across shared
+    # faces, which unlit leaves without ghost layers take as two partial steps (measured +2.1 %).
+    m.SetAdaptiveSteps(False)
+    rw.Render()
+    fixed_leaves = m.GetLastSamples()
+    fixed_whole = render(edited, prop, ren.GetActiveCamera(),
+                         lambda mm: (back(mm), mm.SetAdaptiveSteps(False)))[2].GetLastSamples()
+    print("AdaptiveSteps off: leaves %d samples, whole %d" % (fixed_leaves, fixed_whole))
+    check(fixed_whole <= fixed_leaves <= 1.03 * fixed_whole,
+          "AdaptiveSteps off: leaves %d samples, whole %d" % (fixed_leaves, fixed_whole))
+
+
 CASES = {
+    "adaptive_steps": case_adaptive_steps,
     "split": case_split,
     "split_intensity": case_split_intensity,
     "gap_empty_nonimage": case_gap_empty_nonimage,
