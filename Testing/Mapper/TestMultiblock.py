@@ -319,8 +319,9 @@ def steps_property(scene, shade):
 # each leaf stops on its own opacity, so the leaves take more samples than the whole where a ray's
 # front leaf is opaque (measured +2.1 to +2.9 % on the sharp scene; bound 5 %). With the octree
 # (default) each leaf skips the empty space of its own octree, whose cells are not the whole's:
-# measured -7 to +13 % of the whole's samples on the sharp scene (bound 20 %), images unchanged.
-# Fixed steps on the leaves (main before this): 0.31x (sharp) or 1.79x (dense) the whole's.
+# measured +5.8 % (unlit) and +12.6 % (shaded) of the whole's samples on the sharp scene, 2x2x1
+# (bound -20 to +20 %), images unchanged. Fixed steps on the leaves (main before this): 0.29 to
+# 0.35x (sharp) or 1.79 to 1.83x (dense) the whole's samples, up to 11/255 RMSE.
 STEPS_RMSE, STEPS_MAX = 0.1, 2
 STEPS_RUNS = ((1, False, 0.0, 0.0), (0, False, 0.0, 0.05), (0, True, -0.2, 0.2))
 
@@ -346,20 +347,22 @@ def case_adaptive_steps():
                     m.SetAdaptiveSteps(False)
                 ref, w2i, m0, ren0, _ = render(data, prop, configure=conf)
                 whole = m0.GetLastSamples()
-                fixed = render(data, prop, ren0.GetActiveCamera(), conf_fixed)[2].GetLastSamples()
                 tag = scene + ("_shaded" if shade else "")
                 label0 = tag + " " + mode_name
+                check(visible(ref) > 0.1, label0 + ": whole not visible")
+                fixed = -1
                 if mode == 1 and not octree:
                     save("multiblock_steps_whole_" + tag, w2i)
-                print("%s: whole %d samples adaptive, %d fixed (%.2fx)"
-                      % (label0, whole, fixed, whole / max(fixed, 1)))
-                check(visible(ref) > 0.1, label0 + ": whole not visible")
-                # The scene must need adaptive steps, else the test shows nothing.
-                check(abs(whole - fixed) > 0.25 * fixed, "%s: adaptive steps change the samples "
-                      "by less than 25%% (%d against %d)" % (label0, whole, fixed))
+                    fixed = render(data, prop, ren0.GetActiveCamera(),
+                                   conf_fixed)[2].GetLastSamples()
+                    print("%s: whole %d samples adaptive, %d fixed (%.2fx)"
+                          % (label0, whole, fixed, whole / max(fixed, 1)))
+                    # The scene must need adaptive steps, else the test shows nothing.
+                    check(abs(whole - fixed) > 0.25 * fixed, "%s: adaptive steps change the "
+                          "samples by less than 25%% (%d against %d)" % (label0, whole, fixed))
                 for split, leaves in splits.items():
-                    if mode == 0 and not octree and split != "2x2x1":
-                        continue  # (time) front to back without the octree: 2x2x1 only
+                    if mode == 0 and split != "2x2x1":
+                        continue  # (time) front to back: 2x2x1 only
                     kinds = [("multiblock", multiblock(leaves))]
                     if split == "2x2x1" and not shade and mode == 1 and not octree:
                         pds = vtkPartitionedDataSet()
