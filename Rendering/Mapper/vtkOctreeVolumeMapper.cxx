@@ -2205,6 +2205,10 @@ vtkSmartPointer<vtkImageData> GhostedLeaf(vtkImageData* leaf, vtkDataArray* scal
   values->SetName(scalars->GetName());
   values->SetNumberOfComponents(scalars->GetNumberOfComponents());
   values->SetNumberOfTuples(out->GetNumberOfPoints());
+  // The leaf's own rows are copied whole where both arrays lay their tuples out contiguously.
+  const bool rows = scalars->HasStandardMemoryLayout() && values->HasStandardMemoryLayout();
+  const std::size_t tupleBytes =
+    std::size_t(scalars->GetNumberOfComponents()) * std::size_t(scalars->GetDataTypeSize());
   vtkIdType id = 0;
   for (int k = g[4]; k <= g[5]; ++k)
   {
@@ -2213,6 +2217,18 @@ vtkSmartPointer<vtkImageData> GhostedLeaf(vtkImageData* leaf, vtkDataArray* scal
       for (int i = g[0]; i <= g[1]; ++i, ++id)
       {
         const bool own = i >= e[0] && i <= e[1] && j >= e[2] && j <= e[3] && k >= e[4] && k <= e[5];
+        if (own && rows && i == e[0])
+        {
+          const vtkIdType row =
+            (vtkIdType(k - e[4]) * (e[3] - e[2] + 1) + (j - e[2])) * (e[1] - e[0] + 1);
+          const int n = e[1] - e[0] + 1;
+          std::memcpy(static_cast<char*>(values->GetVoidPointer(0)) + std::size_t(id) * tupleBytes,
+            static_cast<const char*>(scalars->GetVoidPointer(0)) + std::size_t(row) * tupleBytes,
+            std::size_t(n) * tupleBytes);
+          i += n - 1;
+          id += n - 1;
+          continue;
+        }
         vtkDataArray* from = scalars;
         vtkIdType t = -1;
         if (!own)
