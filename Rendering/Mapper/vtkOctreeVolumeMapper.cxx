@@ -2434,8 +2434,9 @@ void vtkOctreeVolumeMapper::RenderLeaves(vtkRenderer* ren, vtkVolume* vol, vtkDa
   // on the whole's grid; ComputePieceSteps checks the latter) and the whole here: under MPI the
   // representation's grid is larger than this rank's leaves, whose figures alone are not the
   // whole's, and they keep fixed steps.
-  bool leafSteps = shareGrid && leaves.size() > 1 && this->AdaptiveSteps && !this->PreIntegration &&
-    this->CompositingMode != FirstHit && this->BlendMode == vtkVolumeMapper::COMPOSITE_BLEND;
+  bool leafSteps = shareGrid && leaves.size() > 1 && this->AdaptiveSteps &&
+    this->LeafAdaptiveSteps && !this->PreIntegration && this->CompositingMode != FirstHit &&
+    this->BlendMode == vtkVolumeMapper::COMPOSITE_BLEND;
   const double* sp0 = leaves.front().second->GetSpacing();
   for (std::size_t i = 0; i < leaves.size() && leafSteps; ++i)
   {
@@ -2906,6 +2907,7 @@ void vtkOctreeVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "UseOctree: " << this->UseOctree << "\n";
   os << indent << "PreIntegration: " << this->PreIntegration << "\n";
   os << indent << "AdaptiveSteps: " << this->AdaptiveSteps << "\n";
+  os << indent << "LeafAdaptiveSteps: " << this->LeafAdaptiveSteps << "\n";
   os << indent << "LastUsedPieceSteps: " << this->LastUsedPieceSteps << "\n";
   os << indent << "TransferFunctionResolution: " << this->TransferFunctionResolution << "\n";
   os << indent << "VectorMode: " << this->VectorMode

@@ -234,6 +234,20 @@ public:
 
   ///@{
   /**
+   * Composite input held whole by this mapper (every leaf, the leaves' union its sample grid):
+   * whether its leaves take the whole's adaptive steps (AdaptiveSteps on, point data of one
+   * spacing, composited modes), so that N leaves draw the image of the one volume they were cut
+   * from. Default on. Off, the leaves keep fixed steps on their common grid. The ParaView
+   * representation turns it off: ranks that hold some of the leaves have no ghost layers from
+   * the others' and keep fixed steps, and its images must not depend on the number of ranks.
+   */
+  vtkSetMacro(LeafAdaptiveSteps, bool);
+  vtkGetMacro(LeafAdaptiveSteps, bool);
+  vtkBooleanMacro(LeafAdaptiveSteps, bool);
+  ///@}
+
+  ///@{
+  /**
    * Leap over empty space with the octree. Default on; off walks every cell and exists to show
    * that skipping changes nothing (the images are bit-identical).
    */
@@ -604,6 +618,7 @@ protected:
   bool UseOctree = true;
   bool PreIntegration = false;
   bool AdaptiveSteps = true;
+  bool LeafAdaptiveSteps = true;
   int TransferFunctionResolution = 4096;
   int VectorMode = DISABLED;
   int VectorComponent = 0;

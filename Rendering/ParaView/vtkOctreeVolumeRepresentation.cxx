@@ -158,6 +158,10 @@ vtkOctreeVolumeRepresentation::vtkOctreeVolumeRepresentation()
 {
   vtkNew<vtkOctreeVolumeMapper> mapper;
   this->OctreeMapper = mapper;
+  // Multiblock leaves keep fixed steps here, on one rank as on many (ranks holding some of the
+  // leaves have no ghost layers from the others'), so that the image does not depend on the
+  // number of ranks; image data's pieces take the whole's steps (GatherPieceSteps).
+  mapper->LeafAdaptiveStepsOff();
   this->VolumeMapper = mapper;
   this->Actor->SetMapper(this->VolumeMapper);
   this->Compositor = vtkSmartPointer<vtkOctreeVolumeCompositor>::New();

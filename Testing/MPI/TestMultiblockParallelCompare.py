@@ -1,7 +1,6 @@
 """Compares the images TestMultiblockParallel.py rendered on 1 and on N ranks: every pixel
-within 1/255 (measured: 0.056/255 RMSE, at most 1/255, as one rank holding every leaf takes
-the whole's adaptive steps on them and ranks holding some keep fixed steps; identical before, and
-First Hit), the blocks spread over the ranks (the first rank holds fewer
+within 1/255 and 0.01/255 RMSE (measured: identical; one rank on adaptive leaf steps, more
+ranks on fixed steps would differ by 0.056/255), the blocks spread over the ranks (the first rank holds fewer
 than all 6) and the translucent frames composited exactly.
 
 Usage: pvpython TestMultiblockParallelCompare.py <out dir> <rank count>...
@@ -28,7 +27,8 @@ for mode in ("Front To Back", "Back To Front", "First Hit"):
         e, d = ovtest.rmse(img, ref), int(np.abs(img - ref).max())
         print("%s, %d ranks vs 1: RMSE %.3f, max %d; first rank's leaves %d, exact %s"
               % (mode, n, e, d, frame["leaves"], frame["exact"]))
-        check(d <= 1, "%s: %d ranks differ from one (max %d/255)" % (mode, n, d))
+        check(d <= 1 and e <= 0.01, "%s: %d ranks differ from one (RMSE %.3f, max %d/255)"
+              % (mode, n, e, d))
         if n > 1:
             check(frame["leaves"] < 6, "%s, %d ranks: the first rank holds all blocks" % (mode, n))
             if mode != "First Hit":

@@ -435,6 +435,16 @@ def case_adaptive_steps():
     print("AdaptiveSteps off: leaves %d samples, whole %d" % (fixed_leaves, fixed_whole))
     check(fixed_whole <= fixed_leaves <= 1.03 * fixed_whole,
           "AdaptiveSteps off: leaves %d samples, whole %d" % (fixed_leaves, fixed_whole))
+    # LeafAdaptiveSteps off (as the ParaView representation sets it): AdaptiveSteps on, yet the
+    # leaves keep the fixed steps, and their figures are not made.
+    m.SetAdaptiveSteps(True)
+    m.SetLeafAdaptiveSteps(False)
+    before = computations()
+    rw.Render()
+    print("LeafAdaptiveSteps off: leaves %d samples (fixed %d)" % (m.GetLastSamples(), fixed_leaves))
+    check(m.GetLastSamples() == fixed_leaves and computations() == before,
+          "LeafAdaptiveSteps off: %d samples, %d with fixed steps; figures %d -> %d"
+          % (m.GetLastSamples(), fixed_leaves, before, computations()))
 
 
 CASES = {
