@@ -13,12 +13,43 @@
 #include <limits>
 #include <type_traits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace ov
 {
 
 namespace
 {
 constexpr double Inf = std::numeric_limits<double>::infinity();
+
+// Sets bit i (of words[i / 64]) for each of the n code pairs (lo[i], hi[i]) with lo[i] <= a and
+// hi[i] >= b, clears the others; 16 pairs at a time where SSE2 is there.
+void MarkInside(const std::uint8_t* lo, const std::uint8_t* hi, int n, std::uint8_t a,
+  std::uint8_t b, std::uint64_t* words)
+{
+  std::fill(words, words + (n + 63) / 64, std::uint64_t(0));
+  int i = 0;
+#if defined(__SSE2__)
+  const __m128i va = _mm_set1_epi8(char(a)), vb = _mm_set1_epi8(char(b));
+  for (; i + 16 <= n; i += 16)
+  {
+    const __m128i l = _mm_loadu_si128(reinterpret_cast<const __m128i*>(lo + i));
+    const __m128i h = _mm_loadu_si128(reinterpret_cast<const __m128i*>(hi + i));
+    const __m128i inside =
+      _mm_and_si128(_mm_cmpeq_epi8(_mm_min_epu8(l, va), l), _mm_cmpeq_epi8(_mm_max_epu8(h, vb), h));
+    words[i >> 6] |= std::uint64_t(std::uint32_t(_mm_movemask_epi8(inside))) << (i & 63);
+  }
+#endif
+  for (; i < n; ++i)
+  {
+    if (lo[i] <= a && hi[i] >= b)
+    {
+      words[i >> 6] |= std::uint64_t(1) << (i & 63);
+    }
+  }
+}
 
 void Widen(double v, double& lo, double& hi)
 {
@@ -106,7 +137,7 @@ void Octree::Allocate(const std::array<std::int64_t, 3>& cellDims, bool withRang
   {
     this->Coarse = std::max(1, std::min(CoarseLevel, int(this->LevelDims.size()) - 1));
     const std::size_t coarse = cells(this->LevelDims[std::size_t(this->Coarse)]);
-    // Whole bricks (RangeIndex); the entries of a brick beyond the grid are never read.
+    // Whole bricks (RangeIndex); the entries of a brick beyond the grid are never used.
     const std::size_t brick = std::size_t(1) << (3 * (this->Coarse - 1));
     this->RangeLo.assign(coarse * brick, 0);
     this->RangeHi.assign(coarse * brick, 0);
@@ -1141,6 +1172,7 @@ bool Octree::Build(const Volume& volume, const TransferFunction* tf, int threads
 void Octree::Reclassify(const Volume& volume, const TransferFunction& tf, int threads)
 {
   this->Revisited = this->ReadBlocks = 0;
+  this->Gained = !this->IsBuilt();
   if (!this->IsBuilt() || this->Packed)
   {
     return;
@@ -1226,6 +1258,37 @@ void Octree::Reclassify(const Volume& volume, const TransferFunction& tf, int th
   }
   auto lookup = [&](std::uint8_t qlo, std::uint8_t qhi)
   { return table.empty() ? judge(qlo, qhi) : int(table[std::size_t(qlo * 256 + qhi)]); };
+  // The rectangle [0, changedLo] x [changedHi, 255] of code pairs that holds every pair whose
+  // cells may have changed (bit 2 of the table): a pair outside it needs no look-up, and a
+  // brick's 512 pairs are tested against it 16 at a time (MarkInside). Without the table, every
+  // pair is inside.
+  std::uint8_t changedLo = 255, changedHi = 0;
+  if (!table.empty())
+  {
+    int a = -1, z = 256;
+    for (int lo = 0; lo < 256; ++lo)
+    {
+      for (int hi = lo; hi < 256; ++hi)
+      {
+        if (table[std::size_t(lo * 256 + hi)] & 4)
+        {
+          a = std::max(a, lo);
+          z = std::min(z, hi);
+          break; // hi larger: no smaller hi for this lo
+        }
+      }
+    }
+    if (a < 0)
+    {
+      changedLo = 0;
+      changedHi = 255; // nothing changed: only the pair (0, 255), which the look-up rejects
+    }
+    else
+    {
+      changedLo = std::uint8_t(a);
+      changedHi = std::uint8_t(z);
+    }
+  }
 
   const auto& d1 = this->LevelDims[1];
   const auto& dK = this->LevelDims[std::size_t(this->Coarse)];
@@ -1289,6 +1352,7 @@ void Octree::Reclassify(const Volume& volume, const TransferFunction& tf, int th
           std::uint64_t nRevisited = 0, nRead = 0;
           // The blocks of a coarse cell to read from the voxels, read after its walk (prefetch).
           std::vector<std::array<std::int64_t, 3>> pending;
+          std::uint64_t words[8]; // a brick's candidate entries (at most 512), one bit each
           for (std::int64_t cx = 0; cx < dK[0]; ++cx)
           {
             const std::size_t c = LinearIndex(dK, cx, cy, cz);
@@ -1298,56 +1362,78 @@ void Octree::Reclassify(const Volume& volume, const TransferFunction& tf, int th
               continue; // no cell inside can have changed
             }
             const std::int64_t x0 = cx << s, x1 = std::min((cx + 1) << s, d1[0]);
-            bool changed = false;
-            for (std::int64_t bz = cz << s; bz < z1; ++bz)
+            const std::int64_t y0 = cy << s, z0 = cz << s;
+            bool changed = false, gained = false;
+            // The brick's codes (RangeIndex): entry i is block (x0, y0, z0) + (i & m, i >> s
+            // & m, i >> 2s), x fastest. Those whose pair lies outside the rectangle of changed
+            // pairs are unchanged; so are those outside the grid (a border brick's unused
+            // entries).
+            const std::size_t base = c << (3 * s);
+            const std::uint8_t* const codeLo = this->RangeLo.data() + base;
+            const std::uint8_t* const codeHi = this->RangeHi.data() + base;
+            const int entries = 1 << (3 * s);
+            if (dirty)
             {
-              for (std::int64_t by = cy << s; by < y1; ++by)
+              std::fill(words, words + (entries + 63) / 64, ~std::uint64_t(0));
+            }
+            else
+            {
+              MarkInside(codeLo, codeHi, entries, changedLo, changedHi, words);
+            }
+            const std::int64_t m = (std::int64_t(1) << s) - 1;
+            for (int w = 0; w < (entries + 63) / 64; ++w)
+            {
+              for (std::uint64_t bits = words[w]; bits != 0; bits &= bits - 1)
               {
+                const int i = 64 * w + __builtin_ctzll(bits);
+                if (i >= entries)
+                {
+                  break;
+                }
+                const std::int64_t bx = x0 + (i & m), by = y0 + ((i >> s) & m),
+                                   bz = z0 + (i >> (2 * s));
+                if (bx >= x1 || by >= y1 || bz >= z1)
+                {
+                  continue;
+                }
+                const int j = lookup(codeLo[i], codeHi[i]);
+                if (!dirty && !(j & 4))
+                {
+                  continue;
+                }
+                ++nRevisited;
                 // A block whose range is visible throughout holds only non-empty cells, unless
                 // one of them has no value at all (NaN only).
                 const bool full = !this->RowNoValue[std::size_t(bz * d1[1] + by)];
-                // This row's run of the brick's codes (RangeIndex): consecutive in bx.
-                const std::uint8_t* const runLo =
-                  this->RangeLo.data() + this->RangeIndex(x0, by, bz);
-                const std::uint8_t* const runHi =
-                  this->RangeHi.data() + this->RangeIndex(x0, by, bz);
-                for (std::int64_t bx = x0; bx < x1; ++bx)
+                const std::size_t b = this->MaskIndex(bx, by, bz);
+                const int visibility = j & 3;
+                const std::uint8_t was = this->Mask[b];
+                std::uint8_t mask;
+                if (visibility == 0)
                 {
-                  const std::size_t b = this->MaskIndex(bx, by, bz);
-                  const int j = lookup(runLo[bx - x0], runHi[bx - x0]);
-                  if (!dirty && !(j & 4))
-                  {
-                    continue;
-                  }
-                  ++nRevisited;
-                  const int visibility = j & 3;
-                  const std::uint8_t was = this->Mask[b];
-                  std::uint8_t mask;
-                  if (visibility == 0)
-                  {
-                    mask = 0;
-                  }
-                  else if (full && visibility == 2)
-                  {
-                    mask = this->ChildrenInside(bx, by, bz);
-                  }
-                  else if (!dirty &&
-                    ((shrank && was == 0) || (grew && was == this->ChildrenInside(bx, by, bz))))
-                  {
-                    continue; // empty (or all visible) before, and so now
-                  }
-                  else
-                  {
-                    pending.push_back({ bx, by, bz });
-                    continue;
-                  }
-                  if (mask != was)
-                  {
-                    // The counts of levels 2..Coarse above it lie in this coarse cell.
-                    changed = true;
-                    this->AddToCoarseCounts(bx, by, bz, PopCount8(mask) - PopCount8(was));
-                    this->Mask[b] = mask;
-                  }
+                  mask = 0;
+                }
+                else if (full && visibility == 2)
+                {
+                  mask = this->ChildrenInside(bx, by, bz);
+                }
+                else if (!dirty &&
+                  ((shrank && was == 0) || (grew && was == this->ChildrenInside(bx, by, bz))))
+                {
+                  continue; // empty (or all visible) before, and so now
+                }
+                else
+                {
+                  pending.push_back({ bx, by, bz });
+                  continue;
+                }
+                if (mask != was)
+                {
+                  // The counts of levels 2..Coarse above it lie in this coarse cell.
+                  changed = true;
+                  gained = gained || (mask & ~was) != 0;
+                  this->AddToCoarseCounts(bx, by, bz, PopCount8(mask) - PopCount8(was));
+                  this->Mask[b] = mask;
                 }
               }
             }
@@ -1370,6 +1456,7 @@ void Octree::Reclassify(const Volume& volume, const TransferFunction& tf, int th
               if (mask != was)
               {
                 changed = true;
+                gained = gained || (mask & ~was) != 0;
                 this->AddToCoarseCounts(bx, by, bz, PopCount8(mask) - PopCount8(was));
                 this->Mask[b] = mask;
               }
@@ -1379,7 +1466,7 @@ void Octree::Reclassify(const Volume& volume, const TransferFunction& tf, int th
             this->CoarseDirty[c] = 0;
             if (changed)
             {
-              recounted[std::size_t(row)] = 1;
+              recounted[std::size_t(row)] |= std::uint8_t(gained ? 3 : 1);
             }
           }
           revisited[std::size_t(row)] = nRevisited;
@@ -1391,7 +1478,14 @@ void Octree::Reclassify(const Volume& volume, const TransferFunction& tf, int th
     this->Revisited += revisited[r];
     this->ReadBlocks += read[r];
   }
-  if (std::find(recounted.begin(), recounted.end(), 1) != recounted.end())
+  this->Gained = false;
+  bool anyChanged = false;
+  for (const std::uint8_t r : recounted)
+  {
+    anyChanged = anyChanged || (r & 1) != 0;
+    this->Gained = this->Gained || (r & 2) != 0;
+  }
+  if (anyChanged)
   {
     this->BuildCounts(threads, this->Coarse + 1);
   }

@@ -131,6 +131,11 @@ public:
   /// Level-1 cells Reclassify() revisited at its last call, and of those, read from the voxels.
   std::uint64_t LastRevisitedBlocks() const { return this->Revisited; }
   std::uint64_t LastReadBlocks() const { return this->ReadBlocks; }
+  /// Whether Reclassify()'s last call made a level-0 cell non-empty that was empty before (false
+  /// when it only emptied cells or changed none): only then can a cell of any level have become
+  /// non-empty, so whatever was derived from the non-empty cells before (the mapper's step
+  /// figures of non-empty blocks) covers them still. True if it was not built.
+  bool LastReclassifyGained() const { return this->Gained; }
 
 private:
   using ByteArray = std::vector<std::uint8_t>;
@@ -251,6 +256,7 @@ private:
   double ClassifiedMin = 0.0, ClassifiedMax = 0.0;
   std::vector<std::uint32_t> ClassifiedPrefix;
   std::uint64_t Revisited = 0, ReadBlocks = 0;
+  bool Gained = false;
   double ValueMin = 0.0;
   double ValueMax = 0.0;
   double QuantInverse = 0.0; // 255 / (ValueMax - ValueMin), 0 when that is not finite and > 0

@@ -1132,7 +1132,9 @@ bool vtkOctreeVolumeMapper::UpdateOctree()
     in.Octree.Reclassify(in.Volume, in.TF, this->NumberOfThreads);
     ++this->NumberOfOctreeReclassifications;
     in.OctreeTF = in.TF;
-    changed = true;
+    // Only a cell that became non-empty can ask for step figures not computed yet: an edit that
+    // only emptied cells (the opacity starts higher) leaves them all there.
+    changed = changed || in.Octree.LastReclassifyGained();
   }
   if (changed && in.Steps.IsBuilt() && !in.Steps.IsComplete())
   {

@@ -455,11 +455,32 @@ TEST(Octree, IncrementalReclassifyEqualsRebuildOnRandomEdits)
         same.SetTables(tf.RangeMin(), tf.RangeMax(), tf.RGB(), op);
         tf = same;
       }
+      const ov::Octree before = tree;
       tree.Reclassify(vol.view, tf, 1 + edit % 2);
       ov::Octree fresh;
       ASSERT_TRUE(fresh.Build(vol.view, &tf));
       ExpectSameTree(tree, fresh);
       ExpectConsistent(tree, vol.view, &tf);
+      // LastReclassifyGained: exactly whether a cell empty before is non-empty now.
+      bool gained = false;
+      const auto cd = tree.Dimensions(0);
+      for (std::int64_t z = 0; z < cd[2] && !gained; ++z)
+      {
+        for (std::int64_t y = 0; y < cd[1] && !gained; ++y)
+        {
+          for (std::int64_t x = 0; x < cd[0] && !gained; ++x)
+          {
+            gained = tree.IsCellNonEmpty(x, y, z) && !before.IsCellNonEmpty(x, y, z);
+          }
+        }
+      }
+      EXPECT_EQ(tree.LastReclassifyGained(), gained) << "edit " << edit;
+      if (edit == 0 || edit == 1)
+      {
+        // (After the previous ramp: the opacity only starts higher.)
+        EXPECT_FALSE(tree.LastReclassifyGained())
+          << "the opacity starts higher: cells emptied only";
+      }
       EXPECT_LE(tree.LastReadBlocks(), tree.LastRevisitedBlocks());
       EXPECT_LE(tree.LastRevisitedBlocks(), blocks);
       if (kind == 1 || edit == 0)
@@ -602,11 +623,26 @@ TEST(Octree, IntegerVoxelsByValueTablesEqualBruteForce)
       }
       tf = edit % 3 == 0 ? ovtest::RampTF(c.lo, c.hi, 0.5 + 0.03 * edit, 0.5)
                          : randomTF(c.lo - 10, c.hi + 10 * (edit % 2));
+      const ov::Octree before = tree;
       tree.Reclassify(vol.view, tf, 1 + edit % 2);
       ov::Octree fresh;
       ASSERT_TRUE(fresh.Build(vol.view, &tf));
       ExpectSameTree(tree, fresh);
       ExpectConsistent(tree, vol.view, &tf);
+      // LastReclassifyGained: exactly whether a cell empty before is non-empty now.
+      bool gained = false;
+      const auto cd = tree.Dimensions(0);
+      for (std::int64_t z = 0; z < cd[2] && !gained; ++z)
+      {
+        for (std::int64_t y = 0; y < cd[1] && !gained; ++y)
+        {
+          for (std::int64_t x = 0; x < cd[0] && !gained; ++x)
+          {
+            gained = tree.IsCellNonEmpty(x, y, z) && !before.IsCellNonEmpty(x, y, z);
+          }
+        }
+      }
+      EXPECT_EQ(tree.LastReclassifyGained(), gained) << "edit " << edit;
     }
   }
 }

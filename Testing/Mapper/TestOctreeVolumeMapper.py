@@ -399,6 +399,19 @@ def case_caching():
     # Blocks that became non-empty get their adaptive-step figures then (computed lazily).
     fresh = fresh_frame(data, prop, ren.GetActiveCamera())
     check(np.array_equal(rederived, fresh), "re-derived octree: the picture differs from a fresh mapper's")
+    # An edit that only empties cells computes no figures (Octree::LastReclassifyGained); one that
+    # makes cells non-empty again computes those missing: both pictures are a fresh mapper's.
+    prop.GetScalarOpacity().RemovePoint(80)
+    shrunk, _ = capture(rw)
+    check(m.GetNumberOfOctreeReclassifications() == 2, "opacity zero again re-derives")
+    fresh = fresh_frame(data, prop, ren.GetActiveCamera())
+    check(np.array_equal(shrunk, fresh), "emptied cells: the picture differs from a fresh mapper's")
+    check(not np.array_equal(shrunk, rederived), "the emptied cells change the picture")
+    prop.GetScalarOpacity().AddPoint(60, 0.25)
+    grown, _ = capture(rw)
+    check(m.GetNumberOfOctreeReclassifications() == 3, "opacity non-zero again re-derives")
+    fresh = fresh_frame(data, prop, ren.GetActiveCamera())
+    check(np.array_equal(grown, fresh), "cells non-empty again: the picture differs from a fresh mapper's")
     data.GetPointData().GetScalars().Modified()
     rw.Render()
     check(m.GetNumberOfOctreeBuilds() == 2, "data change rebuilds")
