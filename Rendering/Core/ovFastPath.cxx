@@ -990,6 +990,7 @@ template <class Compositor, typename T>
 void FastTile(const Frame& f, const Voxels<T>& voxels, const TileGrid& g, Image& image,
   FrameStats& st, std::int64_t tile)
 {
+  CoverTile(f, g, image, tile);
   const TilePixels tp(f, g, tile);
   if (!tp.any)
   {

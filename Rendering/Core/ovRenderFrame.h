@@ -17,6 +17,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <vector>
 
 // The per-sample helpers must inline into the ray loop; GCC's heuristics stop short of that.
@@ -93,15 +94,26 @@ struct Frame
   bool UseFast = false;
   FastTables Fast;
   // Rays that meet nothing: Covered[py * Width + px] is 0 for a pixel whose ray crosses no
-  // non-empty octree block, TileCovered[tile] is 0 for a tile without such a pixel (both empty:
-  // every pixel is cast). See CoverBlocks in ovRenderer.cxx.
-  std::vector<std::uint8_t> Covered;
-  std::vector<std::uint8_t> TileCovered;
+  // non-empty octree block, TileCovered[tile] is 0 for a tile without such a pixel (all null:
+  // every pixel is cast). CoverBlocks (ovRenderer.cxx) projects the blocks into CoverRects, each
+  // listed under every row of tiles it reaches (CoverRowRects[CoverRowStart[ty] ..
+  // CoverRowStart[ty + 1]]); the arrays are left unset and each tile's task fills its own pixels
+  // and its own flag before casting them (CoverTile, in the frame's one parallel pass: the pointers
+  // are const, what they point to is written per tile).
+  struct CoverRect
+  {
+    int x0, y0, x1, y1;
+    float zNear, zFar;
+  };
+  std::vector<CoverRect> CoverRects;
+  std::vector<std::int32_t> CoverRowStart, CoverRowRects;
+  std::unique_ptr<std::uint8_t[]> Covered;
+  std::unique_ptr<std::uint8_t[]> TileCovered;
   // Per covered pixel: the smallest and largest clip-space depth z/w of the blocks covering it.
-  std::vector<float> CoverNear, CoverFar;
+  std::unique_ptr<float[]> CoverNear, CoverFar;
   bool PixelCovered(int px, int py) const
   {
-    return this->Covered.empty() || this->Covered[std::size_t(py) * this->Width + px];
+    return !this->Covered || this->Covered[std::size_t(py) * this->Width + px];
   }
   // Adaptive steps of pre-integrated point data (ovSegmentWalk.h): per block of 2^StepLevel
   // cells the log2 of its step relative to Settings.sampleDistance, EmptyBlock where the block

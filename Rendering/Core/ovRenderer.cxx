@@ -63,14 +63,15 @@ void ProjectedRect(const Frame& f, int& x0, int& y0, int& x1, int& y1)
 /**
  * Nothing spent on rays that meet nothing: projects every non-empty block of a coarse octree
  * level (at most 2^15 blocks) onto the image and marks the pixels inside each block's bounding
- * rectangle (one pixel wider for rounding) in f.Covered, and the tiles holding such pixels in
- * f.TileCovered. A ray through an unmarked pixel crosses only empty blocks, so every sample it
- * could take is exactly transparent (the octree's emptiness is conservative by a table entry):
- * skipping it changes no bit. Leaves both empty (cast everything) when a block reaches behind
- * the eye (its projection is not its corners' hull) or when most blocks are non-empty (nothing
- * to gain).
+ * rectangle (one pixel wider for rounding): here the rectangles and the lists of them per row of
+ * tiles (serial), then each tile's task marks its pixels in f.Covered and its flag in
+ * f.TileCovered (CoverTile). A ray through an unmarked pixel crosses only empty blocks, so every
+ * sample it could take is exactly transparent (the octree's emptiness is conservative by a table
+ * entry): skipping it changes no bit. Leaves both null (cast everything) when a block reaches
+ * behind the eye (its projection is not its corners' hull) or when most blocks are non-empty
+ * (nothing to gain).
  */
-bool CoverBlocks(Frame& f, const Octree& tree, const TileGrid& g, Image& image)
+bool CoverBlocks(Frame& f, const Octree& tree, const TileGrid& g)
 {
   if (!f.Tree || !tree.IsBuilt() || g.count == 0)
   {
@@ -102,14 +103,8 @@ bool CoverBlocks(Frame& f, const Octree& tree, const TileGrid& g, Image& image)
   {
     return false;
   }
-  // First every non-empty block's rectangle and depth range (serial: a few thousand blocks),
-  // then the pixels and tiles in bands of rows, in parallel (each band owns its rows; minimum
-  // and maximum do not depend on the order, so the result is the same for any thread count).
-  struct Rect
-  {
-    int x0, y0, x1, y1;
-    float zNear, zFar;
-  };
+  // Every non-empty block's rectangle and depth range (serial: a few thousand blocks).
+  using Rect = Frame::CoverRect;
   std::vector<Rect> rects;
   rects.reserve(std::size_t(nonEmpty));
   const Volume& vol = *f.Vol;
@@ -178,67 +173,138 @@ bool CoverBlocks(Frame& f, const Octree& tree, const TileGrid& g, Image& image)
       }
     }
   }
-  const std::size_t pixels = std::size_t(f.Width) * std::size_t(f.Height);
-  std::vector<std::uint8_t> covered(pixels);
-  std::vector<float> zn(pixels), zf(pixels);
-  std::vector<std::uint8_t> tiles(static_cast<std::size_t>(g.count), 0);
-  // Bands of rows on the tile grid's rows (band i starts where tile row i - 1 of the grid
-  // would), so that each tile's flag is written by the band that holds it. Each band also clears
-  // its rows of the image: one parallel pass before the rays.
+  // Each rectangle listed under the rows of tiles it reaches (a counting pass, then the lists):
+  // a tile looks only at its row's rectangles. Rows outside the grid are never cast.
   const int ts = g.tileSize;
-  const int first = ((g.y0 % ts) + ts) % ts; // the first band edge inside the image
-  const int bands = first == 0 ? (f.Height + ts - 1) / ts : 1 + (f.Height - first + ts - 1) / ts;
-  const std::size_t width = std::size_t(f.Width);
-  ParallelFor(bands, f.Settings.numberOfThreads,
-    [&](std::int64_t i)
+  const int tileRows = int(g.count / std::max(g.tilesX, 1));
+  std::vector<std::int32_t> start(std::size_t(tileRows) + 1, 0);
+  auto rowsOf = [&](const Rect& r, int& a, int& b)
+  {
+    const int ya = std::max(r.y0, g.y0), yb = std::min(r.y1, g.y1);
+    a = ya < yb ? (ya - g.y0) / ts : 0;
+    b = ya < yb ? (yb - 1 - g.y0) / ts + 1 : 0;
+  };
+  for (const Rect& r : rects)
+  {
+    int a, b;
+    rowsOf(r, a, b);
+    for (int ty = a; ty < b; ++ty)
     {
-      const int start = first == 0 ? int(i) * ts : first + (int(i) - 1) * ts;
-      const int ya = std::max(start, 0), yb = std::min(start + ts, f.Height);
-      const std::size_t q0 = std::size_t(ya) * width, q1 = std::size_t(yb) * width;
-      std::fill(image.rgba.begin() + 4 * q0, image.rgba.begin() + 4 * q1, 0.f);
-      std::fill(image.depth.begin() + q0, image.depth.begin() + q1, 1.f);
-      std::fill(covered.begin() + q0, covered.begin() + q1, std::uint8_t(0));
-      std::fill(zn.begin() + q0, zn.begin() + q1, HUGE_VALF);
-      std::fill(zf.begin() + q0, zf.begin() + q1, -HUGE_VALF);
-      for (const Rect& r : rects)
-      {
-        const int y0 = std::max(r.y0, ya), y1 = std::min(r.y1, yb);
-        for (int py = y0; py < y1; ++py)
-        {
-          const std::size_t row = std::size_t(py) * width;
-          for (int px = r.x0; px < r.x1; ++px)
-          {
-            const std::size_t q = row + px;
-            covered[q] = 1;
-            zn[q] = std::min(zn[q], r.zNear);
-            zf[q] = std::max(zf[q], r.zFar);
-          }
-        }
-      }
-      // The tile row of the grid that starts at this band's first row, if any.
-      const int ty = (start - g.y0) / ts;
-      if (start < g.y0 || (start - g.y0) % ts != 0 || ty >= g.count / std::max(g.tilesX, 1))
-      {
-        return;
-      }
-      for (int tx = 0; tx < g.tilesX; ++tx)
-      {
-        const std::int64_t t = std::int64_t(ty) * g.tilesX + tx;
-        const int xa = std::max(g.x0 + tx * ts, 0), ta = std::max(g.y0 + ty * ts, 0);
-        const int xb = std::min(xa + ts, g.x1), tb = std::min(ta + ts, g.y1);
-        for (int py = ta; py < tb && xa < xb && !tiles[std::size_t(t)]; ++py)
-        {
-          const std::uint8_t* row = covered.data() + std::size_t(py) * width;
-          tiles[std::size_t(t)] = std::find(row + xa, row + xb, std::uint8_t(1)) != row + xb;
-        }
-      }
-    });
-  f.Covered = std::move(covered);
-  f.TileCovered = std::move(tiles);
-  f.CoverNear = std::move(zn);
-  f.CoverFar = std::move(zf);
+      ++start[std::size_t(ty) + 1];
+    }
+  }
+  for (int ty = 0; ty < tileRows; ++ty)
+  {
+    start[std::size_t(ty) + 1] += start[std::size_t(ty)];
+  }
+  std::vector<std::int32_t> list(std::size_t(start.back()));
+  std::vector<std::int32_t> fill(start.begin(), start.end() - 1);
+  for (std::size_t i = 0; i < rects.size(); ++i)
+  {
+    int a, b;
+    rowsOf(rects[i], a, b);
+    for (int ty = a; ty < b; ++ty)
+    {
+      list[std::size_t(fill[std::size_t(ty)]++)] = std::int32_t(i);
+    }
+  }
+  // Left unset: each tile's task writes its own pixels' entries (CoverTile) before it reads them.
+  const std::size_t pixels = std::size_t(f.Width) * std::size_t(f.Height);
+  f.Covered.reset(new std::uint8_t[pixels]);
+  f.CoverNear.reset(new float[pixels]);
+  f.CoverFar.reset(new float[pixels]);
+  f.TileCovered.reset(new std::uint8_t[std::size_t(g.count)]);
+  f.CoverRects = std::move(rects);
+  f.CoverRowStart = std::move(start);
+  f.CoverRowRects = std::move(list);
   return true;
 }
+
+} // namespace
+
+// The tile's pixels cleared and, with CoverBlocks' rectangles, its coverage: the pixels inside
+// each rectangle of its row of tiles marked, with the smallest near and largest far depth (min
+// and max: the same for any order, so for any thread count). Pixels outside the grid are cleared
+// by the tiles too: the first and last tile of each row the columns left and right of the grid
+// in its rows, and tile t the rows above and below the grid numbered t, t + count, ...
+void CoverTile(const Frame& f, const TileGrid& g, Image& image, std::int64_t tile)
+{
+  const int ts = g.tileSize;
+  const int tx = int(tile % g.tilesX), ty = int(tile / g.tilesX);
+  const int xa = g.x0 + tx * ts, ya = g.y0 + ty * ts;
+  const int xb = std::min(xa + ts, g.x1), yb = std::min(ya + ts, g.y1);
+  const std::size_t width = std::size_t(f.Width);
+  auto clear = [&](int y, int x0, int x1)
+  {
+    if (x0 < x1)
+    {
+      const std::size_t q0 = std::size_t(y) * width + std::size_t(x0),
+                        q1 = q0 + std::size_t(x1 - x0);
+      std::fill(image.rgba.begin() + 4 * q0, image.rgba.begin() + 4 * q1, 0.f);
+      std::fill(image.depth.begin() + q0, image.depth.begin() + q1, 1.f);
+    }
+  };
+  for (int y = ya; y < yb; ++y)
+  {
+    clear(y, xa, xb);
+    if (tx == 0)
+    {
+      clear(y, 0, g.x0);
+    }
+    if (tx == g.tilesX - 1)
+    {
+      clear(y, g.x1, f.Width);
+    }
+  }
+  const std::int64_t outside = std::int64_t(g.y0) + (f.Height - g.y1);
+  for (std::int64_t r = tile; r < outside; r += g.count)
+  {
+    clear(int(r < g.y0 ? r : g.y1 + (r - g.y0)), 0, f.Width);
+  }
+  if (!f.Covered)
+  {
+    return;
+  }
+  std::uint8_t* covered = f.Covered.get();
+  float* zn = f.CoverNear.get();
+  float* zf = f.CoverFar.get();
+  for (int y = ya; y < yb; ++y)
+  {
+    const std::size_t q0 = std::size_t(y) * width + std::size_t(xa), q1 = q0 + std::size_t(xb - xa);
+    std::fill(covered + q0, covered + q1, std::uint8_t(0));
+    std::fill(zn + q0, zn + q1, HUGE_VALF);
+    std::fill(zf + q0, zf + q1, -HUGE_VALF);
+  }
+  bool any = false;
+  const std::int32_t* list = f.CoverRowRects.data();
+  for (std::int32_t i = f.CoverRowStart[std::size_t(ty)]; i < f.CoverRowStart[std::size_t(ty) + 1];
+       ++i)
+  {
+    const Frame::CoverRect& r = f.CoverRects[std::size_t(list[i])];
+    const int x0 = std::max(r.x0, xa), x1 = std::min(r.x1, xb);
+    const int y0 = std::max(r.y0, ya), y1 = std::min(r.y1, yb);
+    if (x0 >= x1 || y0 >= y1)
+    {
+      continue;
+    }
+    any = true;
+    for (int py = y0; py < y1; ++py)
+    {
+      const std::size_t row = std::size_t(py) * width;
+      for (int px = x0; px < x1; ++px)
+      {
+        const std::size_t q = row + std::size_t(px);
+        covered[q] = 1;
+        zn[q] = std::min(zn[q], r.zNear);
+        zf[q] = std::max(zf[q], r.zFar);
+      }
+    }
+  }
+  f.TileCovered[std::size_t(tile)] = any ? 1 : 0;
+}
+
+namespace
+{
 
 // Calls fn(b, k, empty) for every block b (in slab k) of the step field, in parallel over slabs:
 // empty by the octree when `treeOk` (its level of the field's blocks), else by the block's value
@@ -727,7 +793,7 @@ bool MakeRay(const Frame& f, int px, int py, GridRay& r, Vec3& nearP, Vec3& dir)
   r.anchorEnd = r.length;
   r.walkFrom = 0.0;
   r.walkTo = r.length;
-  if (!f.CoverNear.empty())
+  if (f.CoverNear)
   {
     // Where the ray can first and last meet a non-empty block, one smallest spacing wider (in
     // empty space, so no non-empty cell is cut by the rounding of these distances).
@@ -776,7 +842,7 @@ namespace
 
 // Image::Resize in two parts: the size (vectors keep their memory), then the clearing spread
 // over the frame's threads (serial, the 20 bytes per pixel held two threads back on the sparse
-// scene; CoverBlocks clears the image in its own pass instead).
+// scene; a frame with tiles clears each tile's pixels in the tile's own task, CoverTile).
 void SizeImage(Image& image, int w, int h)
 {
   image.width = std::max(w, 0);
@@ -808,7 +874,7 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
   const Camera& camera, const RenderSettings& settings, Image& image)
 {
   FrameStats stats;
-  // Cleared at once on the early returns, else in the frame's first parallel pass.
+  // Cleared at once on the early returns, else in the frame's one parallel pass (CoverTile).
   SizeImage(image, camera.width, camera.height);
   auto fail = [&]()
   {
@@ -1025,7 +1091,10 @@ FrameStats Render(const Volume& volume, const Octree& octree, const TransferFunc
   const std::int64_t tiles = std::int64_t(std::max(tilesX, 0)) * std::max(tilesY, 0);
   std::vector<FrameStats> tileStats(static_cast<std::size_t>(tiles));
   const TileGrid grid{ x0, y0, x1, y1, ts, tilesX, tiles };
-  if (!CoverBlocks(f, octree, grid, image))
+  // The image is cleared, and the pixels' coverage filled, by the tiles' own tasks (CoverTile):
+  // one parallel pass per frame, whose first tiles are cast while the other threads still start.
+  CoverBlocks(f, octree, grid);
+  if (tiles == 0)
   {
     ClearImage(image, f.Settings.numberOfThreads);
   }

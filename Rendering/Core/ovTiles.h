@@ -105,6 +105,11 @@ struct TileGrid
   std::int64_t count;
 };
 
+/// The frame's first work on tile `tile`, in its own task: clears the tile's pixels of `image`
+/// (and its share of the pixels outside the grid), and with CoverBlocks' rectangles fills the
+/// tile's Covered, CoverNear, CoverFar and TileCovered entries (ovRenderer.cxx).
+void CoverTile(const Frame& f, const TileGrid& g, Image& image, std::int64_t tile);
+
 /// The pixels of one tile that this renderer casts: all of its own tiles, and in another part's
 /// tile (imagePartMargin > 0) those within the margin of one of its own.
 struct TilePixels
@@ -127,8 +132,8 @@ struct TilePixels
     this->own = this->Parts <= 1 ||
       ImagePartOfTile(this->x0 / this->Ts, this->y0 / this->Ts, this->Parts) == this->Part;
     // Another renderer's part is left empty; a tile whose rays all meet nothing is not cast.
-    this->any = (this->own || this->Margin > 0) &&
-      (f.TileCovered.empty() || f.TileCovered[std::size_t(tile)]);
+    this->any =
+      (this->own || this->Margin > 0) && (!f.TileCovered || f.TileCovered[std::size_t(tile)]);
     this->F = &f;
   }
 
@@ -168,6 +173,7 @@ template <class Kind, class Compositor, typename T>
 OV_HOT void CastTile(const Frame& f, const Voxels<T>& voxels, const TileGrid& g, Image& image,
   FrameStats& st, std::int64_t tile)
 {
+  CoverTile(f, g, image, tile);
   const TilePixels tp(f, g, tile);
   if (!tp.any)
   {

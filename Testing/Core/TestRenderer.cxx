@@ -142,6 +142,50 @@ TEST(Renderer, ThreadCountsGiveBitIdenticalImages)
   }
 }
 
+// The image is cleared tile by tile in the frame's one parallel pass (CoverTile): a frame drawn
+// over an old image of the same size, pixels outside the tile grid and other parts' tiles
+// included, equals one drawn into a new image.
+TEST(Renderer, FrameOverAnOldImageEqualsAFreshOne)
+{
+  for (const Scene& sc : Scenes())
+  {
+    // Far away: the box covers the middle of the image only, so the grid leaves pixels outside.
+    const ov::Camera cam = ovtest::OrbitCamera(sc.vol.view, 35, 25, 70, 53, true, 3.0);
+    for (bool octree : { true, false })
+    {
+      for (int parts : { 1, 2 })
+      {
+        ov::RenderSettings rs;
+        rs.tileSize = 8;
+        rs.useOctree = octree;
+        rs.imageParts = parts;
+        rs.imagePart = parts - 1;
+        const ov::Image fresh = RenderScene(sc, cam, rs);
+        ASSERT_GT(MaxAlpha(fresh), 0.05) << sc.name;
+        ASSERT_EQ(fresh.rgba[0], 0.f) << sc.name << ": the corner must be outside the box";
+        for (int threads : { 1, 3 })
+        {
+          rs.numberOfThreads = threads;
+          const bool packed = ov::IsPackedRGBA(sc.vol.view.type);
+          ov::Octree tree;
+          ASSERT_TRUE(tree.Build(sc.vol.view, packed ? nullptr : &sc.tf));
+          ov::Image old;
+          old.Resize(cam.width, cam.height);
+          std::fill(old.rgba.begin(), old.rgba.end(), 0.5f);
+          std::fill(old.depth.begin(), old.depth.end(), 0.25f);
+          const ov::FrameStats st =
+            ov::Render(sc.vol.view, tree, packed ? nullptr : &sc.tf, cam, rs, old);
+          ASSERT_TRUE(st.error.empty()) << st.error;
+          EXPECT_EQ(old.rgba, fresh.rgba)
+            << sc.name << " octree " << octree << " parts " << parts << " threads " << threads;
+          EXPECT_EQ(old.depth, fresh.depth)
+            << sc.name << " octree " << octree << " parts " << parts << " threads " << threads;
+        }
+      }
+    }
+  }
+}
+
 TEST(Renderer, BackToFrontEqualsFrontToBack)
 {
   for (const Scene& sc : Scenes())
