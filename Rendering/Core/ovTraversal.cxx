@@ -33,6 +33,9 @@ CellIterator::CellIterator(const Octree* octree, const std::array<std::int64_t, 
     }
     this->Level = std::min(this->Level, this->Tree->NumberOfLevels() - 1);
     this->Codes = codes && codes->Matches(this->Tree, this->Level) ? codes : nullptr;
+    this->Coarse = codes && this->Level == 0 && codes->Of() == this->Tree && codes->LeafLevel() > 0
+      ? codes
+      : nullptr;
   }
   this->LeafSize = std::ldexp(1.0, this->Level);
   for (int a = 0; a < 3; ++a)
@@ -49,6 +52,7 @@ CellIterator::CellIterator(const Octree* octree, const std::array<std::int64_t, 
   {
     this->InvDir[a] = 1.0 / dir[a];
     this->Step[a] = dir[a] > 0 ? 1 : -1;
+    this->Off[a] = dir[a] > 0 ? 1 : 0;
     if (!std::isfinite(origin[a]) || dir[a] != dir[a] || cellDims[a] < 1)
     {
       this->Done = true;

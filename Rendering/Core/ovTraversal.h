@@ -33,6 +33,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -58,6 +59,9 @@ public:
   {
     return tree == this->Tree && level == this->Level && !this->Codes.empty();
   }
+  /// The level of the leaves coded (-1 when not built).
+  int LeafLevel() const { return this->Codes.empty() ? -1 : this->Level; }
+  const Octree* Of() const { return this->Codes.empty() ? nullptr : this->Tree; }
   std::uint8_t At(const std::array<std::int64_t, 3>& i) const
   {
     return this->Codes[std::size_t((i[2] * this->Dims[1] + i[1]) * this->Dims[0] + i[0])];
@@ -96,6 +100,7 @@ public:
    *                  stretches of the ray, not the cells (point sampling).
    * @param codes     the octree's LeafCodes of this leaf level, or nullptr; ignored if they are
    *                  another octree's or level's. Same segments either way, found cheaper.
+   *                  NextCell() also reads the codes of a coarser level of the same octree.
    */
   CellIterator(const Octree* octree, const std::array<std::int64_t, 3>& cellDims,
     const std::array<double, 3>& origin, const std::array<double, 3>& dir, double tMin, double tMax,
@@ -165,6 +170,56 @@ public:
     return std::nullopt;
   }
 
+  /**
+   * Next() of a walk over single cells (leaf level 0, mergeFull off): the same segments and the
+   * same steps, found cheaper. An empty cell whose level-1 parent is not empty is left by one
+   * plain step (what JumpOver(0) does: Locate's answer is unique, so the next cell's own exit
+   * test settles it as Locate would), and the climb over empty parents reads the mask byte once
+   * and then the coarser level's LeafCodes (levels 1 .. C-1 by their counts, C by its code)
+   * instead of every count up to the top. Any other walk (a ray without a finite exit) is
+   * handed to Next(); the two may be mixed on one walk.
+   */
+  std::optional<Segment> NextCell()
+  {
+    while (!this->Done)
+    {
+      const double tExit = std::min({ this->NextExit[0], this->NextExit[1], this->NextExit[2] });
+      if (this->Level != 0 || this->MergeFull || !std::isfinite(tExit))
+      {
+        return this->Next();
+      }
+      if (!(this->T < this->TMax))
+      {
+        this->Done = true;
+        break;
+      }
+      ++this->StepCount;
+      const int shift = this->Tree ? this->CellShift() : -1;
+      if (shift > 0)
+      {
+        this->JumpCells(shift);
+        continue;
+      }
+      const std::array<std::int64_t, 3> cell = this->Index;
+      // Every axis stepped here has a finite exit, so a non-zero direction: CellExit applies.
+      for (int a = 0; a < 3; ++a)
+      {
+        if (this->NextExit[a] <= tExit && !this->AdvanceCell(a, tExit))
+        {
+          this->Done = true;
+        }
+      }
+      const double s0 = this->T, s1 = tExit < this->TMax ? tExit : this->TMax;
+      this->T = tExit;
+      if (shift < 0 && s1 > s0)
+      {
+        return this->Flip ? Segment{ cell, this->FlipAt - s1, this->FlipAt - s0, s1 - s0 }
+                          : Segment{ cell, s0, s1, s1 - s0 };
+      }
+    }
+    return std::nullopt;
+  }
+
   /// Cells (non-empty or leapt blocks) the walk has stepped through so far.
   std::uint64_t Steps() const { return this->StepCount; }
 
@@ -209,6 +264,139 @@ private:
     return this->ClimbShift(full);
   }
   int ClimbShift(bool full) const;
+  // For a walk over single cells: -1 if the current cell is non-empty, else BlockShift(false).
+  int CellShift() const
+  {
+    const auto& i = this->Index;
+    if (this->Codes)
+    {
+      const std::uint8_t code = this->Codes->At(i);
+      return (code & LeafCodes::NonEmpty) ? -1 : code;
+    }
+    if (this->Tree->IsCellNonEmpty(i[0], i[1], i[2]))
+    {
+      return -1;
+    }
+    if (this->Tree->Count(1, i[0] >> 1, i[1] >> 1, i[2] >> 1) != 0)
+    {
+      return 0; // the mask byte just read
+    }
+    if (!this->Coarse)
+    {
+      return this->ClimbShift(false);
+    }
+    const int c = this->Coarse->LeafLevel();
+    for (int level = 2; level < c; ++level)
+    {
+      if (this->Tree->Count(level, i[0] >> level, i[1] >> level, i[2] >> level) != 0)
+      {
+        return level - 1;
+      }
+    }
+    const std::uint8_t code = this->Coarse->At({ i[0] >> c, i[1] >> c, i[2] >> c });
+    return (code & LeafCodes::NonEmpty) ? c - 1 : c + code;
+  }
+  // ExitDistance at leaf level 0 for a non-zero direction (the bound never clamps there).
+  double CellExit(int a, std::int64_t i) const
+  {
+    return (double(i + this->Off[a]) - this->Origin[a]) * this->InvDir[a];
+  }
+  // JumpOver at leaf level 0. Only Locate's starting estimates differ (its answer does not
+  // depend on them): the face's neighbour for an axis that leaves through the block's face, the
+  // truncated position, clamped to the block, for one that crosses cells inside it.
+  void JumpCells(int shift)
+  {
+    const auto& idx = this->Index;
+    double tExit = this->Infinity;
+    std::array<std::int64_t, 3> lo, hi;
+    std::array<double, 3> face;
+    for (int a = 0; a < 3; ++a)
+    {
+      lo[a] = (idx[a] >> shift) << shift;
+      hi[a] = std::min(lo[a] + (std::int64_t(1) << shift), this->Dims[a]) - 1;
+      face[a] = this->Infinity;
+      if (this->Dir[a] != 0)
+      {
+        face[a] = this->CellExit(a, this->Dir[a] > 0 ? hi[a] : lo[a]);
+        tExit = std::min(tExit, face[a]);
+      }
+    }
+    if (!std::isfinite(tExit))
+    {
+      this->Done = true;
+      this->T = this->TMax;
+      return;
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      if (this->NextExit[a] <= tExit)
+      {
+        const bool up = this->Dir[a] > 0;
+        std::int64_t estimate = up ? hi[a] + 1 : lo[a] - 1;
+        if (!(face[a] <= tExit))
+        {
+          const double first = up ? double(idx[a]) : double(lo[a] - 1);
+          const double last = up ? double(hi[a] + 1) : double(idx[a]);
+          estimate = static_cast<std::int64_t>(
+            std::clamp(this->Origin[a] + tExit * this->Dir[a], first, last));
+        }
+        if (!this->LocateCell(a, tExit, estimate))
+        {
+          this->Done = true;
+          break;
+        }
+      }
+    }
+    this->T = tExit;
+  }
+  // Locate at leaf level 0 for a non-zero direction, from an estimate inside [-1, Dims].
+  bool LocateCell(int a, double t, std::int64_t i)
+  {
+    const std::int64_t n = this->Dims[a];
+    if (this->Dir[a] > 0)
+    {
+      while (i < n && this->CellExit(a, i) <= t)
+      {
+        ++i;
+      }
+      while (i > 0 && this->CellExit(a, i - 1) > t)
+      {
+        --i;
+      }
+    }
+    else
+    {
+      while (i >= 0 && this->CellExit(a, i) <= t)
+      {
+        --i;
+      }
+      while (i < n - 1 && this->CellExit(a, i + 1) > t)
+      {
+        ++i;
+      }
+    }
+    this->Index[a] = i;
+    const bool inside = i >= 0 && i < n;
+    this->NextExit[a] = inside ? this->CellExit(a, i) : this->Infinity;
+    return inside;
+  }
+  // Advance at leaf level 0 for a non-zero direction.
+  bool AdvanceCell(int a, double t)
+  {
+    const std::int64_t i = this->Index[a] + this->Step[a];
+    if (i < 0 || i >= this->Dims[a])
+    {
+      return this->Locate(a, t, i);
+    }
+    const double e = this->CellExit(a, i);
+    if (!(e > t))
+    {
+      return this->Locate(a, t, i);
+    }
+    this->Index[a] = i;
+    this->NextExit[a] = e;
+    return true;
+  }
   // Locate(a, t, Index[a] + Step[a]) for an axis whose exit NextExit[a] is t: the next leaf,
   // whose own exit lies beyond t unless the rounding of a degenerate ray says otherwise (then
   // Locate settles it). Locate's search from that estimate stops at once in the first case (its
@@ -236,12 +424,14 @@ private:
   bool Locate(int a, double t, std::int64_t estimate);
 
   const Octree* Tree;
-  const LeafCodes* Codes = nullptr; // this octree's codes of Level, or nullptr
+  const LeafCodes* Codes = nullptr;  // this octree's codes of Level, or nullptr
+  const LeafCodes* Coarse = nullptr; // its codes of a level above 0 (NextCell), or nullptr
   int Level = 0;
   double LeafSize = 1;                  // 2^Level
   std::array<std::int64_t, 3> CellDims; // level-0 cells
   std::array<std::int64_t, 3> Dims;     // leaves
   std::array<std::int64_t, 3> Step{};
+  std::array<std::int64_t, 3> Off{}; // 1 where Step is 1: the exit boundary of leaf i is i + Off
   std::array<double, 3> Origin;
   std::array<double, 3> Dir;
   std::array<double, 3> InvDir;

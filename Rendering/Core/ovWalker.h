@@ -188,12 +188,14 @@ template <class Compositor, class Classifier>
 void WalkCells(const Frame& f, const GridRay& r, double t0, double t1, Classifier& cls,
   Compositor& comp, RayCounters& n)
 {
+  // Single cells (level 0); the frame's LeafCodes (of a coarser level) shorten the climbs.
   CellIterator it = Compositor::Reverse
-    ? CellIterator::Reversed(f.Tree, f.CellDims, r.o, r.d, WalkFrom(r, t0), t1)
-    : CellIterator(f.Tree, f.CellDims, r.o, r.d, WalkFrom(r, t0), WalkTo(r, t1));
+    ? CellIterator::Reversed(f.Tree, f.CellDims, r.o, r.d, WalkFrom(r, t0), t1, 0, false, &f.Leaves)
+    : CellIterator(
+        f.Tree, f.CellDims, r.o, r.d, WalkFrom(r, t0), WalkTo(r, t1), 0, false, &f.Leaves);
   while (!comp.Done())
   {
-    const auto seg = it.Next();
+    const auto seg = it.NextCell();
     if (!seg)
     {
       break;

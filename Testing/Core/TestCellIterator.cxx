@@ -451,6 +451,67 @@ TEST_P(CellIteratorTest, LeafCodesWalkAsTheClimb)
   }
 }
 
+// NextCell(), the cell walk's cheaper Next(): the same segments bit for bit and the same steps,
+// forward and reversed, without codes, with this level's codes and with coarser levels' (the
+// shortened climb), with another octree's (ignored), and on the reference walk (no octree).
+TEST_P(CellIteratorTest, NextCellWalksAsNext)
+{
+  const auto dims = GetParam();
+  for (unsigned seed = 1; seed <= 3; ++seed)
+  {
+    const OwnedVolume vol = RandomOccupancy(dims, 0.3 * seed, 70 + seed);
+    ov::Octree tree, other;
+    ASSERT_TRUE(tree.Build(vol.view, nullptr, 2));
+    ASSERT_TRUE(other.Build(vol.view, nullptr, 1));
+    std::vector<ov::LeafCodes> codes(6);
+    for (int level = 0; level <= 4; ++level)
+    {
+      ASSERT_TRUE(codes[std::size_t(level)].Build(tree, level, std::int64_t(1) << 20, 2));
+    }
+    ASSERT_TRUE(codes[5].Build(other, 2, std::int64_t(1) << 20, 1));
+    std::uint64_t leaps = 0;
+    for (const auto& r : MakeRays(dims, 900 + seed, 300))
+    {
+      for (const bool reversed : { false, true })
+      {
+        for (int c = -2; c < 6; ++c)
+        {
+          const ov::Octree* t = c == -2 ? nullptr : &tree;
+          const ov::LeafCodes* lc = c < 0 ? nullptr : &codes[std::size_t(c)];
+          auto make = [&]()
+          {
+            return reversed
+              ? ov::CellIterator::Reversed(t, dims, r.o, r.d, r.t0, r.t1, 0, false, lc)
+              : ov::CellIterator(t, dims, r.o, r.d, r.t0, r.t1, 0, false, lc);
+          };
+          ov::CellIterator plain = make(), fast = make();
+          std::size_t n = 0;
+          while (true)
+          {
+            const auto a = plain.Next(), b = fast.NextCell();
+            ASSERT_EQ(a.has_value(), b.has_value()) << "codes " << c << " segment " << n;
+            if (!a)
+            {
+              break;
+            }
+            ASSERT_EQ(a->cell, b->cell);
+            ASSERT_EQ(a->t0, b->t0);
+            ASSERT_EQ(a->t1, b->t1);
+            ASSERT_EQ(a->length, b->length);
+            ASSERT_LT(++n, 100000u);
+          }
+          ASSERT_EQ(plain.Steps(), fast.Steps()) << "codes " << c;
+          leaps += plain.Steps() - n;
+        }
+      }
+    }
+    if (dims[0] * dims[1] * dims[2] > 8)
+    {
+      EXPECT_GT(leaps, 0u) << "the rays must cross empty cells";
+    }
+  }
+}
+
 TEST(CellIterator, EmptyVolumeIsLeaptInOneStep)
 {
   const std::array<std::int64_t, 3> dims{ 64, 64, 64 };
@@ -461,6 +522,9 @@ TEST(CellIterator, EmptyVolumeIsLeaptInOneStep)
   ov::CellIterator it(&tree, dims, { -1, 0.5, 0.5 }, { 1, 0.01, 0.02 }, 1.0, 65.0);
   EXPECT_FALSE(it.Next().has_value());
   EXPECT_EQ(it.Steps(), 1u);
+  ov::CellIterator cells(&tree, dims, { -1, 0.5, 0.5 }, { 1, 0.01, 0.02 }, 1.0, 65.0);
+  EXPECT_FALSE(cells.NextCell().has_value());
+  EXPECT_EQ(cells.Steps(), 1u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, CellIteratorTest,
