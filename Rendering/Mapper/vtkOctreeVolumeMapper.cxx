@@ -2436,9 +2436,12 @@ void vtkOctreeVolumeMapper::RenderLeaves(vtkRenderer* ren, vtkVolume* vol, vtkDa
   // on the whole's grid; ComputePieceSteps checks the latter) and the whole here: under MPI the
   // representation's grid is larger than this rank's leaves, whose figures alone are not the
   // whole's, and they keep fixed steps.
+  // A 2-D transfer function samples on the reference path (nominal steps), and its second
+  // array would be missing from the ghosted copies, which hold the selected array only.
   bool leafSteps = shareGrid && leaves.size() > 1 && this->AdaptiveSteps &&
-    this->LeafAdaptiveSteps && !this->PreIntegration && this->CompositingMode != FirstHit &&
-    this->BlendMode == vtkVolumeMapper::COMPOSITE_BLEND;
+    this->LeafAdaptiveSteps && !this->PreIntegration &&
+    f.Property->GetTransferFunctionMode() != vtkVolumeProperty::TF_2D &&
+    this->CompositingMode != FirstHit && this->BlendMode == vtkVolumeMapper::COMPOSITE_BLEND;
   const double* sp0 = leaves.front().second->GetSpacing();
   for (std::size_t i = 0; i < leaves.size() && leafSteps; ++i)
   {
