@@ -68,7 +68,8 @@
  * point array grown by one ghost layer from its neighbours (made again when a leaf changes; a copy
  * equal to the kept one keeps it) and renders only its own box, so gradients across shared faces
  * are central differences as in the uncut volume. With AdaptiveSteps (point data, composited
- * modes, leaves of one spacing, all of the whole here: not a rank's leaves under MPI) every leaf
+ * modes, a 1-D transfer function, leaves of one spacing, all of the whole here: not a rank's
+ * leaves under MPI; LeafAdaptiveSteps, off in ParaView's representation) every leaf
  * renders such a copy (one layer unlit, two shaded) and takes the whole's shortened and
  * lengthened steps: each leaf's step figures on the whole's block grid (ComputePieceSteps),
  * joined by a maximum over the leaves and handed to all (SetCombinedPieceSteps), made again only
