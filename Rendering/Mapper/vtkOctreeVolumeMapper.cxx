@@ -2260,20 +2260,37 @@ bool SameImage(vtkImageData* a, vtkImageData* b)
   {
     return false;
   }
-  vtkDataArray* va = a->GetPointData()->GetScalars();
-  vtkDataArray* vb = b->GetPointData()->GetScalars();
-  if (!va || !vb || !std::equal(a->GetExtent(), a->GetExtent() + 6, b->GetExtent()) ||
+  vtkPointData* pa = a->GetPointData();
+  vtkPointData* pb = b->GetPointData();
+  if (!pa->GetScalars() || !pb->GetScalars() ||
+    pa->GetNumberOfArrays() != pb->GetNumberOfArrays() ||
+    !std::equal(a->GetExtent(), a->GetExtent() + 6, b->GetExtent()) ||
     !std::equal(a->GetOrigin(), a->GetOrigin() + 3, b->GetOrigin()) ||
-    !std::equal(a->GetSpacing(), a->GetSpacing() + 3, b->GetSpacing()) ||
-    va->GetDataType() != vb->GetDataType() ||
-    va->GetNumberOfComponents() != vb->GetNumberOfComponents() ||
-    va->GetNumberOfTuples() != vb->GetNumberOfTuples())
+    !std::equal(a->GetSpacing(), a->GetSpacing() + 3, b->GetSpacing()))
   {
     return false;
   }
-  const std::size_t bytes =
-    std::size_t(va->GetNumberOfValues()) * std::size_t(va->GetDataTypeSize());
-  return std::memcmp(va->GetVoidPointer(0), vb->GetVoidPointer(0), bytes) == 0;
+  // The scalars and the 2-D transfer function's second array, when the copy holds one.
+  for (int q = 0; q < pa->GetNumberOfArrays(); ++q)
+  {
+    vtkDataArray* va = pa->GetArray(q);
+    vtkDataArray* vb = pb->GetArray(q);
+    if (!va || !vb || va->GetDataType() != vb->GetDataType() ||
+      va->GetNumberOfComponents() != vb->GetNumberOfComponents() ||
+      va->GetNumberOfTuples() != vb->GetNumberOfTuples() ||
+      (va->GetName() ? std::string(va->GetName()) : std::string()) !=
+        (vb->GetName() ? std::string(vb->GetName()) : std::string()))
+    {
+      return false;
+    }
+    const std::size_t bytes =
+      std::size_t(va->GetNumberOfValues()) * std::size_t(va->GetDataTypeSize());
+    if (std::memcmp(va->GetVoidPointer(0), vb->GetVoidPointer(0), bytes) != 0)
+    {
+      return false;
+    }
+  }
+  return true;
 }
 } // namespace
 
@@ -2429,6 +2446,18 @@ void vtkOctreeVolumeMapper::RenderLeaves(vtkRenderer* ren, vtkVolume* vol, vtkDa
     arrays.emplace_back(leaf.second, cells ? nullptr : a);
     time = std::max({ time, leaf.second->GetMTime(), a ? a->GetMTime() : 0 });
   }
+  // The 2-D transfer function's second point array of each leaf (none: the gradient is the y
+  // axis, or no 2-D function): the ghosted copies carry it too, grown the same way.
+  const bool yNamed = f.Property->GetTransferFunctionMode() == vtkVolumeProperty::TF_2D &&
+    this->Transfer2DYAxisArray && *this->Transfer2DYAxisArray;
+  std::vector<std::pair<vtkImageData*, vtkDataArray*>> yArrays;
+  for (const auto& leaf : leaves)
+  {
+    vtkDataArray* y =
+      yNamed ? leaf.second->GetPointData()->GetArray(this->Transfer2DYAxisArray) : nullptr;
+    yArrays.emplace_back(leaf.second, y);
+    time = std::max(time, y ? y->GetMTime() : 0);
+  }
 
   // Adaptive steps: the leaves take the whole's shortened and lengthened steps, as the pieces of
   // an MPI dataset do (ComputePieceSteps / SetCombinedPieceSteps, joined here by a maximum over
@@ -2436,8 +2465,7 @@ void vtkOctreeVolumeMapper::RenderLeaves(vtkRenderer* ren, vtkVolume* vol, vtkDa
   // on the whole's grid; ComputePieceSteps checks the latter) and the whole here: under MPI the
   // representation's grid is larger than this rank's leaves, whose figures alone are not the
   // whole's, and they keep fixed steps.
-  // A 2-D transfer function samples on the reference path (nominal steps), and its second
-  // array would be missing from the ghosted copies, which hold the selected array only.
+  // A 2-D transfer function samples on the reference path, at the nominal step.
   bool leafSteps = shareGrid && leaves.size() > 1 && this->AdaptiveSteps &&
     this->LeafAdaptiveSteps && !this->PreIntegration &&
     f.Property->GetTransferFunctionMode() != vtkVolumeProperty::TF_2D &&
@@ -2487,6 +2515,13 @@ void vtkOctreeVolumeMapper::RenderLeaves(vtkRenderer* ren, vtkVolume* vol, vtkDa
       if (arrays[i].second)
       {
         gl.Image = GhostedLeaf(leaves[i].second, arrays[i].second, arrays, layers);
+        vtkSmartPointer<vtkImageData> y = gl.Image && yArrays[i].second
+          ? GhostedLeaf(leaves[i].second, yArrays[i].second, yArrays, layers)
+          : nullptr;
+        if (y && std::equal(y->GetExtent(), y->GetExtent() + 6, gl.Image->GetExtent()))
+        {
+          gl.Image->GetPointData()->AddArray(y->GetPointData()->GetScalars());
+        }
       }
       // A copy equal to the one kept (another leaf changed, not this one's points or ghost
       // layers) keeps the kept one, and with it the leaf's octree and figures.

@@ -1016,6 +1016,22 @@ def case_transfer2d():
         # (Measured 0.21 / 0.01: the leaves' table spans their ranges' union; each leaf's own
         # range gave 0.56 / 0.72.)
         check(e < 0.5, "%s: two blocks differ from the whole (RMSE %.2f)" % (name, e))
+        # Shaded, the leaves render copies grown by a ghost layer (central differences across
+        # the shared plane): the copies carry the second array too (before: missing, the
+        # gradient taken instead with a warning, RMSE 28.3).
+        prop.ShadeOn()
+        shaded_messages = ovtest.Messages()
+        whole_shaded, *_ = render_case(data, prop, conf, view=close_view)
+        parts_shaded, _ = capture(rw3)
+        e = rmse(parts_shaded, whole_shaded)
+        print("2-D transfer function, y = %s, shaded: two blocks against the whole RMSE %.2f"
+              % (name, e))
+        check(not shaded_messages.errors and not shaded_messages.warnings,
+              "%s shaded: messages %s %s" % (name, shaded_messages.errors,
+                                            shaded_messages.warnings))
+        check(rmse(whole_shaded, ours) > 1.0, name + ": shading changes nothing")
+        check(e < 0.5, "%s shaded: two blocks differ from the whole (RMSE %.2f)" % (name, e))
+        prop.ShadeOff()
 
 
 # Measured against the GPU mapper (Mesa llvmpipe): 3.74 (gradient) and 1.25 (second array).
